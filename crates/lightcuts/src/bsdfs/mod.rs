@@ -1,0 +1,1 @@
+//! BSDFs, one file per Mitsuba plugin. (Being written.)

@@ -1,0 +1,1 @@
+//! Film: pixel filters, EXR/PNG output, image comparison. (Being written.)

@@ -1,0 +1,29 @@
+//! # lightcuts
+//!
+//! A CPU renderer for scenes lit by thousands to millions of lights, implementing Lightcuts
+//! (Walter et al. 2005) and Multidimensional Lightcuts (Walter et al. 2006).
+//!
+//! The modules follow the data flow, one way:
+//!
+//! ```text
+//! scene_description (Mitsuba XML) → scene (shapes, bsdfs, textures, emitters, sensors, accel)
+//!   → lights (omni / oriented / directional point lights) → integrators → film (EXR, PNG)
+//! ```
+
+pub mod accel;
+pub mod bsdfs;
+pub mod color;
+pub mod emitters;
+pub mod error;
+pub mod film;
+pub mod integrators;
+pub mod lights;
+pub mod math;
+pub mod scene;
+pub mod scene_description;
+pub mod sensors;
+pub mod shapes;
+pub mod textures;
+
+pub use color::Rgb;
+pub use error::{Diagnostics, Error, Location, Result};

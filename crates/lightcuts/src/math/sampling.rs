@@ -1,0 +1,126 @@
+//! Deterministic random numbers and the warps the renderer uses.
+
+use glam::{Vec2, Vec3};
+
+/// PCG32 (O'Neill 2014): small, fast, and seedable per pixel so that renders are identical
+/// whatever the thread count.
+#[derive(Clone, Debug)]
+pub struct Rng {
+    state: u64,
+    inc: u64,
+}
+
+impl Rng {
+    pub fn new(seed: u64, stream: u64) -> Self {
+        let mut r = Rng {
+            state: 0,
+            inc: (stream << 1) | 1,
+        };
+        r.next_u32();
+        r.state = r.state.wrapping_add(seed);
+        r.next_u32();
+        r
+    }
+    pub fn next_u32(&mut self) -> u32 {
+        let old = self.state;
+        self.state = old.wrapping_mul(6364136223846793005).wrapping_add(self.inc);
+        let xorshifted = (((old >> 18) ^ old) >> 27) as u32;
+        let rot = (old >> 59) as u32;
+        xorshifted.rotate_right(rot)
+    }
+    /// Uniform in [0, 1).
+    pub fn next_f32(&mut self) -> f32 {
+        (self.next_u32() >> 8) as f32 * (1.0 / 16_777_216.0)
+    }
+    pub fn next_2d(&mut self) -> Vec2 {
+        Vec2::new(self.next_f32(), self.next_f32())
+    }
+}
+
+/// Mixes a 64-bit key (splitmix64 finaliser); used to derive per-pixel seeds.
+pub fn hash64(mut x: u64) -> u64 {
+    x = x.wrapping_add(0x9e3779b97f4a7c15);
+    x = (x ^ (x >> 30)).wrapping_mul(0xbf58476d1ce4e5b9);
+    x = (x ^ (x >> 27)).wrapping_mul(0x94d049bb133111eb);
+    x ^ (x >> 31)
+}
+
+/// Sample `i` of an `n`-point jittered grid (n rounded to a near-square grid by the caller).
+pub fn stratified_2d(i: u32, nx: u32, ny: u32, jitter: Vec2) -> Vec2 {
+    let x = i % nx;
+    let y = i / nx;
+    Vec2::new(
+        (x as f32 + jitter.x) / nx as f32,
+        (y as f32 + jitter.y) / ny as f32,
+    )
+}
+
+/// A near-square grid `nx × ny` with `nx * ny >= n`.
+pub fn grid_for(n: u32) -> (u32, u32) {
+    let nx = (n as f32).sqrt().ceil().max(1.0) as u32;
+    let ny = n.div_ceil(nx).max(1);
+    (nx, ny)
+}
+
+/// Concentric map of the unit square to the unit disk (Shirley & Chiu).
+pub fn square_to_disk(u: Vec2) -> Vec2 {
+    let o = u * 2.0 - Vec2::ONE;
+    if o.x == 0.0 && o.y == 0.0 {
+        return Vec2::ZERO;
+    }
+    let (r, theta) = if o.x.abs() > o.y.abs() {
+        (o.x, std::f32::consts::FRAC_PI_4 * (o.y / o.x))
+    } else {
+        (
+            o.y,
+            std::f32::consts::FRAC_PI_2 - std::f32::consts::FRAC_PI_4 * (o.x / o.y),
+        )
+    };
+    Vec2::new(r * theta.cos(), r * theta.sin())
+}
+
+/// Uniform point on a triangle as barycentrics (b1, b2) (Heitz 2019 low-distortion map).
+pub fn square_to_triangle(u: Vec2) -> (f32, f32) {
+    let (mut b0, mut b1) = (u.x / 2.0, u.y / 2.0);
+    let offset = b1 - b0;
+    if offset > 0.0 {
+        b1 += offset;
+    } else {
+        b0 -= offset;
+    }
+    (1.0 - b0 - b1, b1)
+}
+
+/// Cosine-weighted hemisphere around +z.
+pub fn square_to_cosine_hemisphere(u: Vec2) -> Vec3 {
+    let d = square_to_disk(u);
+    let z = (1.0 - d.length_squared()).max(0.0).sqrt();
+    Vec3::new(d.x, d.y, z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn rng_is_deterministic_and_uniform() {
+        let mut a = Rng::new(7, 3);
+        let mut b = Rng::new(7, 3);
+        let mut sum = 0.0;
+        for _ in 0..10_000 {
+            let x = a.next_f32();
+            assert_eq!(x, b.next_f32());
+            assert!((0.0..1.0).contains(&x));
+            sum += x as f64;
+        }
+        assert!((sum / 10_000.0 - 0.5).abs() < 0.02);
+        assert_ne!(Rng::new(7, 4).next_u32(), Rng::new(7, 3).next_u32());
+    }
+    #[test]
+    fn triangle_map_stays_inside() {
+        let mut r = Rng::new(1, 1);
+        for _ in 0..1000 {
+            let (b1, b2) = square_to_triangle(r.next_2d());
+            assert!(b1 >= 0.0 && b2 >= 0.0 && b1 + b2 <= 1.0 + 1e-6);
+        }
+    }
+}
