@@ -19,10 +19,12 @@ pub mod film;
 pub mod integrators;
 pub mod lights;
 pub mod math;
+pub mod render;
 pub mod scene;
 pub mod scene_description;
 pub mod sensors;
 pub mod shapes;
+pub mod stats;
 pub mod textures;
 
 pub use color::Rgb;

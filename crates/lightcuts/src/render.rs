@@ -1,0 +1,1 @@
+//! The render loop: tiles over threads, deterministic per seed. (Being written.)

@@ -1,0 +1,1 @@
+//! Process statistics: CPU seconds and peak memory. (Being written.)
