@@ -1,1 +1,332 @@
-fn main() {}
+//! `lightcuts`: the command-line front end. Thin by design: argument parsing, progress,
+//! files. Everything else lives in the `lightcuts` library.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use lightcuts::film::{self, compare};
+use lightcuts::integrators::{Brute, Integrator};
+use lightcuts::lights::{self, LightOptions, PointLights};
+use lightcuts::render::{self, RenderOptions};
+use lightcuts::scene::{self, LoadOptions, Scene};
+use lightcuts::{Diagnostics, Error, Result};
+use serde_json::json;
+
+#[derive(Parser)]
+#[command(
+    name = "lightcuts",
+    version,
+    about = "Many-light rendering of Mitsuba 3 scenes with Lightcuts"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a Mitsuba XML scene to EXR or PNG.
+    Render(RenderArgs),
+    /// Compare two images: relative RMSE, mean and 99th-percentile relative error, share over 2%.
+    Compare(CompareArgs),
+    /// Describe a scene: shapes, triangles, emitters, point lights by type.
+    Info(InfoArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum IntegratorKind {
+    /// Exact sum over all point lights, one shadow ray each (the reference).
+    Brute,
+}
+
+#[derive(Args)]
+struct SceneArgs {
+    /// The Mitsuba XML scene file.
+    scene: PathBuf,
+    /// Override a scene parameter (`<default name=..>` / `$name`), e.g. -D spp=64.
+    #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = parse_define)]
+    define: Vec<(String, String)>,
+    /// Oriented point lights that area emitters are split into (shared ∝ power).
+    #[arg(long, default_value_t = 4096)]
+    area_samples: usize,
+    /// Treat every warning (unknown plugin, unused property, ...) as an error.
+    #[arg(long)]
+    strict: bool,
+    /// Do not print warnings.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    /// Output image (.exr: RGB plus AOV channels; .png: sRGB).
+    #[arg(short, long)]
+    output: PathBuf,
+    #[arg(long, value_enum, default_value = "brute")]
+    integrator: IntegratorKind,
+    /// Eye samples per pixel (default: the scene's sampler sample_count).
+    #[arg(long)]
+    spp: Option<u32>,
+    /// Worker threads (default: one per core).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Write render statistics as JSON.
+    #[arg(long, value_name = "STATS.json")]
+    stats: Option<PathBuf>,
+    /// Film width override (with --height).
+    #[arg(long)]
+    width: Option<usize>,
+    /// Film height override (with --width).
+    #[arg(long)]
+    height: Option<usize>,
+    /// PNG exposure in stops.
+    #[arg(long, default_value_t = 0.0)]
+    exposure: f32,
+}
+
+#[derive(Args)]
+struct CompareArgs {
+    test: PathBuf,
+    reference: PathBuf,
+    /// Print the figures as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct InfoArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    #[arg(long)]
+    json: bool,
+}
+
+fn parse_define(s: &str) -> std::result::Result<(String, String), String> {
+    match s.split_once('=') {
+        Some((k, v)) if !k.is_empty() => Ok((k.to_string(), v.to_string())),
+        _ => Err(format!("expected NAME=VALUE, got \"{s}\"")),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(a) => cmd_render(a),
+        Command::Compare(a) => cmd_compare(a),
+        Command::Info(a) => cmd_info(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn load(
+    a: &SceneArgs,
+    width: Option<usize>,
+    height: Option<usize>,
+) -> Result<(Scene, Diagnostics)> {
+    let mut diag = Diagnostics::new(a.strict);
+    diag.quiet = a.quiet;
+    let opts = LoadOptions {
+        defines: a.define.clone(),
+        width,
+        height,
+    };
+    let scene = scene::load(&a.scene, &opts, &diag)?;
+    Ok((scene, diag))
+}
+
+fn light_options(a: &SceneArgs, seed: u64) -> LightOptions {
+    LightOptions {
+        area_samples: a.area_samples,
+        seed,
+    }
+}
+
+fn cmd_render(a: RenderArgs) -> Result<()> {
+    check_output_extension(&a.output)?;
+    let load_start = std::time::Instant::now();
+    let (scene, diag) = load(&a.scene, a.width, a.height)?;
+    let lights = lights::from_scene(&scene, &light_options(&a.scene, a.seed));
+    let load_seconds = load_start.elapsed().as_secs_f64();
+    let integrator: Box<dyn Integrator + '_> = match a.integrator {
+        IntegratorKind::Brute => Box::new(Brute { lights: &lights }),
+    };
+    let opts = RenderOptions {
+        spp: a.spp.unwrap_or(scene.spp),
+        seed: a.seed,
+        threads: a.threads,
+    };
+    let bar = ProgressBar::new(1);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} rendering [{bar:40}] {pos}/{len} tiles, {elapsed} (eta {eta})",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let progress = |done: usize, total: usize| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    };
+    let cancel = AtomicBool::new(false);
+    let out = render::render(&scene, integrator.as_ref(), &opts, &progress, &cancel)?;
+    bar.finish_and_clear();
+    film::write_image(&a.output, &out.image, a.exposure)?;
+    let s = &out.stats;
+    eprintln!(
+        "{}: {}×{} px, {} spp, {} point lights, {:.2} s wall, {:.2} s CPU, {} shadow rays",
+        a.output.display(),
+        out.image.width,
+        out.image.height,
+        opts.spp,
+        lights.len(),
+        s.wall_seconds,
+        s.cpu_seconds,
+        s.shadow_rays
+    );
+    if let Some(path) = &a.stats {
+        let j = json!({
+            "scene": scene.source,
+            "output": a.output,
+            "integrator": integrator.name(),
+            "width": out.image.width,
+            "height": out.image.height,
+            "spp": opts.spp,
+            "seed": opts.seed,
+            "load_seconds": load_seconds,
+            "render": s,
+            "wall_seconds": s.wall_seconds,
+            "cpu_seconds": s.cpu_seconds,
+            "pixels": s.pixels,
+            "samples": s.samples,
+            "shadow_rays": s.shadow_rays,
+            "point_lights": light_counts(&lights),
+            "triangles": scene.triangle_count(),
+            "peak_rss_bytes": lightcuts::stats::peak_rss_bytes(),
+            "warnings": diag.warnings(),
+        });
+        write_text_atomic(path, &serde_json::to_string_pretty(&j).unwrap_or_default())?;
+    }
+    Ok(())
+}
+
+fn light_counts(l: &PointLights) -> serde_json::Value {
+    json!({ "omni": l.omni.len(), "oriented": l.oriented.len(), "directional": l.directional.len(), "total": l.len() })
+}
+
+fn check_output_extension(p: &Path) -> Result<()> {
+    match p
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+    {
+        Some(e) if e == "exr" || e == "png" => Ok(()),
+        _ => Err(Error::Other(format!(
+            "{}: output must end in .exr or .png",
+            p.display()
+        ))),
+    }
+}
+
+/// Writes next to the target and renames, so a failed write never leaves half a file.
+fn write_text_atomic(path: &Path, text: &str) -> Result<()> {
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
+    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+    std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::io(path, e)
+    })
+}
+
+fn cmd_compare(a: CompareArgs) -> Result<()> {
+    let t = film::read_image(&a.test)?;
+    let r = film::read_image(&a.reference)?;
+    let s = compare::compare_images(&t, &r)?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&s).unwrap_or_default());
+    } else {
+        println!("size              {}×{}", s.width, s.height);
+        println!("relative RMSE     {:.5}", s.rel_rmse);
+        println!("mean rel. error   {:.5}", s.mean_rel_error);
+        println!("99th pct error    {:.5}", s.p99_rel_error);
+        println!("pixels over 2%    {:.3}%", 100.0 * s.frac_over_2pct);
+        println!("brightness bias   {:+.4}%", 100.0 * s.brightness_bias);
+    }
+    Ok(())
+}
+
+fn cmd_info(a: InfoArgs) -> Result<()> {
+    let (scene, diag) = load(&a.scene, None, None)?;
+    let lights = lights::from_scene(&scene, &light_options(&a.scene, 0));
+    let mut kinds = std::collections::BTreeMap::<&str, usize>::new();
+    for e in &scene.emitters {
+        let k = match e {
+            lightcuts::emitters::Emitter::Area(_) => "area",
+            lightcuts::emitters::Emitter::Point(_) => "point",
+            lightcuts::emitters::Emitter::Spot(_) => "spot",
+            lightcuts::emitters::Emitter::Directional(_) => "directional",
+        };
+        *kinds.entry(k).or_default() += 1;
+    }
+    let (x, y, w, h) = scene.film.window();
+    let j = json!({
+        "scene": scene.source,
+        "shapes": scene.meshes.len(),
+        "triangles": scene.triangle_count(),
+        "bsdfs": scene.bsdfs.len(),
+        "emitters": kinds,
+        "point_lights": light_counts(&lights),
+        "film": { "width": scene.film.width, "height": scene.film.height, "window": [x, y, w, h] },
+        "spp": scene.spp,
+        "integrator": { "type": scene.integrator.kind, "max_depth": scene.integrator.max_depth },
+        "warnings": diag.warnings().len(),
+    });
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&j).unwrap_or_default());
+    } else {
+        println!("scene        {}", scene.source.display());
+        println!(
+            "shapes       {} ({} triangles)",
+            scene.meshes.len(),
+            scene.triangle_count()
+        );
+        println!("bsdfs        {}", scene.bsdfs.len());
+        println!(
+            "emitters     {}",
+            kinds
+                .iter()
+                .map(|(k, n)| format!("{n} {k}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        println!(
+            "point lights {} omni, {} oriented, {} directional ({} total)",
+            lights.omni.len(),
+            lights.oriented.len(),
+            lights.directional.len(),
+            lights.len()
+        );
+        println!(
+            "film         {}×{} (window {w}×{h} at {x},{y}), {} spp",
+            scene.film.width, scene.film.height, scene.spp
+        );
+        println!(
+            "integrator   {} (max_depth {})",
+            scene.integrator.kind, scene.integrator.max_depth
+        );
+        println!("warnings     {}", diag.warnings().len());
+    }
+    Ok(())
+}

@@ -1,1 +1,239 @@
-//! The render loop: tiles over threads, deterministic per seed. (Being written.)
+//! The render loop: tiles over a thread pool, each pixel seeded from its own index so that the
+//! image is bitwise identical whatever the thread count; tiles merge into the film in order.
+
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::color::Rgb;
+use crate::error::{Error, Result};
+use crate::film::{Film, Image, TileFilm};
+use crate::integrators::{trace_eye, Integrator, SampleStats};
+use crate::math::sampling::{grid_for, hash64, stratified_2d, Rng};
+use crate::math::Vec2;
+use crate::scene::Scene;
+use crate::stats;
+
+pub const TILE: usize = 16;
+
+#[derive(Clone, Debug)]
+pub struct RenderOptions {
+    pub spp: u32,
+    pub seed: u64,
+    /// Worker threads; 0 = one per core.
+    pub threads: usize,
+}
+
+/// Totals over a render, for the stats JSON.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct RenderStats {
+    pub wall_seconds: f64,
+    pub cpu_seconds: f64,
+    pub pixels: u64,
+    pub samples: u64,
+    pub shadow_rays: u64,
+    pub shading_points: u64,
+    pub avg_cut_size: f64,
+    pub max_cut_size: u64,
+    pub frac_max_cut_hit: f64,
+    pub threads: usize,
+    /// Non-finite sample values replaced by 0 (should stay 0).
+    pub nonfinite_samples: u64,
+}
+
+pub struct RenderOutput {
+    /// R, G, B plus per-pixel AOVs: `shadow_rays` and `cut_size` (means per eye sample),
+    /// `max_cut_hit` (share of samples whose cut reached the maximum).
+    pub image: Image,
+    pub stats: RenderStats,
+}
+
+struct TileResult {
+    film: TileFilm,
+    x0: usize,
+    y0: usize,
+    w: usize,
+    h: usize,
+    shadow_rays: Vec<f32>,
+    cut_size: Vec<f32>,
+    max_cut: Vec<f32>,
+    stats: RenderStats,
+    /// Raw sums over shading points, turned into averages once all tiles are in.
+    cut_sum: u64,
+    max_hits: u64,
+}
+
+/// Renders the scene's film window. `progress(done, total)` is called after each tile;
+/// `cancel` stops at the next tile boundary (the result then holds only finished tiles).
+pub fn render(
+    scene: &Scene,
+    integrator: &dyn Integrator,
+    opts: &RenderOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    cancel: &AtomicBool,
+) -> Result<RenderOutput> {
+    let start = Instant::now();
+    let cpu0 = stats::cpu_seconds();
+    let (wx, wy, ww, wh) = scene.film.window();
+    let mut tiles = Vec::new();
+    for ty in (0..wh).step_by(TILE) {
+        for tx in (0..ww).step_by(TILE) {
+            tiles.push((tx, ty, TILE.min(ww - tx), TILE.min(wh - ty)));
+        }
+    }
+    let film = Film::new(ww, wh, scene.film.filter.clone());
+    let done = AtomicUsize::new(0);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.threads)
+        .build()
+        .map_err(|e| Error::Other(format!("cannot start the thread pool: {e}")))?;
+    let threads = pool.current_num_threads();
+    let spp = opts.spp.max(1);
+    let results: Vec<Option<TileResult>> = pool.install(|| {
+        tiles
+            .par_iter()
+            .map(|&(tx, ty, tw, th)| {
+                if cancel.load(Ordering::Relaxed) {
+                    return None;
+                }
+                let r = render_tile(
+                    scene,
+                    integrator,
+                    &film,
+                    (wx, wy),
+                    (tx, ty, tw, th),
+                    spp,
+                    opts.seed,
+                );
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, tiles.len());
+                Some(r)
+            })
+            .collect()
+    });
+
+    let mut film = film;
+    let n = ww * wh;
+    let (mut shadow, mut cuts, mut maxcut) = (vec![0f32; n], vec![0f32; n], vec![0f32; n]);
+    let mut total = RenderStats {
+        threads,
+        ..Default::default()
+    };
+    let mut cut_sum = 0u64;
+    let mut max_hits = 0u64;
+    for r in results.iter().flatten() {
+        film.merge(&r.film);
+        for y in 0..r.h {
+            for x in 0..r.w {
+                let i = (r.y0 + y) * ww + r.x0 + x;
+                let j = y * r.w + x;
+                shadow[i] = r.shadow_rays[j];
+                cuts[i] = r.cut_size[j];
+                maxcut[i] = r.max_cut[j];
+            }
+        }
+        total.pixels += r.stats.pixels;
+        total.samples += r.stats.samples;
+        total.shadow_rays += r.stats.shadow_rays;
+        total.shading_points += r.stats.shading_points;
+        total.max_cut_size = total.max_cut_size.max(r.stats.max_cut_size);
+        total.nonfinite_samples += r.stats.nonfinite_samples;
+        cut_sum += r.cut_sum;
+        max_hits += r.max_hits;
+    }
+    if total.shading_points > 0 {
+        total.avg_cut_size = cut_sum as f64 / total.shading_points as f64;
+        total.frac_max_cut_hit = max_hits as f64 / total.shading_points as f64;
+    }
+    let rgb = film.develop();
+    let mut image = Image::from_rgb(ww, wh, &rgb);
+    image.add_channel("shadow_rays", shadow);
+    image.add_channel("cut_size", cuts);
+    image.add_channel("max_cut_hit", maxcut);
+    total.wall_seconds = start.elapsed().as_secs_f64();
+    total.cpu_seconds = stats::cpu_seconds() - cpu0;
+    Ok(RenderOutput {
+        image,
+        stats: total,
+    })
+}
+
+fn render_tile(
+    scene: &Scene,
+    integrator: &dyn Integrator,
+    film: &Film,
+    window_origin: (usize, usize),
+    (tx, ty, tw, th): (usize, usize, usize, usize),
+    spp: u32,
+    seed: u64,
+) -> TileResult {
+    let mut tile = film.tile(tx, ty, tx + tw, ty + th);
+    let (gx, gy) = grid_for(spp);
+    let mut st = RenderStats::default();
+    let mut cut_sum = 0u64;
+    let mut max_hits = 0u64;
+    let mut aov_rays = vec![0f32; tw * th];
+    let mut aov_cut = vec![0f32; tw * th];
+    let mut aov_max = vec![0f32; tw * th];
+    let seed_key = hash64(seed);
+    for y in 0..th {
+        for x in 0..tw {
+            // Pixel coordinates on the full film, which is what the camera maps.
+            let fx = window_origin.0 + tx + x;
+            let fy = window_origin.1 + ty + y;
+            let pixel_index = (fy * scene.film.width + fx) as u64;
+            let mut rng = Rng::new(seed_key ^ hash64(pixel_index), pixel_index);
+            let mut px = SampleStats::default();
+            let mut pixel_max = 0u64;
+            for s in 0..spp {
+                // Stratified over the pixel; a permutation decorrelates the lens sample.
+                let offset = stratified_2d(s % (gx * gy), gx, gy, rng.next_2d());
+                let lens = rng.next_2d();
+                let film_pos = Vec2::new(fx as f32, fy as f32) + offset;
+                let (ray, t_max) = scene.camera.generate_ray(film_pos, lens);
+                let eye = trace_eye(scene, ray, t_max, &mut rng);
+                let mut value = eye.emitted;
+                if let Some(sp) = &eye.shading {
+                    let mut ss = SampleStats::default();
+                    value += sp.weight * integrator.shade(scene, sp, &mut rng, &mut ss);
+                    st.shading_points += 1;
+                    cut_sum += ss.cut_size;
+                    max_hits += ss.max_cut_hit as u64;
+                    pixel_max = pixel_max.max(ss.cut_size);
+                    px.shadow_rays += ss.shadow_rays;
+                    px.cut_size += ss.cut_size;
+                    if ss.max_cut_hit {
+                        aov_max[y * tw + x] += 1.0;
+                    }
+                }
+                if !value.is_finite() {
+                    st.nonfinite_samples += 1;
+                    value = Rgb::ZERO;
+                }
+                let local = film_pos - Vec2::new(window_origin.0 as f32, window_origin.1 as f32);
+                tile.add_sample(local, value);
+            }
+            let i = y * tw + x;
+            aov_rays[i] = px.shadow_rays as f32 / spp as f32;
+            aov_cut[i] = px.cut_size as f32 / spp as f32;
+            aov_max[i] /= spp as f32;
+            st.shadow_rays += px.shadow_rays;
+            st.max_cut_size = st.max_cut_size.max(pixel_max);
+            st.samples += spp as u64;
+            st.pixels += 1;
+        }
+    }
+    TileResult {
+        film: tile,
+        x0: tx,
+        y0: ty,
+        w: tw,
+        h: th,
+        shadow_rays: aov_rays,
+        cut_size: aov_cut,
+        max_cut: aov_max,
+        stats: st,
+        cut_sum,
+        max_hits,
+    }
+}

@@ -1,1 +1,53 @@
-//! (Being written.)
+//! Emitters as the scene describes them, one file per Mitsuba plugin. They are turned into
+//! point lights by [`crate::lights`]; nothing here is evaluated during rendering except the
+//! radiance an eye ray sees when it hits an area emitter.
+
+mod area;
+mod directional;
+mod point;
+mod spot;
+
+pub use area::AreaEmitter;
+pub use directional::DirectionalEmitter;
+pub use point::PointEmitter;
+pub use spot::{SpotEmitter, SpotProfile};
+
+use crate::error::{Diagnostics, Result};
+use crate::scene_description::Plugin;
+
+#[derive(Clone, Debug)]
+pub enum Emitter {
+    Area(AreaEmitter),
+    Point(PointEmitter),
+    Spot(SpotEmitter),
+    Directional(DirectionalEmitter),
+}
+
+/// Emitter plugins that later stages will support; loading a scene with them warns and skips.
+const NOT_YET_SUPPORTED: &[&str] = &["envmap", "constant", "sunsky", "sky", "sun", "projector"];
+
+/// Builds a free-standing (non-area) emitter. `Ok(None)` after a warning for kinds we skip.
+pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Option<Emitter>> {
+    Ok(Some(match plugin.kind.as_str() {
+        "point" => Emitter::Point(PointEmitter::from_plugin(plugin)?),
+        "spot" => Emitter::Spot(SpotEmitter::from_plugin(plugin, diag)?),
+        "directional" => Emitter::Directional(DirectionalEmitter::from_plugin(plugin)?),
+        "area" => {
+            return Err(plugin.error("an area emitter must be nested inside a <shape>"));
+        }
+        k if NOT_YET_SUPPORTED.contains(&k) => {
+            diag.warn_at(
+                &plugin.loc,
+                format!("{}: emitter not yet supported, skipped", plugin.describe()),
+            )?;
+            return Ok(None);
+        }
+        _ => {
+            diag.warn_at(
+                &plugin.loc,
+                format!("{}: unknown emitter, skipped", plugin.describe()),
+            )?;
+            return Ok(None);
+        }
+    }))
+}

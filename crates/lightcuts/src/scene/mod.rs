@@ -1,1 +1,81 @@
-//! (Being written.)
+//! The scene the renderer works on: world-space triangle meshes with their BSDFs and
+//! emitters, the camera, film settings and the ray-casting structure. Built from a parsed
+//! description by [`load`] (see `loader.rs`).
+
+mod loader;
+
+pub use loader::{load, load_str, LoadOptions};
+
+use std::path::PathBuf;
+
+use crate::accel::Accel;
+use crate::bsdfs::Bsdf;
+use crate::emitters::Emitter;
+use crate::film::RFilter;
+use crate::math::Bounds3;
+use crate::sensors::Camera;
+use crate::shapes::TriangleMesh;
+
+/// What a shape refers to, parallel to `Scene::meshes`.
+#[derive(Clone, Debug)]
+pub struct ShapeInfo {
+    pub bsdf: usize,
+    /// Index into `Scene::emitters` of the area emitter nested in this shape.
+    pub emitter: Option<usize>,
+    /// `id` or `<shape type=..>` with its line, for messages and `info`.
+    pub name: String,
+}
+
+/// Film settings from `<film>`: full size and an optional crop window (all in pixels).
+#[derive(Clone, Debug)]
+pub struct FilmSpec {
+    pub width: usize,
+    pub height: usize,
+    /// (x, y, width, height) of the rendered window; the full film when `None`.
+    pub crop: Option<(usize, usize, usize, usize)>,
+    pub filter: RFilter,
+}
+
+impl FilmSpec {
+    /// The rendered window (x0, y0, width, height).
+    pub fn window(&self) -> (usize, usize, usize, usize) {
+        self.crop.unwrap_or((0, 0, self.width, self.height))
+    }
+}
+
+/// `<integrator>` as written: the type name and `max_depth` (-1 = unbounded, Mitsuba's default).
+#[derive(Clone, Debug)]
+pub struct IntegratorSpec {
+    pub kind: String,
+    pub max_depth: i64,
+}
+
+pub struct Scene {
+    pub source: PathBuf,
+    pub meshes: Vec<TriangleMesh>,
+    pub shapes: Vec<ShapeInfo>,
+    pub bsdfs: Vec<Bsdf>,
+    pub emitters: Vec<Emitter>,
+    pub camera: Camera,
+    pub film: FilmSpec,
+    /// `<sampler>`'s `sample_count`.
+    pub spp: u32,
+    pub integrator: IntegratorSpec,
+    pub accel: Accel,
+    pub bounds: Bounds3,
+}
+
+impl Scene {
+    pub fn triangle_count(&self) -> usize {
+        self.meshes.iter().map(|m| m.triangle_count()).sum()
+    }
+    /// A distance longer than any in the scene, for shadow rays towards directional lights.
+    pub fn ray_far(&self) -> f32 {
+        let d = self.bounds.diagonal().length();
+        if d.is_finite() && d > 0.0 {
+            4.0 * d + 1.0
+        } else {
+            1e6
+        }
+    }
+}

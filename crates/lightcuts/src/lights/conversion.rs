@@ -1,0 +1,182 @@
+//! Emitters → point lights.
+//!
+//! Point, spot and directional emitters map one-to-one. Area emitters are discretised into
+//! oriented lights: the sample budget is shared between emitters in proportion to their power
+//! (area × mean radiance), and each emitter's samples are stratified over its surface
+//! (a stratified coordinate picks the triangle by area and one barycentric axis, a radical
+//! inverse the other), each carrying I = L_e · A / n.
+
+use super::{DirectionalLight, OmniLight, OrientedLight, PointLights};
+use crate::emitters::{AreaEmitter, Emitter};
+use crate::math::sampling::{square_to_triangle, Rng};
+use crate::math::Vec2;
+use crate::scene::Scene;
+
+#[derive(Clone, Debug)]
+pub struct LightOptions {
+    /// Oriented lights shared by all area emitters (each emitter gets at least one).
+    pub area_samples: usize,
+    pub seed: u64,
+}
+
+impl Default for LightOptions {
+    fn default() -> Self {
+        LightOptions {
+            area_samples: 4096,
+            seed: 0,
+        }
+    }
+}
+
+pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
+    let mut lights = PointLights::default();
+    let mut areas = Vec::new();
+    for e in &scene.emitters {
+        match e {
+            Emitter::Point(p) => lights.omni.push(OmniLight {
+                position: p.position,
+                intensity: p.intensity,
+                spot: None,
+            }),
+            Emitter::Spot(s) => lights.omni.push(OmniLight {
+                position: s.position(),
+                intensity: s.intensity,
+                spot: Some((s.axis(), s.profile)),
+            }),
+            Emitter::Directional(d) => lights.directional.push(DirectionalLight {
+                direction: d.direction,
+                intensity: d.irradiance,
+            }),
+            Emitter::Area(a) => areas.push(a),
+        }
+    }
+    let powers: Vec<f64> = areas
+        .iter()
+        .map(|a| {
+            scene.meshes[a.shape].total_area() as f64
+                * a.radiance.mean().luminance().max(0.0) as f64
+        })
+        .collect();
+    let counts = allocate(&powers, opts.area_samples);
+    for (k, (a, n)) in areas.iter().zip(counts).enumerate() {
+        sample_area(
+            scene,
+            a,
+            n,
+            opts.seed ^ (k as u64).wrapping_mul(0x9e37_79b9),
+            &mut lights.oriented,
+        );
+    }
+    lights
+}
+
+/// Splits `total` samples ∝ power (largest remainder), at least one per emitter with power.
+fn allocate(powers: &[f64], total: usize) -> Vec<usize> {
+    let sum: f64 = powers.iter().sum();
+    let live = powers.iter().filter(|&&p| p > 0.0).count();
+    if !(sum > 0.0) || live == 0 {
+        return vec![0; powers.len()];
+    }
+    let total = total.max(live);
+    let ideal: Vec<f64> = powers.iter().map(|p| p / sum * total as f64).collect();
+    let mut counts: Vec<usize> = ideal
+        .iter()
+        .zip(powers)
+        .map(|(x, &p)| {
+            if p > 0.0 {
+                (x.floor() as usize).max(1)
+            } else {
+                0
+            }
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..powers.len()).filter(|&i| powers[i] > 0.0).collect();
+    order.sort_by(|&a, &b| (ideal[b] - ideal[b].floor()).total_cmp(&(ideal[a] - ideal[a].floor())));
+    let mut assigned: usize = counts.iter().sum();
+    for &i in order.iter().cycle().take(order.len() * 2) {
+        if assigned >= total {
+            break;
+        }
+        counts[i] += 1;
+        assigned += 1;
+    }
+    counts
+}
+
+fn radical_inverse_2(mut i: u32) -> f32 {
+    i = i.reverse_bits();
+    (i >> 8) as f32 * (1.0 / 16_777_216.0)
+}
+
+fn sample_area(scene: &Scene, a: &AreaEmitter, n: usize, seed: u64, out: &mut Vec<OrientedLight>) {
+    let mesh = &scene.meshes[a.shape];
+    let tri_count = mesh.triangle_count();
+    if n == 0 || tri_count == 0 {
+        return;
+    }
+    let mut cdf = Vec::with_capacity(tri_count);
+    let mut acc = 0.0f64;
+    for t in 0..tri_count {
+        acc += mesh.area(t) as f64;
+        cdf.push(acc);
+    }
+    let total_area = acc;
+    if !(total_area > 0.0) {
+        return;
+    }
+    let mut rng = Rng::new(seed, 0x5eed);
+    for i in 0..n {
+        let u = ((i as f64 + rng.next_f32() as f64) / n as f64) * total_area;
+        let t = cdf.partition_point(|&c| c <= u).min(tri_count - 1);
+        let lo = if t == 0 { 0.0 } else { cdf[t - 1] };
+        let tri_area = cdf[t] - lo;
+        let u_in = if tri_area > 0.0 {
+            ((u - lo) / tri_area).clamp(0.0, 0.999_999)
+        } else {
+            0.5
+        };
+        let v = (radical_inverse_2(i as u32) + rng.next_f32() / n as f32).fract();
+        let (b1, b2) = square_to_triangle(Vec2::new(u_in as f32, v));
+        let [p0, p1, p2] = mesh.vertices(t);
+        let position = p0 * (1.0 - b1 - b2) + p1 * b1 + p2 * b2;
+        let Some(normal) = mesh.face_normal(t).try_normalize() else {
+            continue;
+        };
+        let uv = match &mesh.uvs {
+            Some(uvs) => {
+                let [i0, i1, i2] = mesh.indices[t];
+                uvs[i0 as usize] * (1.0 - b1 - b2) + uvs[i1 as usize] * b1 + uvs[i2 as usize] * b2
+            }
+            None => Vec2::new(b1, b2),
+        };
+        let radiance = a.radiance.eval(uv);
+        if radiance.is_black() {
+            continue;
+        }
+        out.push(OrientedLight {
+            position,
+            normal,
+            intensity: radiance * (total_area as f32 / n as f32),
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn allocation_is_proportional_and_complete() {
+        let c = allocate(&[1.0, 3.0, 0.0], 100);
+        assert_eq!(c, vec![25, 75, 0]);
+        let c = allocate(&[1.0, 1e-9], 10);
+        assert_eq!(c.iter().sum::<usize>(), 10);
+        assert!(c[1] >= 1);
+        assert_eq!(allocate(&[0.0], 10), vec![0]);
+    }
+    #[test]
+    fn radical_inverse_is_van_der_corput() {
+        assert_eq!(radical_inverse_2(1), 0.5);
+        assert_eq!(radical_inverse_2(2), 0.25);
+        assert_eq!(radical_inverse_2(3), 0.75);
+    }
+}

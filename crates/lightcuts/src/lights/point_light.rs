@@ -1,0 +1,114 @@
+use crate::color::Rgb;
+use crate::emitters::SpotProfile;
+use crate::math::Vec3;
+
+/// What a point light delivers at a receiver: the unit direction towards the light, the
+/// distance (infinite for directional lights) and G·I, the geometric term times intensity.
+#[derive(Clone, Copy, Debug)]
+pub struct Incident {
+    pub wi: Vec3,
+    pub dist: f32,
+    pub value: Rgb,
+}
+
+/// An isotropic or spot point light. `intensity` in W/sr; G = falloff / d².
+#[derive(Clone, Copy, Debug)]
+pub struct OmniLight {
+    pub position: Vec3,
+    pub intensity: Rgb,
+    /// Spot axis (unit, direction of emission) and profile; `None` for isotropic lights.
+    pub spot: Option<(Vec3, SpotProfile)>,
+}
+
+/// A one-sided light with a cosine falloff about `normal`; G = max(0, cos φ) / d². Area-light
+/// samples carry I = L_e · A / n.
+#[derive(Clone, Copy, Debug)]
+pub struct OrientedLight {
+    pub position: Vec3,
+    pub normal: Vec3,
+    pub intensity: Rgb,
+}
+
+/// Light from infinitely far away travelling along `direction`; `intensity` is the
+/// irradiance on a surface facing it, G = 1.
+#[derive(Clone, Copy, Debug)]
+pub struct DirectionalLight {
+    pub direction: Vec3,
+    pub intensity: Rgb,
+}
+
+impl OmniLight {
+    pub fn incident(&self, x: Vec3) -> Option<Incident> {
+        let d = self.position - x;
+        let d2 = d.length_squared();
+        if !(d2 > 0.0) {
+            return None;
+        }
+        let dist = d2.sqrt();
+        let wi = d / dist;
+        let mut g = 1.0 / d2;
+        if let Some((axis, profile)) = &self.spot {
+            g *= profile.falloff(-wi.dot(*axis));
+        }
+        (g > 0.0).then(|| Incident {
+            wi,
+            dist,
+            value: self.intensity * g,
+        })
+    }
+}
+
+impl OrientedLight {
+    pub fn incident(&self, x: Vec3) -> Option<Incident> {
+        let d = self.position - x;
+        let d2 = d.length_squared();
+        if !(d2 > 0.0) {
+            return None;
+        }
+        let dist = d2.sqrt();
+        let wi = d / dist;
+        let cos_phi = -wi.dot(self.normal);
+        (cos_phi > 0.0).then(|| Incident {
+            wi,
+            dist,
+            value: self.intensity * (cos_phi / d2),
+        })
+    }
+}
+
+impl DirectionalLight {
+    pub fn incident(&self, _x: Vec3) -> Option<Incident> {
+        Some(Incident {
+            wi: -self.direction,
+            dist: f32::INFINITY,
+            value: self.intensity,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn inverse_square_and_cosine() {
+        let o = OmniLight {
+            position: Vec3::new(0.0, 0.0, 2.0),
+            intensity: Rgb::splat(4.0),
+            spot: None,
+        };
+        let i = o.incident(Vec3::ZERO).unwrap();
+        assert_eq!(i.value, Rgb::splat(1.0));
+        assert_eq!(i.dist, 2.0);
+        let l = OrientedLight {
+            position: Vec3::new(0.0, 0.0, 1.0),
+            normal: -Vec3::Z,
+            intensity: Rgb::ONE,
+        };
+        assert!((l.incident(Vec3::ZERO).unwrap().value.r() - 1.0).abs() < 1e-6);
+        // Behind the light: nothing.
+        assert!(l.incident(Vec3::new(0.0, 0.0, 2.0)).is_none());
+        let x = Vec3::new(1.0, 0.0, 0.0);
+        let expect = (1.0 / 2f32.sqrt()) / 2.0;
+        assert!((l.incident(x).unwrap().value.r() - expect).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,340 @@
+//! Scene description → [`Scene`]: walks the plugin tree, builds each shape, BSDF, emitter and
+//! the sensor through its plugin module, and warns (or, with `--strict`, fails) on anything it
+//! does not use, naming file, line and element.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use super::{FilmSpec, IntegratorSpec, Scene, ShapeInfo};
+use crate::accel::Accel;
+use crate::bsdfs::{self, Bsdf};
+use crate::emitters::{self, AreaEmitter, Emitter};
+use crate::error::{Diagnostics, Error, Result};
+use crate::film::RFilter;
+use crate::math::Bounds3;
+use crate::scene_description::{self, ParseOptions, Plugin};
+use crate::sensors::{self, Camera};
+use crate::shapes::{self, TriangleMesh};
+
+/// What the command line adds to the file.
+#[derive(Clone, Debug, Default)]
+pub struct LoadOptions {
+    /// `-D name=value`, overriding the scene's `<default>`s.
+    pub defines: Vec<(String, String)>,
+    /// Film size overrides (`--width`, `--height`); the projection follows the new aspect.
+    pub width: Option<usize>,
+    pub height: Option<usize>,
+}
+
+pub fn load(path: &Path, opts: &LoadOptions, diag: &Diagnostics) -> Result<Scene> {
+    let popts = ParseOptions {
+        defines: opts.defines.clone(),
+        strict: diag.strict,
+        search_paths: vec![],
+    };
+    let root = scene_description::parse_file(path, &popts, diag)?;
+    build(&root, path, opts, diag)
+}
+
+/// Loads a scene from a string; `base` names it in messages and anchors relative paths.
+pub fn load_str(xml: &str, base: &Path, opts: &LoadOptions, diag: &Diagnostics) -> Result<Scene> {
+    let popts = ParseOptions {
+        defines: opts.defines.clone(),
+        strict: diag.strict,
+        search_paths: vec![],
+    };
+    let root = scene_description::parse_str(xml, base, &popts, diag)?;
+    build(&root, base, opts, diag)
+}
+
+/// Plugin tags that only matter through `<ref>`s from elsewhere.
+const REFERENCED_ONLY: &[&str] = &["bsdf", "texture", "spectrum"];
+/// Tags that later issues will handle (participating media).
+const NOT_YET: &[&str] = &["medium", "phase", "volume"];
+
+struct Builder<'a> {
+    diag: &'a Diagnostics,
+    meshes: Vec<TriangleMesh>,
+    shapes: Vec<ShapeInfo>,
+    bsdfs: Vec<Bsdf>,
+    bsdf_index: HashMap<*const Plugin, usize>,
+    default_bsdf: Option<usize>,
+    emitters: Vec<Emitter>,
+    /// Plugins we built from, checked afterwards for properties nobody read.
+    consumed: Vec<&'a Plugin>,
+}
+
+fn build<'a>(
+    root: &'a Plugin,
+    source: &Path,
+    opts: &LoadOptions,
+    diag: &'a Diagnostics,
+) -> Result<Scene> {
+    let mut b: Builder<'a> = Builder {
+        diag,
+        meshes: Vec::new(),
+        shapes: Vec::new(),
+        bsdfs: Vec::new(),
+        bsdf_index: HashMap::new(),
+        default_bsdf: None,
+        emitters: Vec::new(),
+        consumed: Vec::new(),
+    };
+    let mut sensor: Option<&'a Plugin> = None;
+    let mut integrator = IntegratorSpec {
+        kind: "path".into(),
+        max_depth: -1,
+    };
+    for child in &root.children {
+        let p = child.plugin.as_ref();
+        match p.tag.as_str() {
+            "shape" => b.shape(p)?,
+            "emitter" => {
+                b.consumed.push(p);
+                if let Some(e) = emitters::from_plugin(p, diag)? {
+                    b.emitters.push(e);
+                }
+            }
+            "sensor" => {
+                if sensor.is_some() {
+                    diag.warn_at(
+                        &p.loc,
+                        format!("{}: only the first sensor is used", p.describe()),
+                    )?;
+                } else {
+                    sensor = Some(p);
+                }
+            }
+            "integrator" => {
+                b.consumed.push(p);
+                integrator = IntegratorSpec {
+                    kind: p.kind.clone(),
+                    max_depth: p.int("max_depth", -1)?,
+                };
+                // Parameters of Mitsuba's own integrators that do not change what we compute.
+                for known in [
+                    "rr_depth",
+                    "hide_emitters",
+                    "samples_per_pass",
+                    "timeout",
+                    "emitter_samples",
+                    "bsdf_samples",
+                ] {
+                    p.prop(known);
+                }
+            }
+            t if REFERENCED_ONLY.contains(&t) => {}
+            t if NOT_YET.contains(&t) => diag.warn_at(
+                &p.loc,
+                format!(
+                    "{}: participating media are not yet supported, ignored",
+                    p.describe()
+                ),
+            )?,
+            _ => diag.warn_at(
+                &p.loc,
+                format!("{}: unknown element, ignored", p.describe()),
+            )?,
+        }
+    }
+    let sensor = sensor.ok_or_else(|| Error::scene(&root.loc, "the scene has no <sensor>"))?;
+    let (camera, film, spp) = b.sensor(sensor, opts)?;
+
+    for p in &b.consumed {
+        for prop in p.unused_props() {
+            diag.warn_at(
+                &prop.loc,
+                format!("{}: property \"{}\" is not used", p.describe(), prop.name),
+            )?;
+        }
+    }
+
+    let accel = Accel::build(&b.meshes);
+    let bounds = b
+        .meshes
+        .iter()
+        .fold(Bounds3::EMPTY, |acc, m| acc.union(m.bounds()));
+    Ok(Scene {
+        source: source.to_path_buf(),
+        meshes: b.meshes,
+        shapes: b.shapes,
+        bsdfs: b.bsdfs,
+        emitters: b.emitters,
+        camera,
+        film,
+        spp,
+        integrator,
+        accel,
+        bounds,
+    })
+}
+
+impl<'a> Builder<'a> {
+    fn shape(&mut self, p: &'a Plugin) -> Result<()> {
+        self.consumed.push(p);
+        let Some(mesh) = shapes::load(p, self.diag)? else {
+            return Ok(());
+        };
+        let index = self.meshes.len();
+        let bsdf = match p.child_tagged("bsdf") {
+            Some(bp) => self.bsdf(bp)?,
+            None => self.default_bsdf(),
+        };
+        let mut emitter = None;
+        for c in p.children_tagged("emitter") {
+            let ep = c.plugin.as_ref();
+            self.consumed.push(ep);
+            if ep.kind != "area" {
+                self.diag.warn_at(
+                    &ep.loc,
+                    format!(
+                        "{}: only `area` emitters can be nested in a shape, ignored",
+                        ep.describe()
+                    ),
+                )?;
+                continue;
+            }
+            emitter = Some(self.emitters.len());
+            self.emitters.push(Emitter::Area(AreaEmitter::from_plugin(
+                ep, index, self.diag,
+            )?));
+        }
+        for c in &p.children {
+            let t = c.plugin.tag.as_str();
+            if NOT_YET.contains(&t) {
+                self.diag.warn_at(
+                    &c.plugin.loc,
+                    format!(
+                        "{}: participating media are not yet supported, ignored",
+                        c.plugin.describe()
+                    ),
+                )?;
+            }
+        }
+        let name = match &p.id {
+            Some(id) => id.clone(),
+            None => format!("{} at {}", p.describe(), p.loc),
+        };
+        self.meshes.push(mesh);
+        self.shapes.push(ShapeInfo {
+            bsdf,
+            emitter,
+            name,
+        });
+        Ok(())
+    }
+
+    fn bsdf(&mut self, p: &'a Plugin) -> Result<usize> {
+        let key = p as *const Plugin;
+        if let Some(&i) = self.bsdf_index.get(&key) {
+            return Ok(i);
+        }
+        self.consumed.push(p);
+        let bsdf = bsdfs::from_plugin(p, self.diag)?;
+        let i = self.bsdfs.len();
+        self.bsdfs.push(bsdf);
+        self.bsdf_index.insert(key, i);
+        Ok(i)
+    }
+
+    fn default_bsdf(&mut self) -> usize {
+        *self.default_bsdf.get_or_insert_with(|| {
+            self.bsdfs.push(bsdfs::default_bsdf());
+            self.bsdfs.len() - 1
+        })
+    }
+
+    fn sensor(&mut self, s: &'a Plugin, opts: &LoadOptions) -> Result<(Camera, FilmSpec, u32)> {
+        self.consumed.push(s);
+        let mut width = 768;
+        let mut height = 576;
+        let mut crop = None;
+        let mut filter = RFilter::Gaussian { stddev: 0.5 };
+        if let Some(f) = s.child_tagged("film") {
+            self.consumed.push(f);
+            if f.kind != "hdrfilm" {
+                self.diag
+                    .warn_at(&f.loc, format!("{}: treated as hdrfilm", f.describe()))?;
+            }
+            width = positive(f, "width", f.int("width", 768)?)?;
+            height = positive(f, "height", f.int("height", 576)?)?;
+            if f.has("crop_width")
+                || f.has("crop_height")
+                || f.has("crop_offset_x")
+                || f.has("crop_offset_y")
+            {
+                let cx = f.int("crop_offset_x", 0)?;
+                let cy = f.int("crop_offset_y", 0)?;
+                let cw = f.int("crop_width", width as i64 - cx)?;
+                let ch = f.int("crop_height", height as i64 - cy)?;
+                if cx < 0
+                    || cy < 0
+                    || cw <= 0
+                    || ch <= 0
+                    || cx + cw > width as i64
+                    || cy + ch > height as i64
+                {
+                    return Err(f.error(format!(
+                        "crop window {cx},{cy} {cw}×{ch} does not fit the {width}×{height} film"
+                    )));
+                }
+                crop = Some((cx as usize, cy as usize, cw as usize, ch as usize));
+            }
+            for ignored in [
+                "file_format",
+                "pixel_format",
+                "component_format",
+                "banner",
+                "high_quality_edges",
+                "rfilter",
+                "sample_border",
+            ] {
+                f.prop(ignored);
+            }
+            if let Some(rf) = f.child_tagged("rfilter") {
+                self.consumed.push(rf);
+                filter = RFilter::from_plugin(rf)?;
+            }
+        }
+        if let (Some(w), Some(h)) = (opts.width, opts.height) {
+            if w == 0 || h == 0 {
+                return Err(Error::Other("--width and --height must be positive".into()));
+            }
+            // A new resolution drops the crop window: it was given in the old pixels.
+            width = w;
+            height = h;
+            crop = None;
+        } else if opts.width.is_some() != opts.height.is_some() {
+            return Err(Error::Other("give both --width and --height".into()));
+        }
+        let mut spp = 4;
+        if let Some(sm) = s.child_tagged("sampler") {
+            self.consumed.push(sm);
+            spp = positive(sm, "sample_count", sm.int("sample_count", 4)?)? as u32;
+            for ignored in ["seed", "jitter", "scramble_type", "dimension"] {
+                sm.prop(ignored);
+            }
+        }
+        for ignored in ["shutter_open", "shutter_close", "srf"] {
+            s.prop(ignored);
+        }
+        let camera = sensors::from_plugin(s, width, height, self.diag)?;
+        Ok((
+            camera,
+            FilmSpec {
+                width,
+                height,
+                crop,
+                filter,
+            },
+            spp,
+        ))
+    }
+}
+
+fn positive(p: &Plugin, name: &str, v: i64) -> Result<usize> {
+    if v <= 0 || v > 1 << 16 {
+        return Err(p.error(format!("{name} must be between 1 and 65536, got {v}")));
+    }
+    Ok(v as usize)
+}
