@@ -1,0 +1,49 @@
+//! Helpers shared by the integration tests (included with `mod common;`).
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+
+use lightcuts::film::Image;
+use lightcuts::integrators::Brute;
+use lightcuts::lights::{self, LightOptions};
+use lightcuts::render::{self, RenderOptions};
+use lightcuts::scene::{self, LoadOptions, Scene};
+use lightcuts::Diagnostics;
+
+pub fn repo_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// The public test scenes, from `LIGHTCUTS_SCENES` or `../shared/scenes` beside the repo.
+/// `None` (with a message) when absent, so such tests skip rather than fail.
+pub fn shared_scenes() -> Option<PathBuf> {
+    let dir = std::env::var_os("LIGHTCUTS_SCENES")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| repo_root().join("../shared/scenes"));
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        eprintln!("skipping: shared scenes not found at {} (set LIGHTCUTS_SCENES)", dir.display());
+        None
+    }
+}
+
+pub fn load(path: &std::path::Path, defines: &[(&str, &str)], size: Option<(usize, usize)>) -> Scene {
+    let diag = Diagnostics::new(false);
+    let opts = LoadOptions {
+        defines: defines.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect(),
+        width: size.map(|s| s.0),
+        height: size.map(|s| s.1),
+    };
+    scene::load(path, &opts, &diag).unwrap_or_else(|e| panic!("{e}"))
+}
+
+pub fn render_brute(scene: &Scene, spp: u32, area_samples: usize, threads: usize) -> Image {
+    let lights = lights::from_scene(scene, &LightOptions { area_samples, seed: 0 });
+    let integrator = Brute { lights: &lights };
+    let opts = RenderOptions { spp, seed: 1, threads };
+    render::render(scene, &integrator, &opts, &|_, _| {}, &AtomicBool::new(false))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .image
+}
