@@ -1,5 +1,8 @@
 use crate::math::{Bounds3, Transform, Vec2, Vec3};
 
+/// Normals shorter than this (or not finite) are treated as missing.
+const MIN_NORMAL_LENGTH_SQ: f32 = 1e-20;
+
 /// An indexed triangle mesh. Normals and UVs are per vertex and optional, as in the files.
 #[derive(Clone, Debug, Default)]
 pub struct TriangleMesh {
@@ -69,5 +72,245 @@ impl TriangleMesh {
 
     pub fn total_area(&self) -> f32 {
         (0..self.indices.len()).map(|i| self.area(i)).sum()
+    }
+
+    /// Interpolated shading normal at barycentrics (`b1`, `b2`) of `tri`, normalised and
+    /// honouring `flip_normals`; the normalised face normal when the mesh has none.
+    pub fn shading_normal(&self, tri: usize, b1: f32, b2: f32) -> Vec3 {
+        let n = match &self.normals {
+            Some(ns) => {
+                let [a, b, c] = self.indices[tri];
+                let n =
+                    ns[a as usize] * (1.0 - b1 - b2) + ns[b as usize] * b1 + ns[c as usize] * b2;
+                let n = n.normalize_or_zero();
+                if self.flip_normals {
+                    -n
+                } else {
+                    n
+                }
+            }
+            None => self.face_normal(tri).normalize_or_zero(),
+        };
+        if n == Vec3::ZERO {
+            self.face_normal(tri).normalize_or_zero()
+        } else {
+            n
+        }
+    }
+
+    /// Interpolated texture coordinates at barycentrics (`b1`, `b2`) of `tri`. Without UVs,
+    /// Mitsuba's default: (0,0), (1,0), (1,1) at the three corners.
+    pub fn uv(&self, tri: usize, b1: f32, b2: f32) -> Vec2 {
+        let [t0, t1, t2] = match &self.uvs {
+            Some(uvs) => {
+                let [a, b, c] = self.indices[tri];
+                [uvs[a as usize], uvs[b as usize], uvs[c as usize]]
+            }
+            None => [Vec2::ZERO, Vec2::new(1.0, 0.0), Vec2::ONE],
+        };
+        t0 * (1.0 - b1 - b2) + t1 * b1 + t2 * b2
+    }
+
+    /// Checks what a renderer relies on: indices in range, attribute arrays as long as the
+    /// position array, finite positions and UVs. The message says what is wrong, for the
+    /// caller to prefix with the file name.
+    pub fn validate(&self) -> Result<(), String> {
+        let n = self.positions.len();
+        if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
+            return Err(format!(
+                "vertex {i} has a non-finite position {:?}",
+                self.positions[i]
+            ));
+        }
+        if let Some(ns) = &self.normals {
+            if ns.len() != n {
+                return Err(format!("{} normals for {n} vertices", ns.len()));
+            }
+        }
+        if let Some(uvs) = &self.uvs {
+            if uvs.len() != n {
+                return Err(format!(
+                    "{} texture coordinates for {n} vertices",
+                    uvs.len()
+                ));
+            }
+            if let Some(i) = uvs.iter().position(|t| !t.is_finite()) {
+                return Err(format!(
+                    "vertex {i} has non-finite texture coordinates {:?}",
+                    uvs[i]
+                ));
+            }
+        }
+        for (t, tri) in self.indices.iter().enumerate() {
+            if let Some(&i) = tri.iter().find(|&&i| i as usize >= n) {
+                return Err(format!(
+                    "triangle {t} refers to vertex {i}, but there are only {n} vertices"
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Smooth vertex normals from the (world-space) winding, each face weighted by its angle
+    /// at the vertex (Thürmer & Wüthrich), which is what Mitsuba computes for meshes without
+    /// normals. A vertex touching only degenerate faces gets +z.
+    pub fn compute_vertex_normals(&mut self) {
+        self.normals = Some(self.angle_weighted_normals());
+    }
+
+    fn angle_weighted_normals(&self) -> Vec<Vec3> {
+        let mut acc = vec![Vec3::ZERO; self.positions.len()];
+        for tri in &self.indices {
+            let p = tri.map(|i| self.positions[i as usize]);
+            let n = (p[1] - p[0]).cross(p[2] - p[0]);
+            if n.length_squared() < MIN_NORMAL_LENGTH_SQ || !n.is_finite() {
+                continue;
+            }
+            let n = n.normalize();
+            for k in 0..3 {
+                let e1 = (p[(k + 1) % 3] - p[k]).normalize_or_zero();
+                let e2 = (p[(k + 2) % 3] - p[k]).normalize_or_zero();
+                let angle = e1.dot(e2).clamp(-1.0, 1.0).acos();
+                acc[tri[k] as usize] += n * angle;
+            }
+        }
+        acc.into_iter()
+            .map(|n| {
+                let n = n.normalize_or_zero();
+                if n == Vec3::ZERO {
+                    Vec3::Z
+                } else {
+                    n
+                }
+            })
+            .collect()
+    }
+
+    /// Replaces zero-length or non-finite shading normals (which files do contain) by the
+    /// angle-weighted face normal at that vertex, and normalises the rest.
+    pub fn repair_normals(&mut self) {
+        let Some(ns) = &self.normals else { return };
+        let bad = |n: &Vec3| !n.is_finite() || n.length_squared() < MIN_NORMAL_LENGTH_SQ;
+        if !ns.iter().any(bad) {
+            if let Some(ns) = &mut self.normals {
+                for n in ns.iter_mut() {
+                    *n = n.normalize();
+                }
+            }
+            return;
+        }
+        let fallback = self.angle_weighted_normals();
+        if let Some(ns) = &mut self.normals {
+            for (n, f) in ns.iter_mut().zip(fallback) {
+                *n = if bad(n) { f } else { n.normalize() };
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quad() -> TriangleMesh {
+        TriangleMesh {
+            positions: vec![
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(1.0, 0.0, 0.0),
+                Vec3::new(1.0, 1.0, 0.0),
+                Vec3::new(0.0, 1.0, 0.0),
+            ],
+            indices: vec![[0, 1, 2], [0, 2, 3]],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn computed_normals_follow_winding() {
+        let mut m = quad();
+        m.compute_vertex_normals();
+        for n in m.normals.as_ref().unwrap() {
+            assert!((*n - Vec3::Z).length() < 1e-6, "{n:?}");
+        }
+        m.indices = vec![[0, 2, 1], [0, 3, 2]];
+        m.compute_vertex_normals();
+        assert!((m.normals.as_ref().unwrap()[0] + Vec3::Z).length() < 1e-6);
+    }
+
+    #[test]
+    fn angle_weighting_on_a_corner() {
+        // Two faces of a cube corner at vertex 0: one with a 90° angle, one with 45°.
+        let mut m = TriangleMesh {
+            positions: vec![
+                Vec3::ZERO,
+                Vec3::X,
+                Vec3::new(0.0, 1.0, 0.0),
+                Vec3::new(0.0, 1.0, 1.0),
+            ],
+            indices: vec![[0, 1, 2], [0, 2, 3]],
+            ..Default::default()
+        };
+        m.compute_vertex_normals();
+        let n0 = m.normals.as_ref().unwrap()[0];
+        let expect = (Vec3::Z * std::f32::consts::FRAC_PI_2
+            + Vec3::X * std::f32::consts::FRAC_PI_4)
+            .normalize();
+        assert!((n0 - expect).length() < 1e-5, "{n0:?} vs {expect:?}");
+    }
+
+    #[test]
+    fn repair_replaces_zero_and_nan_normals_only() {
+        let mut m = quad();
+        m.normals = Some(vec![
+            Vec3::ZERO,
+            Vec3::new(0.0, 0.0, 2.0),
+            Vec3::NAN,
+            Vec3::new(0.0, 3.0, 0.0),
+        ]);
+        m.repair_normals();
+        let ns = m.normals.as_ref().unwrap();
+        assert_eq!(ns[0], Vec3::Z);
+        assert_eq!(ns[1], Vec3::Z);
+        assert_eq!(ns[2], Vec3::Z);
+        assert_eq!(ns[3], Vec3::Y);
+    }
+
+    #[test]
+    fn degenerate_only_vertex_gets_a_unit_normal() {
+        let mut m = TriangleMesh {
+            positions: vec![Vec3::ZERO, Vec3::ZERO, Vec3::ZERO],
+            indices: vec![[0, 1, 2]],
+            ..Default::default()
+        };
+        m.compute_vertex_normals();
+        assert!(m
+            .normals
+            .as_ref()
+            .unwrap()
+            .iter()
+            .all(|n| (n.length() - 1.0).abs() < 1e-6));
+    }
+
+    #[test]
+    fn validate_reports_problems() {
+        let mut m = quad();
+        assert!(m.validate().is_ok());
+        m.indices.push([0, 1, 4]);
+        assert!(m.validate().unwrap_err().contains("vertex 4"));
+        let mut m = quad();
+        m.positions[2].y = f32::INFINITY;
+        assert!(m.validate().unwrap_err().contains("non-finite"));
+    }
+
+    #[test]
+    fn shading_normal_honours_flip() {
+        let mut m = quad();
+        m.compute_vertex_normals();
+        assert!((m.shading_normal(0, 0.3, 0.3) - Vec3::Z).length() < 1e-6);
+        m.flip_normals = true;
+        assert!((m.shading_normal(0, 0.3, 0.3) + Vec3::Z).length() < 1e-6);
+        assert!((m.face_normal(0).normalize() + Vec3::Z).length() < 1e-6);
+        m.normals = None;
+        assert!((m.shading_normal(1, 0.3, 0.3) + Vec3::Z).length() < 1e-6);
     }
 }
