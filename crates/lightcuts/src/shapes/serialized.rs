@@ -279,3 +279,242 @@ impl Floats<'_> {
         Vec3::new(self.next(), self.next(), self.next())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::io::Write;
+
+    use flate2::write::ZlibEncoder;
+    use flate2::Compression;
+
+    use super::*;
+    use crate::scene_description::Value;
+    use crate::shapes::test_util::{plugin, scenes_dir, temp_file};
+
+    /// One mesh record: tag, version, then the zlib stream.
+    fn record(
+        version: u16,
+        flags: u32,
+        name: &str,
+        verts: &[[f64; 8]],
+        tris: &[[u32; 3]],
+    ) -> Vec<u8> {
+        let double = flags & DOUBLE_PRECISION != 0;
+        let mut raw = flags.to_le_bytes().to_vec();
+        if version == 4 {
+            raw.extend(name.bytes());
+            raw.push(0);
+        }
+        raw.extend((verts.len() as u64).to_le_bytes());
+        raw.extend((tris.len() as u64).to_le_bytes());
+        let put = |raw: &mut Vec<u8>, range: std::ops::Range<usize>| {
+            for v in verts {
+                for &x in &v[range.clone()] {
+                    if double {
+                        raw.extend(x.to_le_bytes());
+                    } else {
+                        raw.extend((x as f32).to_le_bytes());
+                    }
+                }
+            }
+        };
+        put(&mut raw, 0..3);
+        if flags & HAS_NORMALS != 0 {
+            put(&mut raw, 3..6);
+        }
+        if flags & HAS_TEXCOORDS != 0 {
+            put(&mut raw, 6..8);
+        }
+        if flags & HAS_COLORS != 0 {
+            put(&mut raw, 0..3);
+        }
+        for t in tris {
+            for i in t {
+                raw.extend(i.to_le_bytes());
+            }
+        }
+        let mut z = ZlibEncoder::new(Vec::new(), Compression::default());
+        z.write_all(&raw).unwrap();
+        let mut out = FORMAT_TAG.to_le_bytes().to_vec();
+        out.extend(version.to_le_bytes());
+        out.extend(z.finish().unwrap());
+        out
+    }
+
+    fn file(version: u16, records: &[Vec<u8>]) -> Vec<u8> {
+        let mut out = Vec::new();
+        let mut offsets = Vec::new();
+        for r in records {
+            offsets.push(out.len() as u64);
+            out.extend(r);
+        }
+        for o in offsets {
+            if version == 4 {
+                out.extend(o.to_le_bytes());
+            } else {
+                out.extend((o as u32).to_le_bytes());
+            }
+        }
+        out.extend((records.len() as u32).to_le_bytes());
+        out
+    }
+
+    const QUAD: [[f64; 8]; 4] = [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0],
+        [1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+        [0.0, 1.0, 0.5, 0.0, 0.0, 1.0, 0.0, 1.0],
+    ];
+    const TRIS: [[u32; 3]; 2] = [[0, 1, 2], [0, 2, 3]];
+
+    fn two_meshes(version: u16) -> Vec<u8> {
+        file(
+            version,
+            &[
+                record(version, HAS_NORMALS | HAS_TEXCOORDS, "quad", &QUAD, &TRIS),
+                record(
+                    version,
+                    DOUBLE_PRECISION | HAS_COLORS | HAS_TEXCOORDS | FACE_NORMALS,
+                    "tri",
+                    &QUAD[1..],
+                    &[[2, 1, 0]],
+                ),
+            ],
+        )
+    }
+
+    #[test]
+    fn both_versions_and_shape_indices() {
+        for version in [3, 4] {
+            let bytes = two_meshes(version);
+            let p = Path::new("t.serialized");
+            let a = parse(&bytes, p, 0).unwrap();
+            assert_eq!(a.name, if version == 4 { "quad" } else { "" });
+            assert_eq!(a.mesh.positions[3], Vec3::new(0.0, 1.0, 0.5));
+            assert_eq!(a.mesh.indices, TRIS.to_vec());
+            assert_eq!(a.mesh.normals.as_ref().unwrap(), &vec![Vec3::Z; 4]);
+            assert_eq!(a.mesh.uvs.as_ref().unwrap()[2], Vec2::ONE);
+            assert!(!a.face_normals);
+            let b = parse(&bytes, p, 1).unwrap();
+            assert_eq!(
+                b.mesh.positions,
+                vec![Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::new(0.0, 1.0, 0.5)]
+            );
+            assert_eq!(b.mesh.uvs.as_ref().unwrap()[0], Vec2::new(1.0, 0.0));
+            assert_eq!(b.mesh.indices, vec![[2, 1, 0]]);
+            assert!(b.mesh.normals.is_none());
+            assert!(b.face_normals);
+            let e = parse(&bytes, p, 2).unwrap_err().to_string();
+            assert!(
+                e.contains("t.serialized") && e.contains("out of range") && e.contains("2 meshes"),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn face_normals_flag_reaches_the_plugin() {
+        let path = temp_file("two.serialized", &two_meshes(4));
+        let file = Value::String(path.to_string_lossy().into());
+        let m = load(&plugin(
+            "serialized",
+            vec![
+                ("filename", file.clone()),
+                ("shape_index", Value::Integer(1)),
+            ],
+        ))
+        .unwrap();
+        assert!(m.normals.is_none());
+        let m = load(&plugin("serialized", vec![("filename", file.clone())])).unwrap();
+        assert!(m.normals.is_some());
+        let e = load(&plugin(
+            "serialized",
+            vec![("filename", file), ("shape_index", Value::Integer(-1))],
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("shape_index") && e.contains("<shape type=\"serialized\">"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn corrupt_and_truncated_files_are_errors() {
+        let bytes = two_meshes(4);
+        let p = Path::new("bad.serialized");
+        // Flip bits throughout the first compressed stream: never a panic, and with zlib's
+        // checksum, never silently accepted unless the result is a valid mesh.
+        for k in 4..40 {
+            let mut b = bytes.clone();
+            b[k] ^= 0x5a;
+            if let Err(e) = parse(&b, p, 0) {
+                assert!(e.to_string().contains("bad.serialized"), "{e}");
+            }
+        }
+        let mut b = bytes.clone();
+        b[6] ^= 0xff;
+        b[7] ^= 0xff;
+        let e = parse(&b, p, 0).unwrap_err().to_string();
+        assert!(e.contains("corrupt") || e.contains("mesh 0"), "{e}");
+        for cut in [0, 3, 10, 30] {
+            assert!(parse(&bytes[..cut], p, 0).is_err(), "cut {cut}");
+        }
+        let mut b = bytes.clone();
+        b[0] = 0;
+        assert!(parse(&b, p, 0)
+            .unwrap_err()
+            .to_string()
+            .contains("not a Mitsuba"));
+        // An absurd vertex count is refused before allocating.
+        let huge = record(4, 0, "", &[], &[]);
+        let mut raw = 0u32.to_le_bytes().to_vec();
+        raw.push(0);
+        raw.extend(1_000_000_000u64.to_le_bytes());
+        raw.extend(0u64.to_le_bytes());
+        let mut z = ZlibEncoder::new(Vec::new(), Compression::default());
+        z.write_all(&raw).unwrap();
+        let mut big = huge[..4].to_vec();
+        big.extend(z.finish().unwrap());
+        let e = parse(&big, p, 0).unwrap_err().to_string();
+        assert!(e.contains("more than its"), "{e}");
+        // Out-of-range triangle indices.
+        let bad = file(4, &[record(4, 0, "", &QUAD, &[[0, 1, 4]])]);
+        let e = parse(&bad, p, 0).unwrap_err().to_string();
+        assert!(e.contains("vertex 4"), "{e}");
+        // Non-finite positions.
+        let mut nan = QUAD;
+        nan[1][1] = f64::NAN;
+        let e = parse(&file(4, &[record(4, 0, "", &nan, &TRIS)]), p, 0)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("non-finite") && e.contains("bad.serialized"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn matpreview_all_shapes() {
+        let Some(dir) = scenes_dir() else { return };
+        let path = dir.join("mitsuba3-matpreview/scenes/matpreview/matpreview.serialized");
+        let count = serialized_shape_count(&path).unwrap();
+        assert!(count >= 3, "{count}");
+        for i in 0..count {
+            let s = read_serialized(&path, i).unwrap();
+            assert!(s.mesh.triangle_count() > 0, "mesh {i}");
+            let b = s.mesh.bounds();
+            assert!(
+                b.max.max_element() < 100.0 && b.min.min_element() > -100.0,
+                "{i}: {b:?}"
+            );
+            println!(
+                "matpreview mesh {i} \"{}\": {} vertices, {} triangles, {b:?}",
+                s.name,
+                s.mesh.positions.len(),
+                s.mesh.triangle_count()
+            );
+        }
+        assert!(read_serialized(&path, count).is_err());
+    }
+}
