@@ -1,7 +1,9 @@
 //! Shapes: every Mitsuba shape plugin becomes a [`TriangleMesh`] in world space.
-//! One file per plugin (`obj`, `ply`, `serialized`, `rectangle`, `cube`, `sphere`, `disk`).
+//! One file per plugin (`obj`, `ply`, `serialized`, `rectangle`, `cube`, `sphere`, `disk`,
+//! `cylinder`).
 
 mod cube;
+mod cylinder;
 mod disk;
 mod mesh;
 mod obj;
@@ -16,6 +18,7 @@ use crate::error::{Diagnostics, Error, Result};
 use crate::scene_description::Plugin;
 
 pub use cube::cube;
+pub use cylinder::{cylinder, CYLINDER_SEGMENTS};
 pub use disk::{disk, DISK_SEGMENTS};
 pub use mesh::TriangleMesh;
 pub use obj::read_obj;
@@ -25,7 +28,7 @@ pub use serialized::{read_serialized, serialized_shape_count, SerializedMesh};
 pub use sphere::{sphere, SPHERE_RINGS, SPHERE_SEGMENTS};
 
 /// Builds the world-space mesh for a `<shape>` plugin. Ok(None) (after `diag.warn_at`) for
-/// shape kinds we do not support (e.g. `instance`, `shapegroup`, `cylinder`).
+/// shape kinds we do not support (e.g. `instance`, `shapegroup`, `bsplinecurve`, `sdfgrid`).
 pub fn load(plugin: &Plugin, diag: &Diagnostics) -> Result<Option<TriangleMesh>> {
     let mesh = match plugin.kind.as_str() {
         "obj" => obj::load(plugin)?,
@@ -35,6 +38,7 @@ pub fn load(plugin: &Plugin, diag: &Diagnostics) -> Result<Option<TriangleMesh>>
         "cube" => cube::load(plugin)?,
         "sphere" => sphere::load(plugin)?,
         "disk" => disk::load(plugin)?,
+        "cylinder" => cylinder::load(plugin)?,
         other => {
             diag.warn_at(
                 &plugin.loc,
@@ -168,10 +172,10 @@ mod tests {
     #[test]
     fn unsupported_kind_warns_and_is_skipped() {
         let diag = Diagnostics::new(false);
-        let p = plugin("cylinder", vec![]);
+        let p = plugin("instance", vec![]);
         assert!(load(&p, &diag).unwrap().is_none());
         assert_eq!(diag.warnings().len(), 1);
-        assert!(diag.warnings()[0].contains("cylinder"));
+        assert!(diag.warnings()[0].contains("instance"));
         let strict = Diagnostics::new(true);
         assert!(load(&p, &strict).is_err());
     }
