@@ -812,7 +812,9 @@ mod tests {
     #[test]
     fn real_meshes() {
         let Some(dir) = scenes_dir() else { return };
+        let start = std::time::Instant::now();
         let bunny = read_ply(&dir.join("meshes-standard/common/meshes/bunny.ply")).unwrap();
+        println!("bunny.ply (binary) read in {:?}", start.elapsed());
         assert_eq!(bunny.positions.len(), 35947);
         assert_eq!(bunny.triangle_count(), 69451);
         let b = bunny.bounds();
@@ -836,6 +838,11 @@ mod tests {
         }
         let m = read_ply(&dir.join("meshes-standard/bunny/reconstruction/bun_zipper_res4.ply"))
             .unwrap();
+        let start = std::time::Instant::now();
+        let full =
+            read_ply(&dir.join("meshes-standard/bunny/reconstruction/bun_zipper.ply")).unwrap();
+        println!("bun_zipper.ply (ASCII) read in {:?}", start.elapsed());
+        assert_eq!(full.triangle_count(), 69451);
         assert_eq!((m.positions.len(), m.triangle_count()), (453, 948));
         let s = read_ply(&dir.join("meshes-standard/common/meshes/sphere.ply")).unwrap();
         let sb = s.bounds();
