@@ -57,26 +57,9 @@ fn surface(scene: &Scene, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
     let hit = scene.accel.intersect(ray, t_max)?;
     let mesh = &scene.meshes[hit.mesh as usize];
     let tri = hit.tri as usize;
-    let (b1, b2) = (hit.b1, hit.b2);
-    let b0 = 1.0 - b1 - b2;
-    let [i0, i1, i2] = mesh.indices[tri];
     let ng = mesh.face_normal(tri).try_normalize()?;
-    let ns = match &mesh.normals {
-        Some(n) => {
-            let n = n[i0 as usize] * b0 + n[i1 as usize] * b1 + n[i2 as usize] * b2;
-            let n = n.try_normalize().unwrap_or(ng);
-            if mesh.flip_normals {
-                -n
-            } else {
-                n
-            }
-        }
-        None => ng,
-    };
-    let uv = match &mesh.uvs {
-        Some(uv) => uv[i0 as usize] * b0 + uv[i1 as usize] * b1 + uv[i2 as usize] * b2,
-        None => Vec2::new(b1, b2),
-    };
+    let ns = mesh.shading_normal(tri, hit.b1, hit.b2);
+    let uv = mesh.uv(tri, hit.b1, hit.b2);
     Some(SurfaceHit {
         p: ray.at(hit.t),
         ng,

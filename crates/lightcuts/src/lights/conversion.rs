@@ -142,13 +142,7 @@ fn sample_area(scene: &Scene, a: &AreaEmitter, n: usize, seed: u64, out: &mut Ve
         let Some(normal) = mesh.face_normal(t).try_normalize() else {
             continue;
         };
-        let uv = match &mesh.uvs {
-            Some(uvs) => {
-                let [i0, i1, i2] = mesh.indices[t];
-                uvs[i0 as usize] * (1.0 - b1 - b2) + uvs[i1 as usize] * b1 + uvs[i2 as usize] * b2
-            }
-            None => Vec2::new(b1, b2),
-        };
+        let uv = mesh.uv(t, b1, b2);
         let radiance = a.radiance.eval(uv);
         if radiance.is_black() {
             continue;
