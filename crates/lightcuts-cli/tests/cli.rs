@@ -4,7 +4,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn lightcuts(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_lightcuts")).args(args).output().expect("run lightcuts")
+    Command::new(env!("CARGO_BIN_EXE_lightcuts"))
+        .args(args)
+        .output()
+        .expect("run lightcuts")
 }
 
 fn tmpdir(name: &str) -> PathBuf {
@@ -43,15 +46,27 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 /// Runs `render` and expects failure whose stderr contains every needle.
 fn expect_failure(scene: &Path, extra: &[&str], needles: &[&str]) -> String {
     let out_path = scene.with_extension("exr");
-    let mut args = vec!["render", scene.to_str().unwrap(), "-o", out_path.to_str().unwrap()];
+    let mut args = vec![
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out_path.to_str().unwrap(),
+    ];
     args.extend_from_slice(extra);
     let out = lightcuts(&args);
     let err = String::from_utf8_lossy(&out.stderr).to_string();
-    assert!(!out.status.success(), "expected failure, got success; stderr:\n{err}");
+    assert!(
+        !out.status.success(),
+        "expected failure, got success; stderr:\n{err}"
+    );
     for n in needles {
         assert!(err.contains(n), "stderr lacks {n:?}:\n{err}");
     }
-    assert!(!out_path.exists(), "a failed render must not write {}", out_path.display());
+    assert!(
+        !out_path.exists(),
+        "a failed render must not write {}",
+        out_path.display()
+    );
     err
 }
 
@@ -72,7 +87,11 @@ fn missing_scene_file_is_reported() {
 #[test]
 fn missing_mesh_names_the_element() {
     let d = tmpdir("mesh");
-    let p = write(&d, "scene.xml", &scene(r#"<shape type="obj"><string name="filename" value="gone.obj"/></shape>"#));
+    let p = write(
+        &d,
+        "scene.xml",
+        &scene(r#"<shape type="obj"><string name="filename" value="gone.obj"/></shape>"#),
+    );
     expect_failure(&p, &[], &["scene.xml:", "gone.obj"]);
 }
 
@@ -82,19 +101,37 @@ fn truncated_binary_ply_is_an_error() {
     let mut ply = b"ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n".to_vec();
     ply.extend_from_slice(&[0u8; 20]); // 3 vertices need 36 bytes
     std::fs::write(d.join("cut.ply"), &ply).unwrap();
-    let p = write(&d, "scene.xml", &scene(r#"<shape type="ply"><string name="filename" value="cut.ply"/></shape>"#));
+    let p = write(
+        &d,
+        "scene.xml",
+        &scene(r#"<shape type="ply"><string name="filename" value="cut.ply"/></shape>"#),
+    );
     expect_failure(&p, &[], &["cut.ply"]);
 }
 
 #[test]
 fn unknown_plugin_warns_and_strict_fails() {
     let d = tmpdir("unknown");
-    let p = write(&d, "scene.xml", &scene(r#"<shape type="sphere"><bsdf type="fancy_new_bsdf"/></shape>"#));
+    let p = write(
+        &d,
+        "scene.xml",
+        &scene(r#"<shape type="sphere"><bsdf type="fancy_new_bsdf"/></shape>"#),
+    );
     let out_path = d.join("ok.exr");
-    let out = lightcuts(&["render", p.to_str().unwrap(), "-o", out_path.to_str().unwrap(), "--spp", "1"]);
+    let out = lightcuts(&[
+        "render",
+        p.to_str().unwrap(),
+        "-o",
+        out_path.to_str().unwrap(),
+        "--spp",
+        "1",
+    ]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{err}");
-    assert!(err.contains("warning") && err.contains("fancy_new_bsdf") && err.contains("scene.xml:"), "{err}");
+    assert!(
+        err.contains("warning") && err.contains("fancy_new_bsdf") && err.contains("scene.xml:"),
+        "{err}"
+    );
     assert!(out_path.exists());
     expect_failure(&p, &["--strict"], &["fancy_new_bsdf", "scene.xml:"]);
 }
@@ -110,32 +147,68 @@ fn nan_in_a_matrix_is_an_error_naming_the_element() {
 #[test]
 fn undefined_parameter_is_an_error() {
     let d = tmpdir("param");
-    let p = write(&d, "scene.xml", &scene(r#"<shape type="sphere"><float name="radius" value="$r"/></shape>"#));
+    let p = write(
+        &d,
+        "scene.xml",
+        &scene(r#"<shape type="sphere"><float name="radius" value="$r"/></shape>"#),
+    );
     expect_failure(&p, &[], &["scene.xml:", "r"]);
     // ... and -D supplies it.
     let out_path = d.join("ok.exr");
-    let out = lightcuts(&["render", p.to_str().unwrap(), "-o", out_path.to_str().unwrap(), "-D", "r=0.5", "--spp", "1"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = lightcuts(&[
+        "render",
+        p.to_str().unwrap(),
+        "-o",
+        out_path.to_str().unwrap(),
+        "-D",
+        "r=0.5",
+        "--spp",
+        "1",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 #[test]
 fn render_writes_exr_png_and_stats_and_compare_reads_them() {
     let d = tmpdir("render");
-    let p = write(&d, "scene.xml", &scene(r#"<shape type="sphere"><bsdf type="diffuse"/></shape>"#));
+    let p = write(
+        &d,
+        "scene.xml",
+        &scene(r#"<shape type="sphere"><bsdf type="diffuse"/></shape>"#),
+    );
     let exr = d.join("a.exr");
     let png = d.join("a.png");
     let stats = d.join("stats.json");
     for out in [&exr, &png] {
-        let o = lightcuts(&["render", p.to_str().unwrap(), "-o", out.to_str().unwrap(), "--spp", "2", "--stats", stats.to_str().unwrap()]);
+        let o = lightcuts(&[
+            "render",
+            p.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--spp",
+            "2",
+            "--stats",
+            stats.to_str().unwrap(),
+        ]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     }
-    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
     assert_eq!(j["pixels"], 256);
     assert_eq!(j["samples"], 512);
     assert_eq!(j["point_lights"]["omni"], 1);
     assert!(j["shadow_rays"].as_u64().unwrap() > 0);
     assert!(j["cpu_seconds"].as_f64().is_some() && j["wall_seconds"].as_f64().is_some());
-    let o = lightcuts(&["compare", exr.to_str().unwrap(), exr.to_str().unwrap(), "--json"]);
+    let o = lightcuts(&[
+        "compare",
+        exr.to_str().unwrap(),
+        exr.to_str().unwrap(),
+        "--json",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let c: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(c["rel_rmse"], 0.0);
@@ -144,7 +217,13 @@ fn render_writes_exr_png_and_stats_and_compare_reads_them() {
 #[test]
 fn info_counts_point_lights_of_the_bundled_cornell_box() {
     let p = repo().join("scenes/cornell-box/scene.xml");
-    let o = lightcuts(&["info", p.to_str().unwrap(), "--json", "--area-samples", "100"]);
+    let o = lightcuts(&[
+        "info",
+        p.to_str().unwrap(),
+        "--json",
+        "--area-samples",
+        "100",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(j["point_lights"]["oriented"], 100);

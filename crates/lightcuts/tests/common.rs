@@ -24,15 +24,25 @@ pub fn shared_scenes() -> Option<PathBuf> {
     if dir.is_dir() {
         Some(dir)
     } else {
-        eprintln!("skipping: shared scenes not found at {} (set LIGHTCUTS_SCENES)", dir.display());
+        eprintln!(
+            "skipping: shared scenes not found at {} (set LIGHTCUTS_SCENES)",
+            dir.display()
+        );
         None
     }
 }
 
-pub fn load(path: &std::path::Path, defines: &[(&str, &str)], size: Option<(usize, usize)>) -> Scene {
+pub fn load(
+    path: &std::path::Path,
+    defines: &[(&str, &str)],
+    size: Option<(usize, usize)>,
+) -> Scene {
     let diag = Diagnostics::new(false);
     let opts = LoadOptions {
-        defines: defines.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect(),
+        defines: defines
+            .iter()
+            .map(|(a, b)| (a.to_string(), b.to_string()))
+            .collect(),
         width: size.map(|s| s.0),
         height: size.map(|s| s.1),
     };
@@ -40,10 +50,26 @@ pub fn load(path: &std::path::Path, defines: &[(&str, &str)], size: Option<(usiz
 }
 
 pub fn render_brute(scene: &Scene, spp: u32, area_samples: usize, threads: usize) -> Image {
-    let lights = lights::from_scene(scene, &LightOptions { area_samples, seed: 0 });
+    let lights = lights::from_scene(
+        scene,
+        &LightOptions {
+            area_samples,
+            seed: 0,
+        },
+    );
     let integrator = Brute { lights: &lights };
-    let opts = RenderOptions { spp, seed: 1, threads };
-    render::render(scene, &integrator, &opts, &|_, _| {}, &AtomicBool::new(false))
-        .unwrap_or_else(|e| panic!("{e}"))
-        .image
+    let opts = RenderOptions {
+        spp,
+        seed: 1,
+        threads,
+    };
+    render::render(
+        scene,
+        &integrator,
+        &opts,
+        &|_, _| {},
+        &AtomicBool::new(false),
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
+    .image
 }

@@ -5,10 +5,19 @@ mod common;
 
 use lightcuts::film::{self, compare};
 
-fn check_against_reference(scene_rel: &str, reference_rel: &str, spp: u32, area_samples: usize) -> compare::CompareStats {
+fn check_against_reference(
+    scene_rel: &str,
+    reference_rel: &str,
+    spp: u32,
+    area_samples: usize,
+) -> compare::CompareStats {
     let root = common::repo_root();
     let reference = film::read_image(&root.join(reference_rel)).unwrap_or_else(|e| panic!("{e}"));
-    let scene = common::load(&root.join(scene_rel), &[], Some((reference.width, reference.height)));
+    let scene = common::load(
+        &root.join(scene_rel),
+        &[],
+        Some((reference.width, reference.height)),
+    );
     let ours = common::render_brute(&scene, spp, area_samples, 0);
     let stats = compare::compare_images(&ours, &reference).unwrap_or_else(|e| panic!("{e}"));
     eprintln!("{scene_rel}: {stats:?}");
@@ -17,7 +26,20 @@ fn check_against_reference(scene_rel: &str, reference_rel: &str, spp: u32, area_
 
 #[test]
 fn bundled_cornell_box_matches_mitsuba_direct_light() {
-    let s = check_against_reference("scenes/cornell-box/scene.xml", "scenes/cornell-box/reference.exr", 16, 1024);
-    assert!(s.mean_rel_error <= 0.02, "mean relative error {} > 2%", s.mean_rel_error);
-    assert!(s.brightness_bias.abs() <= 0.01, "brightness bias {} beyond 1%", s.brightness_bias);
+    let s = check_against_reference(
+        "scenes/cornell-box/scene.xml",
+        "scenes/cornell-box/reference.exr",
+        16,
+        1024,
+    );
+    assert!(
+        s.mean_rel_error <= 0.02,
+        "mean relative error {} > 2%",
+        s.mean_rel_error
+    );
+    assert!(
+        s.brightness_bias.abs() <= 0.01,
+        "brightness bias {} beyond 1%",
+        s.brightness_bias
+    );
 }
