@@ -7,6 +7,9 @@
 //! against the line the user wrote.
 
 pub mod parser;
+pub mod spectrum;
+mod transform;
+pub mod upgrade;
 
 use std::cell::Cell;
 use std::rc::Rc;

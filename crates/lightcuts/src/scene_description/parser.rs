@@ -1,7 +1,32 @@
-//! Mitsuba XML → [`Plugin`] tree. (Being written.)
-use super::Plugin;
-use crate::error::Result;
+//! Mitsuba XML → [`Plugin`] tree, following Mitsuba 3's parser (scene versions 0.5 to 3.x).
+//!
+//! What happens here, so that later stages see one clean vocabulary:
+//! * `<default>` and `-D` values are substituted for `$name` in every attribute (longest names
+//!   first, `\$` escapes a dollar); `<include>`, `<path>` and `<alias>` are resolved;
+//! * `<ref>` becomes a [`Child`] sharing the referenced plugin's `Rc`;
+//! * values are converted: spectra and blackbodies to linear sRGB (see [`super::spectrum`]),
+//!   `<transform>` to a matrix, `point`/`vector` to `Vec3`;
+//! * every string property named `filename` becomes an absolute path (the containing file's
+//!   folder first, then `<path>` folders, then [`ParseOptions::search_paths`]);
+//! * files older than version 2.0 are upgraded in memory ([`super::upgrade`]).
+//!
+//! The root plugin has tag `scene` and carries the file's format version as a string property
+//! named `version` (as written, e.g. `"0.6.0"`; `"3.0.0"` when the attribute is missing). That
+//! property is pre-marked as used, so it never shows up as an unused-property warning.
+
+use super::spectrum::{self, SpectrumUse};
+use super::transform as xf;
+use super::upgrade::{self, Version};
+use super::{Child, Plugin, Property, Value};
+use crate::color::Rgb;
+use crate::error::{Diagnostics, Error, Location, Result};
+use crate::math::Transform;
+use glam::{DMat4, DVec3};
+use std::cell::Cell;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::rc::Rc;
+use std::sync::Arc;
 
 /// What the caller adds to the file: `-D name=value` definitions and a strictness flag.
 #[derive(Clone, Debug, Default)]
@@ -12,23 +37,883 @@ pub struct ParseOptions {
     pub search_paths: Vec<PathBuf>,
 }
 
-pub fn parse_file(
-    _path: &Path,
-    _opts: &ParseOptions,
-    _diag: &crate::error::Diagnostics,
-) -> Result<Plugin> {
-    Err(crate::error::Error::Other(
-        "XML parser not yet written".into(),
-    ))
+/// Deepest `<include>` nesting accepted (Mitsuba's limit too).
+const MAX_INCLUDE_DEPTH: usize = 32;
+
+/// Parses the scene file at `path`.
+pub fn parse_file(path: &Path, opts: &ParseOptions, diag: &Diagnostics) -> Result<Plugin> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    parse_str(&text, &abs, opts, diag)
 }
 
+/// Parses `xml` as if it were the file `base` (used in messages and to resolve relative paths).
 pub fn parse_str(
-    _xml: &str,
-    _base: &Path,
-    _opts: &ParseOptions,
-    _diag: &crate::error::Diagnostics,
+    xml: &str,
+    base: &Path,
+    opts: &ParseOptions,
+    diag: &Diagnostics,
 ) -> Result<Plugin> {
-    Err(crate::error::Error::Other(
-        "XML parser not yet written".into(),
-    ))
+    let mut parser = Parser::new(opts, diag);
+    parser.include_stack.push(canonical(base));
+    let scene = parser.parse_root(xml, base)?;
+    for p in parser.params.iter().filter(|p| p.from_cli && !p.used) {
+        parser.warn(
+            &scene.loc,
+            format!("-D {}={} is never used", &p.key[1..], p.value),
+        )?;
+    }
+    Ok(scene)
+}
+
+/// A `$name` substitution: `key` includes the dollar.
+struct Param {
+    key: String,
+    value: String,
+    used: bool,
+    from_cli: bool,
+}
+
+struct Parser<'a> {
+    opts: &'a ParseOptions,
+    diag: &'a Diagnostics,
+    /// Sorted by key length, longest first, so `$spp2` is replaced before `$spp`.
+    params: Vec<Param>,
+    ids: HashMap<String, (Rc<Plugin>, Location)>,
+    /// `<path>` folders, most recent first.
+    resource_dirs: Vec<PathBuf>,
+    include_stack: Vec<PathBuf>,
+}
+
+/// One XML file being read.
+struct Source<'d, 'i> {
+    file: Arc<PathBuf>,
+    dir: PathBuf,
+    doc: &'d roxmltree::Document<'i>,
+    upgrade: bool,
+}
+
+impl Source<'_, '_> {
+    fn loc(&self, pos: usize) -> Location {
+        let p = self.doc.text_pos_at(pos);
+        Location::new(self.file.clone(), p.row, p.col)
+    }
+}
+
+/// An element with its attributes after substitution and upgrade.
+struct Elem {
+    tag: String,
+    attrs: Vec<(String, String)>,
+    loc: Location,
+}
+
+impl Elem {
+    fn get(&self, key: &str) -> Option<&str> {
+        self.attrs
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
+    }
+
+    fn describe(&self) -> String {
+        match self.get("name").or(self.get("id")) {
+            Some(n) if self.get("name").is_some() => format!("<{} name=\"{n}\">", self.tag),
+            Some(n) => format!("<{} id=\"{n}\">", self.tag),
+            None => format!("<{}>", self.tag),
+        }
+    }
+
+    fn err(&self, msg: impl std::fmt::Display) -> Error {
+        Error::scene(&self.loc, format!("{}: {msg}", self.describe()))
+    }
+
+    /// Only `allowed` attributes may appear, and all of `required` must.
+    fn check(&self, allowed: &[&str], required: &[&str]) -> Result<()> {
+        if let Some((k, _)) = self
+            .attrs
+            .iter()
+            .find(|(k, _)| !allowed.contains(&k.as_str()))
+        {
+            return Err(self.err(format!(
+                "unexpected attribute \"{k}\" (allowed: {})",
+                allowed.join(", ")
+            )));
+        }
+        if let Some(r) = required.iter().find(|r| self.get(r).is_none()) {
+            return Err(self.err(format!("missing attribute \"{r}\"")));
+        }
+        Ok(())
+    }
+
+    fn req(&self, key: &str) -> Result<&str> {
+        self.get(key)
+            .ok_or_else(|| self.err(format!("missing attribute \"{key}\"")))
+    }
+
+    /// A finite floating-point number; NaN and infinities are rejected.
+    fn num(&self, s: &str) -> Result<f64> {
+        let t = s.trim();
+        match t.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            Ok(_) => Err(self.err(format!("non-finite number \"{t}\" (NaN or infinity)"))),
+            Err(_) => Err(self.err(format!("could not parse number \"{t}\""))),
+        }
+    }
+
+    fn nums(&self, s: &str) -> Result<Vec<f64>> {
+        tokens(s).map(|t| self.num(t)).collect()
+    }
+
+    /// A vector from `value` (1 or 3 numbers) or `x`/`y`/`z` (each defaulting to `default`).
+    fn xyz(&self, default: f64) -> Result<DVec3> {
+        if let Some(v) = self.get("value") {
+            if ["x", "y", "z"].iter().any(|k| self.get(k).is_some()) {
+                return Err(self.err("cannot mix \"value\" with \"x\"/\"y\"/\"z\""));
+            }
+            return match self.nums(v)?.as_slice() {
+                [a] => Ok(DVec3::splat(*a)),
+                [a, b, c] => Ok(DVec3::new(*a, *b, *c)),
+                n => Err(self.err(format!("\"value\" needs 1 or 3 numbers, found {}", n.len()))),
+            };
+        }
+        let mut out = [default; 3];
+        for (i, k) in ["x", "y", "z"].iter().enumerate() {
+            if let Some(s) = self.get(k) {
+                out[i] = self.num(s)?;
+            }
+        }
+        Ok(DVec3::from_array(out))
+    }
+
+    /// Three numbers in one attribute (`origin="0, 0, 1"`).
+    fn vec3_attr(&self, key: &str) -> Result<DVec3> {
+        match self.nums(self.req(key)?)?.as_slice() {
+            [a, b, c] => Ok(DVec3::new(*a, *b, *c)),
+            n => Err(self.err(format!("\"{key}\" needs 3 numbers, found {}", n.len()))),
+        }
+    }
+}
+
+/// Mitsuba's tokenizer: numbers are separated by commas and/or whitespace.
+fn tokens(s: &str) -> impl Iterator<Item = &str> {
+    s.split(|c: char| c == ',' || c.is_whitespace())
+        .filter(|t| !t.is_empty())
+}
+
+fn canonical(p: &Path) -> PathBuf {
+    p.canonicalize().unwrap_or_else(|_| p.to_path_buf())
+}
+
+fn xml_error(file: &Arc<PathBuf>, e: &roxmltree::Error) -> Error {
+    let p = e.pos();
+    Error::scene(
+        &Location::new(file.clone(), p.row, p.col),
+        format!("XML syntax error: {e}"),
+    )
+}
+
+const OBJECT_TAGS: &[&str] = &[
+    "shape",
+    "bsdf",
+    "emitter",
+    "texture",
+    "sensor",
+    "film",
+    "rfilter",
+    "sampler",
+    "integrator",
+    "medium",
+    "phase",
+    "volume",
+];
+
+impl<'a> Parser<'a> {
+    fn new(opts: &'a ParseOptions, diag: &'a Diagnostics) -> Self {
+        let mut p = Parser {
+            opts,
+            diag,
+            params: Vec::new(),
+            ids: HashMap::new(),
+            resource_dirs: Vec::new(),
+            include_stack: Vec::new(),
+        };
+        for (k, v) in &opts.defines {
+            p.add_param(k, v, true);
+        }
+        p
+    }
+
+    fn warn(&self, loc: &Location, msg: impl std::fmt::Display) -> Result<()> {
+        if self.opts.strict && !self.diag.strict {
+            return Err(Error::Strict(format!("{loc}: {msg}")));
+        }
+        self.diag.warn_at(loc, msg)
+    }
+
+    /// Adds a parameter unless one of that name exists (`-D` beats `<default>`, first wins).
+    fn add_param(&mut self, name: &str, value: &str, from_cli: bool) {
+        let key = format!("${name}");
+        if self.params.iter().any(|p| p.key == key) {
+            return;
+        }
+        let at = self
+            .params
+            .iter()
+            .position(|p| p.key.len() < key.len())
+            .unwrap_or(self.params.len());
+        self.params.insert(
+            at,
+            Param {
+                key,
+                value: value.to_string(),
+                used: false,
+                from_cli,
+            },
+        );
+    }
+
+    fn substitute(&mut self, value: &str, loc: &Location, tag: &str, attr: &str) -> Result<String> {
+        let mut s = value.to_string();
+        for p in &mut self.params {
+            let mut pos = 0;
+            while let Some(found) = s[pos..].find(&p.key) {
+                let at = pos + found;
+                if at > 0 && s.as_bytes()[at - 1] == b'\\' {
+                    pos = at + p.key.len();
+                } else {
+                    s.replace_range(at..at + p.key.len(), &p.value);
+                    p.used = true;
+                    pos = at + p.value.len();
+                }
+            }
+        }
+        let bytes = s.as_bytes();
+        for (i, &b) in bytes.iter().enumerate() {
+            if b == b'$' && (i == 0 || bytes[i - 1] != b'\\') {
+                let name: String = s[i + 1..]
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                    .collect();
+                return Err(Error::scene(
+                    loc,
+                    format!(
+                        "<{tag}>: attribute {attr}=\"{value}\" uses undefined parameter ${name} \
+                         (define it with <default name=\"{name}\" value=\"..\"/> or -D {name}=..)"
+                    ),
+                ));
+            }
+        }
+        Ok(s.replace("\\$", "$"))
+    }
+
+    fn read_elem(&mut self, src: &Source, node: roxmltree::Node) -> Result<Elem> {
+        let loc = src.loc(node.range().start);
+        let mut tag = node.tag_name().name().to_string();
+        if src.upgrade && tag == "lookAt" {
+            tag = "lookat".into();
+        }
+        let mut attrs = Vec::new();
+        for a in node.attributes() {
+            let name = a.name().to_string();
+            let mut v = if a.value().contains('$') {
+                self.substitute(a.value(), &loc, &tag, &name)?
+            } else {
+                a.value().to_string()
+            };
+            if src.upgrade {
+                if name == "name" && tag != "default" {
+                    v = upgrade::camel_to_snake(&v);
+                } else if name == "id" {
+                    v = upgrade::upgrade_id(&v);
+                }
+            }
+            attrs.push((name, v));
+        }
+        Ok(Elem { tag, attrs, loc })
+    }
+
+    /// The folder a relative path is resolved against, in Mitsuba's order.
+    fn resolve(&self, dir: &Path, rel: &str) -> PathBuf {
+        let p = Path::new(rel);
+        if p.is_absolute() {
+            return p.to_path_buf();
+        }
+        let first = dir.join(p);
+        if first.exists() {
+            return first;
+        }
+        self.resource_dirs
+            .iter()
+            .chain(self.opts.search_paths.iter())
+            .map(|d| d.join(p))
+            .find(|c| c.exists())
+            .unwrap_or(first)
+    }
+
+    fn parse_root(&mut self, xml: &str, base: &Path) -> Result<Plugin> {
+        let file = Arc::new(base.to_path_buf());
+        let doc = parse_xml(xml, &file)?;
+        let root = doc.root_element();
+        let loc = {
+            let p = doc.text_pos_at(root.range().start);
+            Location::new(file.clone(), p.row, p.col)
+        };
+        if root.tag_name().name() != "scene" {
+            return Err(Error::scene(
+                &loc,
+                format!(
+                    "the root element must be <scene>, found <{}>",
+                    root.tag_name().name()
+                ),
+            ));
+        }
+        let (version_str, version) = match root.attribute("version") {
+            Some(v) => (v.trim().to_string(), self.version(v, &loc)?),
+            None => {
+                self.warn(
+                    &loc,
+                    "<scene> has no version attribute (Mitsuba requires one); assuming 3.0.0",
+                )?;
+                ("3.0.0".to_string(), Version::CURRENT)
+            }
+        };
+        let src = Source {
+            dir: dir_of(base),
+            file,
+            doc: &doc,
+            upgrade: version.needs_upgrade(),
+        };
+        let e = self.read_elem(&src, root)?;
+        e.check(&["version"], &[])?;
+        let mut scene = Plugin::new("scene", "", e.loc.clone());
+        scene.props.push(Property {
+            name: "version".into(),
+            value: Value::String(version_str),
+            loc: e.loc.clone(),
+            used: Cell::new(true),
+        });
+        self.parse_children(&src, root, &mut scene)?;
+        Ok(scene)
+    }
+
+    fn version(&self, v: &str, loc: &Location) -> Result<Version> {
+        Version::parse(v).ok_or_else(|| {
+            Error::scene(
+                loc,
+                format!("<scene>: could not parse version \"{v}\" (expected e.g. \"3.0.0\")"),
+            )
+        })
+    }
+
+    fn parse_children(
+        &mut self,
+        src: &Source,
+        node: roxmltree::Node,
+        parent: &mut Plugin,
+    ) -> Result<()> {
+        for ch in node.children() {
+            if ch.is_element() {
+                self.parse_element(src, ch, parent)?;
+            } else if ch.is_text() && ch.text().is_some_and(|t| !t.trim().is_empty()) {
+                return Err(Error::scene(
+                    &src.loc(ch.range().start),
+                    format!(
+                        "unexpected text \"{}\" inside <{}>",
+                        ch.text().unwrap_or("").trim(),
+                        node.tag_name().name()
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Property elements hold no elements (only `<transform>` has children).
+    fn no_children(&self, src: &Source, node: roxmltree::Node, e: &Elem) -> Result<()> {
+        match node
+            .children()
+            .find(|c| c.is_element() || (c.is_text() && !c.text().unwrap_or("").trim().is_empty()))
+        {
+            Some(c) => Err(Error::scene(
+                &src.loc(c.range().start),
+                format!("{}: a property element cannot have content", e.describe()),
+            )),
+            None => Ok(()),
+        }
+    }
+
+    fn push_prop(&self, parent: &mut Plugin, e: &Elem, value: Value) -> Result<()> {
+        let name = e.req("name")?;
+        if name.is_empty() {
+            return Err(e.err("\"name\" must not be empty"));
+        }
+        parent.props.push(Property {
+            name: name.to_string(),
+            value,
+            loc: e.loc.clone(),
+            used: Cell::new(false),
+        });
+        Ok(())
+    }
+
+    fn parse_element(
+        &mut self,
+        src: &Source,
+        node: roxmltree::Node,
+        parent: &mut Plugin,
+    ) -> Result<()> {
+        let e = self.read_elem(src, node)?;
+        let tag = e.tag.clone();
+        let is_object =
+            OBJECT_TAGS.contains(&tag.as_str()) || (tag == "spectrum" && e.get("type").is_some());
+        if is_object {
+            return self.object(src, node, e, parent);
+        }
+        match tag.as_str() {
+            "float" => {
+                self.no_children(src, node, &e)?;
+                e.check(&["name", "value"], &["name", "value"])?;
+                let v = e.num(e.req("value")?)?;
+                self.push_prop(parent, &e, Value::Float(v))
+            }
+            "integer" => {
+                self.no_children(src, node, &e)?;
+                e.check(&["name", "value"], &["name", "value"])?;
+                let s = e.req("value")?.trim();
+                let v = s
+                    .parse::<i64>()
+                    .map_err(|_| e.err(format!("could not parse integer \"{s}\"")))?;
+                self.push_prop(parent, &e, Value::Integer(v))
+            }
+            "boolean" => {
+                self.no_children(src, node, &e)?;
+                e.check(&["name", "value"], &["name", "value"])?;
+                let s = e.req("value")?.trim();
+                let v = match s.to_ascii_lowercase().as_str() {
+                    "true" => true,
+                    "false" => false,
+                    _ => {
+                        return Err(e.err(format!(
+                            "could not parse boolean \"{s}\" (must be \"true\" or \"false\")"
+                        )))
+                    }
+                };
+                self.push_prop(parent, &e, Value::Boolean(v))
+            }
+            "string" => {
+                self.no_children(src, node, &e)?;
+                e.check(&["name", "value"], &["name", "value"])?;
+                let mut v = e.req("value")?.to_string();
+                if e.get("name") == Some("filename") {
+                    v = self.resolve(&src.dir, &v).to_string_lossy().into_owned();
+                }
+                self.push_prop(parent, &e, Value::String(v))
+            }
+            "rgb" | "srgb" => {
+                self.no_children(src, node, &e)?;
+                e.check(&["name", "value"], &["name", "value"])?;
+                let rgb = parse_rgb(&e, tag == "srgb")?;
+                self.push_prop(parent, &e, Value::Rgb(rgb))
+            }
+            "spectrum" => {
+                self.no_children(src, node, &e)?;
+                let rgb = self.spectrum(src, &e, parent)?;
+                self.push_prop(parent, &e, Value::Rgb(rgb))
+            }
+            "blackbody" => {
+                self.no_children(src, node, &e)?;
+                e.check(&["name", "temperature", "scale"], &["name", "temperature"])?;
+                let t = e.req("temperature")?.trim();
+                let t = e.num(t.strip_suffix(['K', 'k']).unwrap_or(t))?;
+                if t <= 0.0 {
+                    return Err(e.err("temperature must be positive (in kelvin)"));
+                }
+                let scale = e.get("scale").map(|s| e.num(s)).transpose()?.unwrap_or(1.0);
+                let usage = SpectrumUse::for_property(&parent.tag, e.req("name")?);
+                let c = spectrum::blackbody_to_srgb(t, usage);
+                if c.clamped {
+                    self.warn(
+                        &e.loc,
+                        format!("{}: clamped out-of-gamut colour", e.describe()),
+                    )?;
+                }
+                let rgb = rgb_of(c.rgb.map(|v| v * scale));
+                self.push_prop(parent, &e, Value::Rgb(rgb))
+            }
+            "point" | "vector" => {
+                self.no_children(src, node, &e)?;
+                e.check(&["name", "value", "x", "y", "z"], &["name"])?;
+                let v = e.xyz(0.0)?.as_vec3();
+                self.push_prop(parent, &e, Value::Vector(v))
+            }
+            "transform" => {
+                e.check(&["name"], &["name"])?;
+                let t = self.transform(src, node, &e)?;
+                self.push_prop(parent, &e, Value::Transform(t))
+            }
+            "ref" => {
+                self.no_children(src, node, &e)?;
+                e.check(&["id", "name"], &["id"])?;
+                let id = e.req("id")?;
+                let Some((plugin, _)) = self.ids.get(id) else {
+                    return Err(e.err(format!(
+                        "unknown id \"{id}\" (no earlier element has id=\"{id}\")"
+                    )));
+                };
+                parent.children.push(Child {
+                    name: e.get("name").map(str::to_string),
+                    plugin: plugin.clone(),
+                });
+                Ok(())
+            }
+            "alias" => {
+                self.no_children(src, node, &e)?;
+                e.check(&["id", "as"], &["id", "as"])?;
+                let (id, alias) = (e.req("id")?, e.req("as")?);
+                let Some((plugin, _)) = self.ids.get(id) else {
+                    return Err(e.err(format!("unknown id \"{id}\"")));
+                };
+                let plugin = plugin.clone();
+                if let Some((_, prev)) = self.ids.get(alias) {
+                    return Err(e.err(format!("duplicate id \"{alias}\" (first used at {prev})")));
+                }
+                self.ids.insert(alias.to_string(), (plugin, e.loc.clone()));
+                Ok(())
+            }
+            "default" => {
+                self.no_children(src, node, &e)?;
+                e.check(&["name", "value"], &["name", "value"])?;
+                let name = e.req("name")?;
+                if name.is_empty() {
+                    return Err(e.err("\"name\" must not be empty"));
+                }
+                self.add_param(name, e.req("value")?, false);
+                Ok(())
+            }
+            "path" => {
+                self.no_children(src, node, &e)?;
+                e.check(&["value"], &["value"])?;
+                if parent.tag != "scene" {
+                    return Err(e.err("<path> can only appear directly inside <scene>"));
+                }
+                let v = e.req("value")?;
+                let dir = self.resolve(&src.dir, v);
+                if !dir.is_dir() {
+                    return Err(e.err(format!("folder \"{}\" not found", dir.display())));
+                }
+                self.resource_dirs.insert(0, dir);
+                Ok(())
+            }
+            "include" => {
+                self.no_children(src, node, &e)?;
+                e.check(&["filename", "name"], &["filename"])?;
+                self.include(src, &e, parent)
+            }
+            "translate" | "rotate" | "scale" | "matrix" | "lookat" => {
+                Err(e.err("transform operations can only appear inside <transform>"))
+            }
+            "scene" => Err(e.err("<scene> can only be the root element")),
+            _ => Err(e.err("unknown element")),
+        }
+    }
+
+    fn object(
+        &mut self,
+        src: &Source,
+        node: roxmltree::Node,
+        e: Elem,
+        parent: &mut Plugin,
+    ) -> Result<()> {
+        // The root of an included file may carry its own version.
+        let is_doc_root = node.parent().is_some_and(|p| p.is_root());
+        if is_doc_root {
+            e.check(&["type", "id", "name", "version"], &["type"])?;
+        } else {
+            e.check(&["type", "id", "name"], &["type"])?;
+        }
+        let mut plugin = Plugin::new(&e.tag, e.req("type")?, e.loc.clone());
+        plugin.id = e.get("id").map(str::to_string);
+        self.parse_children(src, node, &mut plugin)?;
+        if src.upgrade {
+            upgrade_plugin(&mut plugin);
+        }
+        let plugin = Rc::new(plugin);
+        if let Some(id) = &plugin.id {
+            if let Some((_, prev)) = self.ids.get(id) {
+                return Err(e.err(format!("duplicate id \"{id}\" (first used at {prev})")));
+            }
+            self.ids.insert(id.clone(), (plugin.clone(), e.loc.clone()));
+        }
+        parent.children.push(Child {
+            name: e.get("name").map(str::to_string),
+            plugin,
+        });
+        Ok(())
+    }
+
+    fn spectrum(&mut self, src: &Source, e: &Elem, parent: &Plugin) -> Result<Rgb> {
+        e.check(&["name", "value", "filename"], &["name"])?;
+        let usage = SpectrumUse::for_property(&parent.tag, e.req("name")?);
+        let (wl, vals) = match (e.get("value"), e.get("filename")) {
+            (Some(v), None) => {
+                let toks: Vec<&str> = tokens(v).collect();
+                if toks.len() == 1 && !toks[0].contains(':') {
+                    let c = e.num(toks[0])?;
+                    return Ok(rgb_of(spectrum::constant_to_srgb(c, usage)));
+                }
+                let mut wl = Vec::new();
+                let mut vals = Vec::new();
+                for t in toks {
+                    let Some((a, b)) = t.split_once(':') else {
+                        return Err(
+                            e.err(format!("expected wavelength:value pairs, found \"{t}\""))
+                        );
+                    };
+                    wl.push(e.num(a)?);
+                    vals.push(e.num(b)?);
+                }
+                (wl, vals)
+            }
+            (None, Some(f)) => {
+                let path = self.resolve(&src.dir, f);
+                spectrum::read_spd(&path).map_err(|err| e.err(err))?
+            }
+            _ => return Err(e.err("needs exactly one of \"value\" or \"filename\"")),
+        };
+        if wl.len() < 2 {
+            return Err(e.err("a sampled spectrum needs at least two wavelength:value pairs"));
+        }
+        if wl.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(e.err("wavelengths must be strictly increasing"));
+        }
+        let c = spectrum::spectrum_list_to_srgb(&wl, &vals, usage);
+        if c.clamped {
+            self.warn(
+                &e.loc,
+                format!(
+                    "{}: clamped out-of-gamut colour to {:?}",
+                    e.describe(),
+                    c.rgb
+                ),
+            )?;
+        }
+        Ok(rgb_of(c.rgb))
+    }
+
+    fn transform(&mut self, src: &Source, node: roxmltree::Node, e: &Elem) -> Result<Transform> {
+        let mut m = DMat4::IDENTITY;
+        for ch in node.children() {
+            if ch.is_text() && ch.text().is_some_and(|t| !t.trim().is_empty()) {
+                return Err(Error::scene(
+                    &src.loc(ch.range().start),
+                    format!("{}: unexpected text", e.describe()),
+                ));
+            }
+            if !ch.is_element() {
+                continue;
+            }
+            let op = self.read_elem(src, ch)?;
+            self.no_children(src, ch, &op)?;
+            // Each later element applies after the earlier ones: it multiplies on the left.
+            m = transform_op(&op)? * m;
+        }
+        let f = m.as_mat4();
+        if !f.is_finite() {
+            return Err(e.err("transform has non-finite entries"));
+        }
+        Ok(Transform::new(f))
+    }
+
+    fn include(&mut self, src: &Source, e: &Elem, parent: &mut Plugin) -> Result<()> {
+        let rel = e.req("filename")?;
+        let path = self.resolve(&src.dir, rel);
+        if !path.is_file() {
+            return Err(e.err(format!("included file \"{}\" not found", path.display())));
+        }
+        if self.include_stack.len() > MAX_INCLUDE_DEPTH {
+            return Err(e.err(format!(
+                "includes nested deeper than {MAX_INCLUDE_DEPTH} levels"
+            )));
+        }
+        let canon = canonical(&path);
+        if self.include_stack.contains(&canon) {
+            let chain: Vec<String> = self
+                .include_stack
+                .iter()
+                .chain(std::iter::once(&canon))
+                .map(|p| p.display().to_string())
+                .collect();
+            return Err(e.err(format!("include cycle: {}", chain.join(" → "))));
+        }
+        let text = std::fs::read_to_string(&path)
+            .map_err(|err| e.err(format!("cannot read \"{}\": {err}", path.display())))?;
+        let file = Arc::new(path.clone());
+        let doc = parse_xml(&text, &file)?;
+        let root = doc.root_element();
+        let loc = {
+            let p = doc.text_pos_at(root.range().start);
+            Location::new(file.clone(), p.row, p.col)
+        };
+        let version = match root.attribute("version") {
+            Some(v) => self.version(v, &loc)?,
+            None => Version::CURRENT,
+        };
+        let inc = Source {
+            dir: dir_of(&path),
+            file,
+            doc: &doc,
+            upgrade: version.needs_upgrade(),
+        };
+        self.include_stack.push(canon);
+        let r = if root.tag_name().name() == "scene" {
+            // An included scene's contents merge into the including element.
+            self.read_elem(&inc, root)
+                .and_then(|re| re.check(&["version"], &[]))
+                .and_then(|_| self.parse_children(&inc, root, parent))
+        } else {
+            self.parse_element(&inc, root, parent)
+        };
+        self.include_stack.pop();
+        r
+    }
+}
+
+fn parse_xml<'i>(xml: &'i str, file: &Arc<PathBuf>) -> Result<roxmltree::Document<'i>> {
+    let opts = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..Default::default()
+    };
+    roxmltree::Document::parse_with_options(xml, opts).map_err(|e| xml_error(file, &e))
+}
+
+fn dir_of(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+fn rgb_of(c: [f64; 3]) -> Rgb {
+    Rgb::new(c[0] as f32, c[1] as f32, c[2] as f32)
+}
+
+/// `value="0.5"`, `"0.1, 0.2, 0.3"`, `"0.1 0.2 0.3"` or `"#ff8800"`. Hex colours are
+/// display-encoded sRGB, as in Mitsuba 0.6's `<srgb>`, and are decoded to linear; `srgb`
+/// decodes numeric values too.
+fn parse_rgb(e: &Elem, encoded: bool) -> Result<Rgb> {
+    let v = e.req("value")?.trim();
+    if let Some(hex) = v.strip_prefix('#') {
+        if hex.len() != 6 || !hex.chars().all(|c| c.is_ascii_hexdigit()) {
+            return Err(e.err(format!("bad hexadecimal colour \"{v}\" (expected #rrggbb)")));
+        }
+        let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).unwrap_or(0) as f64 / 255.0;
+        return Ok(rgb_of(
+            [byte(0), byte(2), byte(4)].map(spectrum::srgb_to_linear),
+        ));
+    }
+    let c = match e.nums(v)?.as_slice() {
+        [a] => [*a; 3],
+        [a, b, c] => [*a, *b, *c],
+        n => {
+            return Err(e.err(format!(
+                "needs 1 or 3 numbers, found {} in \"{v}\"",
+                n.len()
+            )))
+        }
+    };
+    Ok(rgb_of(if encoded {
+        c.map(spectrum::srgb_to_linear)
+    } else {
+        c
+    }))
+}
+
+fn transform_op(op: &Elem) -> Result<DMat4> {
+    match op.tag.as_str() {
+        "translate" => {
+            op.check(&["x", "y", "z", "value"], &[])?;
+            Ok(xf::translate(op.xyz(0.0)?))
+        }
+        "scale" => {
+            op.check(&["x", "y", "z", "value"], &[])?;
+            Ok(xf::scale(op.xyz(1.0)?))
+        }
+        "rotate" => {
+            op.check(&["x", "y", "z", "value", "angle"], &["angle"])?;
+            let angle = op.num(op.req("angle")?)?;
+            xf::rotate(op.xyz(0.0)?, angle).ok_or_else(|| op.err("rotation axis cannot be zero"))
+        }
+        "matrix" => {
+            op.check(&["value"], &["value"])?;
+            let v = op.nums(op.req("value")?)?;
+            if let Ok(a) = <[f64; 16]>::try_from(v.as_slice()) {
+                Ok(xf::from_rows4(&a))
+            } else if let Ok(a) = <[f64; 9]>::try_from(v.as_slice()) {
+                Ok(xf::from_rows3(&a))
+            } else {
+                Err(op.err(format!("needs 16 or 9 values, found {}", v.len())))
+            }
+        }
+        "lookat" => {
+            op.check(&["origin", "target", "up"], &["origin", "target"])?;
+            let origin = op.vec3_attr("origin")?;
+            let target = op.vec3_attr("target")?;
+            let up = match op.get("up") {
+                Some(_) => op.vec3_attr("up")?,
+                None => DVec3::ZERO,
+            };
+            xf::look_at(origin, target, up).ok_or_else(|| {
+                op.err("degenerate lookat (origin equals target, or up is parallel to the view)")
+            })
+        }
+        _ => Err(op
+            .err("only translate, rotate, scale, matrix and lookat may appear inside <transform>")),
+    }
+}
+
+/// The parts of Mitsuba's version upgrade that need a whole element (names were already
+/// renamed attribute by attribute).
+fn upgrade_plugin(p: &mut Plugin) {
+    if p.tag == "bsdf" && p.kind == "diffuse" {
+        for prop in &mut p.props {
+            if prop.name == "diffuse_reflectance" {
+                prop.name = "reflectance".into();
+            }
+        }
+        for c in &mut p.children {
+            if c.name.as_deref() == Some("diffuse_reflectance") {
+                c.name = Some("reflectance".into());
+            }
+        }
+    }
+    let mut offset = [0.0f64; 2];
+    let mut scale = [1.0f64; 2];
+    let mut loc = None;
+    p.props.retain(|prop| {
+        let slot = match prop.name.as_str() {
+            "uoffset" => &mut offset[0],
+            "voffset" => &mut offset[1],
+            "uscale" => &mut scale[0],
+            "vscale" => &mut scale[1],
+            _ => return true,
+        };
+        match prop.value {
+            Value::Float(v) => {
+                *slot = v;
+                loc.get_or_insert_with(|| prop.loc.clone());
+                false
+            }
+            _ => true,
+        }
+    });
+    if let Some(loc) = loc {
+        let m = xf::scale(DVec3::new(scale[0], scale[1], 1.0))
+            * xf::translate(DVec3::new(offset[0], offset[1], 0.0));
+        p.props.push(Property {
+            name: "to_uv".into(),
+            value: Value::Transform(Transform::new(m.as_mat4())),
+            loc,
+            used: Cell::new(false),
+        });
+    }
 }
