@@ -37,6 +37,9 @@ pub struct ParseOptions {
     pub search_paths: Vec<PathBuf>,
 }
 
+/// Tag of the placeholder a `<ref>` leaves until references are resolved.
+const REF_TAG: &str = "ref";
+
 /// Deepest `<include>` nesting accepted (Mitsuba's limit too).
 const MAX_INCLUDE_DEPTH: usize = 32;
 
@@ -393,7 +396,65 @@ impl<'a> Parser<'a> {
             used: Cell::new(true),
         });
         self.parse_children(&src, root, &mut scene)?;
-        Ok(scene)
+        let mut memo = HashMap::new();
+        let mut visiting = Vec::new();
+        self.resolve_refs(&scene, &mut memo, &mut visiting)
+    }
+
+    /// Rebuilds `p` with every `<ref>` placeholder replaced by the plugin it names. Plugins
+    /// shared through ids stay shared: `memo` maps each draft `Rc` to its resolved one.
+    fn resolve_refs(
+        &self,
+        p: &Plugin,
+        memo: &mut HashMap<*const Plugin, Rc<Plugin>>,
+        visiting: &mut Vec<*const Plugin>,
+    ) -> Result<Plugin> {
+        let mut out = Plugin {
+            tag: p.tag.clone(),
+            kind: p.kind.clone(),
+            id: p.id.clone(),
+            loc: p.loc.clone(),
+            props: p.props.clone(),
+            children: Vec::with_capacity(p.children.len()),
+        };
+        for c in &p.children {
+            let target = if c.plugin.tag == REF_TAG {
+                let id = c.plugin.id.as_deref().unwrap_or("");
+                match self.ids.get(id) {
+                    Some((t, _)) => t.clone(),
+                    None => return Err(Error::scene(
+                        &c.plugin.loc,
+                        format!(
+                            "<ref id=\"{id}\">: unknown id \"{id}\" (no element has id=\"{id}\")"
+                        ),
+                    )),
+                }
+            } else {
+                c.plugin.clone()
+            };
+            let key = Rc::as_ptr(&target);
+            let resolved = match memo.get(&key) {
+                Some(r) => r.clone(),
+                None => {
+                    if visiting.contains(&key) {
+                        return Err(Error::scene(
+                            &c.plugin.loc,
+                            format!("{}: reference cycle", target.describe()),
+                        ));
+                    }
+                    visiting.push(key);
+                    let r = Rc::new(self.resolve_refs(&target, memo, visiting)?);
+                    visiting.pop();
+                    memo.insert(key, r.clone());
+                    r
+                }
+            };
+            out.children.push(Child {
+                name: c.name.clone(),
+                plugin: resolved,
+            });
+        }
+        Ok(out)
     }
 
     fn version(&self, v: &str, loc: &Location) -> Result<Version> {
@@ -416,7 +477,7 @@ impl<'a> Parser<'a> {
                 self.parse_element(src, ch, parent)?;
             } else if ch.is_text() && ch.text().is_some_and(|t| !t.trim().is_empty()) {
                 return Err(Error::scene(
-                    &src.loc(ch.range().start),
+                    &src.loc(text_start(ch)),
                     format!(
                         "unexpected text \"{}\" inside <{}>",
                         ch.text().unwrap_or("").trim(),
@@ -554,15 +615,13 @@ impl<'a> Parser<'a> {
             "ref" => {
                 self.no_children(src, node, &e)?;
                 e.check(&["id", "name"], &["id"])?;
-                let id = e.req("id")?;
-                let Some((plugin, _)) = self.ids.get(id) else {
-                    return Err(e.err(format!(
-                        "unknown id \"{id}\" (no earlier element has id=\"{id}\")"
-                    )));
-                };
+                // Mitsuba resolves references once the whole file is read, so a <ref> may
+                // name an element further down (or in a later <include>): keep a placeholder.
+                let mut placeholder = Plugin::new(REF_TAG, "", e.loc.clone());
+                placeholder.id = Some(e.req("id")?.to_string());
                 parent.children.push(Child {
                     name: e.get("name").map(str::to_string),
-                    plugin: plugin.clone(),
+                    plugin: Rc::new(placeholder),
                 });
                 Ok(())
             }
@@ -778,6 +837,12 @@ impl<'a> Parser<'a> {
     }
 }
 
+/// Where the first non-blank character of a text node is.
+fn text_start(n: roxmltree::Node) -> usize {
+    let t = n.text().unwrap_or("");
+    n.range().start + (t.len() - t.trim_start().len())
+}
+
 fn parse_xml<'i>(xml: &'i str, file: &Arc<PathBuf>) -> Result<roxmltree::Document<'i>> {
     let opts = roxmltree::ParsingOptions {
         allow_dtd: true,
@@ -915,5 +980,619 @@ fn upgrade_plugin(p: &mut Plugin) {
             loc,
             used: Cell::new(false),
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::{Mat4, Vec3};
+
+    fn diag() -> Diagnostics {
+        let mut d = Diagnostics::new(false);
+        d.quiet = true;
+        d
+    }
+
+    fn parse(xml: &str) -> Result<Plugin> {
+        parse_str(
+            xml,
+            Path::new("/tmp/test.xml"),
+            &ParseOptions::default(),
+            &diag(),
+        )
+    }
+
+    fn ok(xml: &str) -> Plugin {
+        parse(xml).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// The error message, checked to name the pretend file and the given line.
+    fn err_at(xml: &str, line: u32) -> String {
+        let e = parse(xml).expect_err("should fail").to_string();
+        assert!(e.contains(&format!("test.xml:{line}:")), "{e}");
+        e
+    }
+
+    fn scene(body: &str) -> String {
+        format!("<scene version=\"3.0.0\">\n{body}\n</scene>")
+    }
+
+    fn first(p: &Plugin) -> &Plugin {
+        &p.children[0].plugin
+    }
+
+    fn mat_close(a: Mat4, b: Mat4) {
+        assert!(a.abs_diff_eq(b, 1e-5), "\n{a}\nvs\n{b}");
+    }
+
+    fn tmpdir(tag: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("lightcuts-parser-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn plugin_tree_and_version() {
+        let s = ok(&scene(
+            r#"<shape type="sphere" id="s1">
+                 <bsdf type="diffuse" name="mat"><texture type="bitmap" name="reflectance"/></bsdf>
+               </shape>"#,
+        ));
+        assert_eq!(s.tag, "scene");
+        assert_eq!(s.kind, "");
+        assert_eq!(s.string_opt("version").unwrap(), Some("3.0.0"));
+        let shape = first(&s);
+        assert_eq!(
+            (shape.tag.as_str(), shape.kind.as_str()),
+            ("shape", "sphere")
+        );
+        assert_eq!(shape.id.as_deref(), Some("s1"));
+        assert_eq!(shape.loc.line, 2);
+        let bsdf = &shape.children[0];
+        assert_eq!(bsdf.name.as_deref(), Some("mat"));
+        assert_eq!(bsdf.plugin.children[0].name.as_deref(), Some("reflectance"));
+        assert!(bsdf.plugin.color_param("reflectance").unwrap().is_some());
+        // Every tag Mitsuba knows as an object, including a typed <spectrum>.
+        for t in OBJECT_TAGS.iter().chain(["spectrum"].iter()) {
+            let s = ok(&scene(&format!("<{t} type=\"x\"/>")));
+            assert_eq!(first(&s).tag, *t);
+        }
+    }
+
+    #[test]
+    fn refs_share_the_plugin() {
+        let s = ok(&scene(
+            r#"<bsdf type="diffuse" id="white"/>
+               <shape type="sphere"><ref id="white"/></shape>
+               <shape type="cube"><ref name="bsdf" id="white"/></shape>"#,
+        ));
+        assert_eq!(
+            s.children.len(),
+            3,
+            "the referenced bsdf stays a child of scene"
+        );
+        let a = &s.children[1].plugin.children[0];
+        let b = &s.children[2].plugin.children[0];
+        assert!(Rc::ptr_eq(&a.plugin, &s.children[0].plugin));
+        assert!(Rc::ptr_eq(&a.plugin, &b.plugin));
+        assert_eq!(a.name, None);
+        assert_eq!(b.name.as_deref(), Some("bsdf"));
+        let e = err_at(
+            &scene("<shape type=\"sphere\">\n<ref id=\"nope\"/></shape>"),
+            3,
+        );
+        assert!(e.contains("nope"), "{e}");
+        err_at(
+            &scene("<bsdf type=\"a\" id=\"x\"/>\n<bsdf type=\"b\" id=\"x\"/>"),
+            3,
+        );
+        // As in Mitsuba, a reference may name an element defined further down.
+        let s = ok(&scene(
+            r#"<shape type="sphere"><ref id="later"/></shape><emitter type="area" id="later"/>"#,
+        ));
+        assert!(Rc::ptr_eq(
+            &s.children[0].plugin.children[0].plugin,
+            &s.children[1].plugin
+        ));
+        let e = err_at(
+            &scene("<bsdf type=\"x\" id=\"a\">\n<ref id=\"b\"/></bsdf><bsdf type=\"y\" id=\"b\"><ref id=\"a\"/></bsdf>"),
+            3,
+        );
+        assert!(e.contains("cycle"), "{e}");
+    }
+
+    #[test]
+    fn alias() {
+        let s = ok(&scene(
+            r#"<bsdf type="diffuse" id="a"/><alias id="a" as="b"/>
+               <shape type="sphere"><ref id="b"/></shape>"#,
+        ));
+        assert!(Rc::ptr_eq(
+            &s.children[0].plugin,
+            &s.children[1].plugin.children[0].plugin
+        ));
+        err_at(&scene("<alias id=\"zz\" as=\"b\"/>"), 2);
+    }
+
+    #[test]
+    fn scalar_properties() {
+        let s = ok(&scene(
+            r#"<integrator type="path">
+                 <float name="f" value="-1.5e2"/> <integer name="i" value=" 42 "/>
+                 <boolean name="b" value="True"/> <string name="s" value="hello"/>
+                 <point name="p" x="1" z="3"/> <vector name="v" value="1, 2 3"/>
+                 <point name="q" value="7"/>
+               </integrator>"#,
+        ));
+        let p = first(&s);
+        assert_eq!(p.float("f", 0.0).unwrap(), -150.0);
+        assert_eq!(p.int("i", 0).unwrap(), 42);
+        assert!(p.bool("b", false).unwrap());
+        assert_eq!(p.string_opt("s").unwrap(), Some("hello"));
+        assert_eq!(p.vector_opt("p").unwrap(), Some(Vec3::new(1.0, 0.0, 3.0)));
+        assert_eq!(p.vector_opt("v").unwrap(), Some(Vec3::new(1.0, 2.0, 3.0)));
+        assert_eq!(p.vector_opt("q").unwrap(), Some(Vec3::splat(7.0)));
+        assert_eq!(p.props[0].loc.line, 3);
+    }
+
+    #[test]
+    fn rgb_forms() {
+        let s = ok(&scene(
+            r##"<bsdf type="diffuse">
+                 <rgb name="a" value="0.5"/> <rgb name="b" value="0.1, 0.2, 0.3"/>
+                 <rgb name="c" value="0.1 0.2 0.3"/> <rgb name="d" value="#ff8000"/>
+                 <srgb name="e" value="0.5"/>
+               </bsdf>"##,
+        ));
+        let p = first(&s);
+        assert_eq!(p.rgb_opt("a").unwrap(), Some(Rgb::splat(0.5)));
+        assert_eq!(p.rgb_opt("b").unwrap(), Some(Rgb::new(0.1, 0.2, 0.3)));
+        assert_eq!(p.rgb_opt("c").unwrap(), Some(Rgb::new(0.1, 0.2, 0.3)));
+        let d = p.rgb_opt("d").unwrap().unwrap();
+        assert_eq!(d.r(), 1.0);
+        assert!((d.g() - 0.2158).abs() < 1e-3, "sRGB-decoded 0x80: {d:?}");
+        assert_eq!(d.b(), 0.0);
+        assert!((p.rgb_opt("e").unwrap().unwrap().r() - 0.214).abs() < 1e-3);
+        err_at(
+            &scene("<bsdf type=\"x\">\n<rgb name=\"a\" value=\"0.1 0.2\"/></bsdf>"),
+            3,
+        );
+        err_at(
+            &scene("<bsdf type=\"x\">\n<rgb name=\"a\" value=\"#12\"/></bsdf>"),
+            3,
+        );
+    }
+
+    #[test]
+    fn spectra() {
+        let s = ok(&scene(
+            r#"<bsdf type="diffuse">
+                 <spectrum name="flat" value="0.5"/>
+                 <spectrum name="sampled" value="360:0.5, 830:0.5"/>
+                 <spectrum name="red" value="400:0, 590:0, 600:1, 610:0, 700:0"/>
+                 <spectrum name="eta" value="400:2, 700:2"/>
+               </bsdf>
+               <emitter type="area"><spectrum name="radiance" value="1"/>
+                 <spectrum name="sampled" value="360:1 830:1"/>
+                 <blackbody name="bb" temperature="6500K"/></emitter>"#,
+        ));
+        let b = &s.children[0].plugin;
+        assert_eq!(b.rgb_opt("flat").unwrap(), Some(Rgb::splat(0.5)));
+        let sampled = b.rgb_opt("sampled").unwrap().unwrap();
+        for c in sampled.0 {
+            assert!((c - 0.5).abs() < 0.01, "{sampled:?}");
+        }
+        let red = b.rgb_opt("red").unwrap().unwrap();
+        assert!(red.r() > red.g() && red.r() > red.b(), "{red:?}");
+        // eta is unbounded: not clamped to 1.
+        assert!((b.rgb_opt("eta").unwrap().unwrap().g() - 2.0).abs() < 0.05);
+        let em = &s.children[1].plugin;
+        let k = em.rgb_opt("radiance").unwrap().unwrap();
+        let sm = em.rgb_opt("sampled").unwrap().unwrap();
+        assert!(
+            k.r() > k.b(),
+            "equal-energy emission is purplish in sRGB: {k:?}"
+        );
+        for i in 0..3 {
+            assert!((k.0[i] - sm.0[i]).abs() < 0.02, "{k:?} vs {sm:?}");
+        }
+        let bb = em.rgb_opt("bb").unwrap().unwrap();
+        assert!(bb.is_finite() && bb.g() > 0.0);
+        err_at(
+            &scene("<bsdf type=\"x\">\n<spectrum name=\"a\" value=\"500:1, 400:1\"/></bsdf>"),
+            3,
+        );
+        err_at(
+            &scene("<bsdf type=\"x\">\n<spectrum name=\"a\" value=\"500-1\"/></bsdf>"),
+            3,
+        );
+    }
+
+    #[test]
+    fn spectrum_file() {
+        let d = tmpdir("spd");
+        std::fs::write(d.join("flat.spd"), "# flat\n360 0.25\n830 0.25\n").unwrap();
+        let xml =
+            scene("<bsdf type=\"diffuse\"><spectrum name=\"r\" filename=\"flat.spd\"/></bsdf>");
+        let s = parse_str(&xml, &d.join("s.xml"), &ParseOptions::default(), &diag()).unwrap();
+        let r = first(&s).rgb_opt("r").unwrap().unwrap();
+        assert!((r.g() - 0.25).abs() < 0.01, "{r:?}");
+    }
+
+    #[test]
+    fn transform_order_and_ops() {
+        let s = ok(&scene(
+            r#"<shape type="obj">
+                 <transform name="to_world">
+                   <translate x="1" y="2" z="3"/>
+                   <scale value="2"/>
+                   <rotate y="1" angle="90"/>
+                 </transform>
+                 <transform name="m"><matrix value="1 0 0 5  0 1 0 6  0 0 1 7  0 0 0 1"/></transform>
+                 <transform name="m3"><matrix value="0 -1 0 1 0 0 0 0 1"/></transform>
+                 <transform name="s3"><scale x="2" y="3"/><translate value="1 1 1"/></transform>
+                 <transform name="empty"/>
+               </shape>"#,
+        ));
+        let p = first(&s);
+        // M = R * S * T, written out by hand: T moves by (1,2,3), S doubles, R turns 90° about
+        // +y (x → -z, z → x).
+        let t = Mat4::from_cols_array(&[
+            1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 2.0, 3.0, 1.0,
+        ]);
+        let sc = Mat4::from_cols_array(&[
+            2.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+        ]);
+        let r = Mat4::from_cols_array(&[
+            0.0, 0.0, -1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+        ]);
+        let m = p.transform("to_world").unwrap();
+        mat_close(m.m, r * sc * t);
+        // The point (0,0,0) → T (1,2,3) → S (2,4,6) → R (6,4,-2).
+        assert!(m
+            .point(Vec3::ZERO)
+            .abs_diff_eq(Vec3::new(6.0, 4.0, -2.0), 1e-5));
+        assert!((m.m * m.inv).abs_diff_eq(Mat4::IDENTITY, 1e-5));
+        assert_eq!(
+            p.transform("m").unwrap().point(Vec3::ZERO),
+            Vec3::new(5.0, 6.0, 7.0)
+        );
+        let m3 = p.transform("m3").unwrap();
+        assert!(m3
+            .point(Vec3::X)
+            .abs_diff_eq(Vec3::new(0.0, 1.0, 0.0), 1e-6));
+        assert!(m3
+            .point(Vec3::Y)
+            .abs_diff_eq(Vec3::new(-1.0, 0.0, 0.0), 1e-6));
+        // Scale with only x, y given keeps z = 1; then translate after.
+        let s3 = p.transform("s3").unwrap();
+        assert_eq!(s3.point(Vec3::ONE), Vec3::new(3.0, 4.0, 2.0));
+        assert_eq!(p.transform("empty").unwrap(), Transform::IDENTITY);
+    }
+
+    #[test]
+    fn lookat() {
+        let s = ok(&scene(
+            r#"<sensor type="perspective"><transform name="to_world">
+                 <lookat origin="0, 0, 5" target="0 0 0" up="0, 1, 0"/>
+               </transform></sensor>"#,
+        ));
+        let t = first(&s).transform("to_world").unwrap();
+        assert!(t
+            .point(Vec3::ZERO)
+            .abs_diff_eq(Vec3::new(0.0, 0.0, 5.0), 1e-6));
+        // Camera +z looks at the target; camera +x is up × forward = (-1, 0, 0) here.
+        assert!(t.vector(Vec3::Z).abs_diff_eq(-Vec3::Z, 1e-6));
+        assert!(t.vector(Vec3::X).abs_diff_eq(-Vec3::X, 1e-6));
+        assert!(t.vector(Vec3::Y).abs_diff_eq(Vec3::Y, 1e-6));
+        err_at(
+            &scene("<sensor type=\"x\"><transform name=\"t\">\n<lookat origin=\"0 0 0\" target=\"0 0 0\"/></transform></sensor>"),
+            3,
+        );
+    }
+
+    #[test]
+    fn defaults_and_substitution() {
+        let xml = scene(
+            r#"<default name="spp" value="16"/> <default name="spp2" value="99"/>
+               <default name="int" value="path"/>
+               <integrator type="$int"><integer name="n" value="$spp"/>
+                 <integer name="m" value="$spp2"/>
+                 <string name="s" value="a_$int-b\$x"/></integrator>"#,
+        );
+        let s = ok(&xml);
+        let p = first(&s);
+        assert_eq!(p.kind, "path");
+        assert_eq!(p.int("n", 0).unwrap(), 16);
+        assert_eq!(p.int("m", 0).unwrap(), 99, "longest name substitutes first");
+        assert_eq!(p.string_opt("s").unwrap(), Some("a_path-b$x"));
+        let opts = ParseOptions {
+            defines: vec![("spp".into(), "4".into())],
+            ..Default::default()
+        };
+        let s = parse_str(&xml, Path::new("/tmp/test.xml"), &opts, &diag()).unwrap();
+        assert_eq!(first(&s).int("n", 0).unwrap(), 4, "-D overrides <default>");
+        let e = err_at(
+            &scene(
+                "<integrator type=\"path\">\n<integer name=\"n\" value=\"$nope\"/></integrator>",
+            ),
+            3,
+        );
+        assert!(e.contains("$nope"), "{e}");
+    }
+
+    #[test]
+    fn includes() {
+        let d = tmpdir("inc");
+        std::fs::create_dir_all(d.join("sub")).unwrap();
+        std::fs::write(
+            d.join("sub/frag.xml"),
+            r#"<scene version="3.0.0"><bsdf type="diffuse" id="w"/>
+               <shape type="obj"><string name="filename" value="mesh.obj"/></shape></scene>"#,
+        )
+        .unwrap();
+        std::fs::write(d.join("sub/mesh.obj"), "").unwrap();
+        std::fs::write(d.join("sub/one.xml"), r#"<bsdf type="conductor"/>"#).unwrap();
+        let main = scene(
+            r#"<include filename="sub/frag.xml"/>
+               <shape type="sphere"><ref id="w"/><include filename="sub/one.xml"/></shape>"#,
+        );
+        let s = parse_str(
+            &main,
+            &d.join("main.xml"),
+            &ParseOptions::default(),
+            &diag(),
+        )
+        .unwrap();
+        assert_eq!(s.children.len(), 3);
+        let obj = &s.children[1].plugin;
+        assert_eq!(obj.loc.file.as_path(), d.join("sub/frag.xml"));
+        // filename resolves against the folder of the file that contains it.
+        assert_eq!(
+            obj.string_opt("filename").unwrap(),
+            Some(d.join("sub/mesh.obj").to_string_lossy().as_ref())
+        );
+        assert_eq!(s.children[2].plugin.children[1].plugin.kind, "conductor");
+
+        let e = parse_str(
+            &scene("\n<include filename=\"missing.xml\"/>"),
+            &d.join("main.xml"),
+            &ParseOptions::default(),
+            &diag(),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("main.xml:3:") && e.contains("missing.xml"),
+            "{e}"
+        );
+
+        // A cycle is an error, not a stack overflow.
+        std::fs::write(d.join("a.xml"), scene("<include filename=\"b.xml\"/>")).unwrap();
+        std::fs::write(d.join("b.xml"), scene("<include filename=\"a.xml\"/>")).unwrap();
+        let e = parse_file(&d.join("a.xml"), &ParseOptions::default(), &diag())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("cycle") && e.contains("b.xml:2:"), "{e}");
+    }
+
+    #[test]
+    fn path_and_search_folders() {
+        let d = tmpdir("path");
+        std::fs::create_dir_all(d.join("common")).unwrap();
+        std::fs::create_dir_all(d.join("extra")).unwrap();
+        std::fs::write(d.join("common/tex.png"), "").unwrap();
+        std::fs::write(d.join("extra/m.ply"), "").unwrap();
+        let xml = scene(
+            r#"<path value="common"/>
+               <texture type="bitmap"><string name="filename" value="tex.png"/></texture>
+               <shape type="ply"><string name="filename" value="m.ply"/></shape>
+               <shape type="ply"><string name="filename" value="gone.ply"/></shape>"#,
+        );
+        let opts = ParseOptions {
+            search_paths: vec![d.join("extra")],
+            ..Default::default()
+        };
+        let s = parse_str(&xml, &d.join("s.xml"), &opts, &diag()).unwrap();
+        let f = |i: usize| {
+            s.children[i]
+                .plugin
+                .string_opt("filename")
+                .unwrap()
+                .unwrap()
+                .to_string()
+        };
+        assert_eq!(f(0), d.join("common/tex.png").to_string_lossy());
+        assert_eq!(f(1), d.join("extra/m.ply").to_string_lossy());
+        assert_eq!(f(2), d.join("gone.ply").to_string_lossy());
+        let e = parse_str(
+            &scene("<path value=\"nowhere\"/>"),
+            &d.join("s.xml"),
+            &opts,
+            &diag(),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("s.xml:2:"), "{e}");
+    }
+
+    #[test]
+    fn upgrade_of_old_scenes() {
+        let s = ok(r#"<scene version="0.6.0">
+              <default name="sampleCount" value="8"/>
+              <sensor type="perspective">
+                <transform name="toWorld"><lookAt origin="0 0 1" target="0 0 0" up="0 1 0"/></transform>
+                <sampler type="independent"><integer name="sampleCount" value="$sampleCount"/></sampler>
+              </sensor>
+              <bsdf type="dielectric" id="_glass"><float name="intIOR" value="1.5"/>
+                <string name="extIOR" value="air"/></bsdf>
+              <bsdf type="diffuse"><rgb name="diffuseReflectance" value="0.2"/></bsdf>
+              <texture type="bitmap"><float name="uscale" value="2"/><float name="uoffset" value="0.5"/></texture>
+              <shape type="sphere"><ref id="_glass"/></shape>
+            </scene>"#);
+        assert_eq!(s.string_opt("version").unwrap(), Some("0.6.0"));
+        let sensor = &s.children[0].plugin;
+        assert!(sensor.has("to_world"));
+        let t = sensor.transform("to_world").unwrap();
+        assert!(t.point(Vec3::ZERO).abs_diff_eq(Vec3::Z, 1e-6));
+        assert_eq!(sensor.children[0].plugin.int("sample_count", 0).unwrap(), 8);
+        let glass = &s.children[1].plugin;
+        assert_eq!(glass.id.as_deref(), Some("ID_glass__UPGR"));
+        assert_eq!(glass.float("int_ior", 0.0).unwrap(), 1.5);
+        assert_eq!(glass.string_opt("ext_ior").unwrap(), Some("air"));
+        assert_eq!(
+            s.children[2].plugin.rgb_opt("reflectance").unwrap(),
+            Some(Rgb::splat(0.2))
+        );
+        let tex = &s.children[3].plugin;
+        assert!(!tex.has("uscale") && !tex.has("uoffset"));
+        // to_uv = scale(2, 1) * translate(0.5, 0): u → 2 (u + 0.5).
+        let uv = tex.transform("to_uv").unwrap();
+        assert_eq!(uv.point(Vec3::ZERO), Vec3::new(1.0, 0.0, 0.0));
+        assert!(Rc::ptr_eq(
+            &s.children[4].plugin.children[0].plugin,
+            &s.children[1].plugin
+        ));
+        // New scenes are not renamed.
+        let n = ok(&scene(
+            "<integrator type=\"path\"><integer name=\"maxDepth\" value=\"1\"/></integrator>",
+        ));
+        assert!(first(&n).has("maxDepth"));
+    }
+
+    #[test]
+    fn malformed_inputs_name_file_and_line() {
+        // XML syntax error: roxmltree's position.
+        err_at("<scene version=\"3.0.0\">\n<shape type=\"x\">\n</scene>", 3);
+        err_at(&scene("<shap type=\"x\"/>"), 2);
+        err_at(
+            &scene("<shape type=\"x\">\n<float name=\"r\" value=\"abc\"/></shape>"),
+            3,
+        );
+        err_at(
+            &scene("<shape type=\"x\">\n<float name=\"r\" value=\"nan\"/></shape>"),
+            3,
+        );
+        err_at(
+            &scene("<shape type=\"x\">\n<integer name=\"r\" value=\"1.5\"/></shape>"),
+            3,
+        );
+        err_at(
+            &scene("<shape type=\"x\">\n<boolean name=\"r\" value=\"yes\"/></shape>"),
+            3,
+        );
+        err_at(
+            &scene("<shape type=\"x\">\n<point name=\"p\" x=\"inf\"/></shape>"),
+            3,
+        );
+        let e = err_at(
+            &scene("<shape type=\"x\"><transform name=\"t\">\n<matrix value=\"1 0 0 0 0 1 0 0 0 0 nan 0 0 0 0 1\"/></transform></shape>"),
+            3,
+        );
+        assert!(e.contains("<matrix>"), "{e}");
+        let e = err_at(
+            &scene("<shape type=\"x\"><transform name=\"t\">\n<matrix value=\"1 0 0 0 1 0\"/></transform></shape>"),
+            3,
+        );
+        assert!(e.contains("16 or 9"), "{e}");
+        err_at(&scene("<shape type=\"x\"><transform name=\"t\">\n<rotate angle=\"3\"/></transform></shape>"), 3);
+        err_at(
+            &scene("<shape type=\"x\">\n<translate x=\"1\"/></shape>"),
+            3,
+        );
+        err_at(&scene("<shape type=\"x\"><transform name=\"t\">\n<float name=\"a\" value=\"1\"/></transform></shape>"), 3);
+        err_at(
+            &scene("<shape type=\"x\">\n<float name=\"r\" value=\"1\" extra=\"2\"/></shape>"),
+            3,
+        );
+        err_at(&scene("<shape>\n</shape>"), 2);
+        err_at(&scene("<shape type=\"x\">\nstray text</shape>"), 3);
+        err_at("<shape type=\"x\"/>", 1);
+        err_at("<scene version=\"abc\"/>", 1);
+    }
+
+    #[test]
+    fn missing_version_warns() {
+        let d = diag();
+        let s = parse_str(
+            "<scene/>",
+            Path::new("/tmp/v.xml"),
+            &ParseOptions::default(),
+            &d,
+        )
+        .unwrap();
+        assert_eq!(s.string_opt("version").unwrap(), Some("3.0.0"));
+        assert!(d
+            .warnings()
+            .iter()
+            .any(|w| w.contains("v.xml:1:") && w.contains("version")));
+        let strict = ParseOptions {
+            strict: true,
+            ..Default::default()
+        };
+        assert!(parse_str("<scene/>", Path::new("/tmp/v.xml"), &strict, &diag()).is_err());
+    }
+
+    fn scenes_dir() -> Option<PathBuf> {
+        let dir = std::env::var_os("LIGHTCUTS_SCENES")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| {
+                Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/scenes")
+            });
+        dir.is_dir().then_some(dir)
+    }
+
+    fn xml_files(dir: &Path, out: &mut Vec<PathBuf>) {
+        let Ok(rd) = std::fs::read_dir(dir) else {
+            return;
+        };
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                xml_files(&p, out);
+            } else if p.extension().is_some_and(|x| x == "xml") {
+                out.push(p);
+            }
+        }
+    }
+
+    #[test]
+    fn all_shared_scenes_parse() {
+        let Some(dir) = scenes_dir() else {
+            println!("skipping: no scenes folder (set LIGHTCUTS_SCENES)");
+            return;
+        };
+        let mut files = Vec::new();
+        xml_files(&dir, &mut files);
+        assert!(!files.is_empty(), "no .xml under {}", dir.display());
+        // Fragments written for <include> may refer to ids their includer defines; on their
+        // own only that error is acceptable (they are checked in full through the includer).
+        let mut fragments = std::collections::HashSet::new();
+        for f in &files {
+            let text = std::fs::read_to_string(f).unwrap_or_default();
+            for part in text.split("<include").skip(1) {
+                if let Some(name) = part.split('"').nth(1) {
+                    fragments.insert(canonical(&dir_of(f).join(name)));
+                }
+            }
+        }
+        let mut failures = Vec::new();
+        for f in &files {
+            if let Err(e) = parse_file(f, &ParseOptions::default(), &diag()) {
+                let e = e.to_string();
+                if !(fragments.contains(&canonical(f)) && e.contains("unknown id")) {
+                    failures.push(e);
+                }
+            }
+        }
+        assert!(
+            failures.is_empty(),
+            "{} of {} failed:\n{}",
+            failures.len(),
+            files.len(),
+            failures.join("\n")
+        );
     }
 }
