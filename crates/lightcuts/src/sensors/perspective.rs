@@ -86,6 +86,8 @@ pub(super) fn from_plugin(p: &Plugin, width: usize, height: usize) -> Result<Cam
             return Err(p.error(format!("{unsupported} is not supported")));
         }
     }
+    // Mitsuba's perspective sensor accepts (and ignores) a focus distance.
+    p.prop("focus_distance");
     Ok(Camera {
         to_world: p.transform("to_world")?,
         tan_half: Vec2::new(tan_x, tan_x / aspect),
