@@ -1,1 +1,55 @@
-//! Film: pixel filters, EXR/PNG output, image comparison. (Being written.)
+//! Film: pixel reconstruction filters, deterministic sample accumulation, image files (EXR and
+//! PNG out; EXR, PNG, JPEG, HDR in) and image comparison against references.
+
+mod atomic;
+mod compare;
+mod exr;
+mod false_color;
+mod film;
+mod font;
+mod image;
+mod io;
+mod png;
+mod rfilter;
+
+pub use self::compare::{compare, compare_images, relative_errors, write_heatmap, CompareStats};
+pub use self::exr::{read_exr, write_exr};
+pub use self::false_color::{false_color, write_false_color_png};
+pub use self::film::{Film, TileFilm};
+pub use self::image::{Channel, Image};
+pub use self::io::{read_image, write_image};
+pub use self::png::{encode_srgb8, linear_to_srgb, srgb_to_linear, write_png};
+pub use self::rfilter::RFilter;
+
+#[cfg(test)]
+pub(crate) mod test_util {
+    use std::path::PathBuf;
+
+    /// The shared test scenes (`LIGHTCUTS_SCENES`, default `/work/shared/scenes` via the
+    /// manifest dir), or `None` with a message when absent.
+    pub fn scenes_dir() -> Option<PathBuf> {
+        let dir = std::env::var_os("LIGHTCUTS_SCENES")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| {
+                PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/scenes")
+            });
+        if dir.is_dir() {
+            Some(dir)
+        } else {
+            eprintln!(
+                "skipping: scenes folder {} not found (set LIGHTCUTS_SCENES)",
+                dir.display()
+            );
+            None
+        }
+    }
+
+    /// A fresh, empty scratch folder unique to this process and test.
+    pub fn scratch_dir(name: &str) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("lightcuts-film-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("create scratch dir");
+        dir
+    }
+}
