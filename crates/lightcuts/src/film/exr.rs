@@ -183,6 +183,58 @@ mod tests {
     }
 
     #[test]
+    fn reads_half_rgba_and_named_layers() {
+        use exr::prelude::f16;
+        let dir = scratch_dir("exr-layers");
+        let (w, h) = (3, 2);
+        let half = |v: f32| x::FlatSamples::F16(vec![f16::from_f32(v); w * h]);
+        let layer = |name: &str, chans: Vec<(&str, x::FlatSamples)>| {
+            let list = chans
+                .into_iter()
+                .map(|(n, s)| x::AnyChannel::new(n, s))
+                .collect();
+            x::Layer::new(
+                (w, h),
+                x::LayerAttributes::named(name),
+                x::Encoding::FAST_LOSSLESS,
+                x::AnyChannels::sort(list),
+            )
+        };
+        let image = layer(
+            "image",
+            vec![
+                ("R", half(0.5)),
+                ("G", half(0.25)),
+                ("B", half(2.0)),
+                ("A", half(1.0)),
+            ],
+        );
+        let albedo = layer(
+            "albedo",
+            vec![("R", half(0.1)), ("G", half(0.2)), ("B", half(0.3))],
+        );
+        let path = dir.join("layers.exr");
+        x::Image::from_layers(
+            x::ImageAttributes::new(x::IntegerBounds::from_dimensions((w, h))),
+            vec![image, albedo],
+        )
+        .write()
+        .to_file(&path)
+        .expect("write layered EXR");
+        let img = read_exr(&path).expect("read layered EXR");
+        assert_eq!(img.channel("image.A"), Some(&[1.0; 6][..]));
+        assert_eq!(
+            img.channel("albedo.G").map(|d| d[0]),
+            Some(f16::from_f32(0.2).to_f32())
+        );
+        assert_eq!(
+            img.rgb().map(|c| c[5]),
+            Some(crate::color::Rgb::new(0.5, 0.25, 2.0))
+        );
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
     fn reads_mitsuba_and_tungsten_references() {
         let Some(root) = scenes_dir() else { return };
         let mut files = Vec::new();

@@ -285,6 +285,45 @@ mod tests {
     }
 
     #[test]
+    fn merge_order_does_not_change_bits() {
+        let f = RFilter::Gaussian { stddev: 0.5 };
+        let (w, h, tile) = (12, 10, 4);
+        let mut tiles = Vec::new();
+        let base = Film::new(w, h, f);
+        for ty in (0..h).step_by(tile) {
+            for tx in (0..w).step_by(tile) {
+                let mut t = base.tile(tx, ty, tx + tile, ty + tile);
+                let mut rng = Rng::new((ty * w + tx) as u64, 3);
+                for _ in 0..200 {
+                    let p = Vec2::new(
+                        tx as f32 + rng.next_f32() * tile as f32,
+                        ty as f32 + rng.next_f32() * tile as f32,
+                    );
+                    t.add_sample(
+                        p,
+                        Rgb::new(rng.next_f32(), 1e-3 * rng.next_f32(), 1e3 * rng.next_f32()),
+                    );
+                }
+                tiles.push(t);
+            }
+        }
+        let develop = |order: &mut dyn Iterator<Item = &TileFilm>| {
+            let mut film = base.clone();
+            order.for_each(|t| film.merge(t));
+            film.develop()
+                .iter()
+                .map(|c| c.0.map(f32::to_bits))
+                .collect::<Vec<_>>()
+        };
+        let forward = develop(&mut tiles.iter());
+        assert_eq!(forward, develop(&mut tiles.iter().rev()));
+        let mut shuffled: Vec<&TileFilm> = tiles.iter().collect();
+        shuffled.swap(0, 5);
+        shuffled.swap(2, 7);
+        assert_eq!(forward, develop(&mut shuffled.into_iter()));
+    }
+
+    #[test]
     fn box_sample_lands_in_its_pixel_only() {
         let mut film = Film::new(4, 4, RFilter::Box);
         let mut t = film.tile(0, 0, 4, 4);
