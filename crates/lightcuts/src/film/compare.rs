@@ -269,7 +269,7 @@ mod tests {
     fn mask_restricts_statistics() {
         let r = image(4, 1);
         let mut t = r.clone();
-        t[3] = t[3] * 2.0;
+        t[3] *= 2.0;
         let mask = [true, true, true, false];
         let s = compare(&t, &r, 4, 1, Some(&mask));
         assert_eq!(s.pixels, 3);

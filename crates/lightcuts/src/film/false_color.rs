@@ -151,7 +151,7 @@ mod tests {
         assert_eq!((img.width, img.height), (w, h + bar_height(1)));
         // Label pixels are light grey: some must exist in the label rows.
         let r = img.channel("R").expect("R");
-        let label_rows = (h + (GAP + BAR + GAP) * 1)..(h + bar_height(1));
+        let label_rows = (h + GAP + BAR + GAP)..(h + bar_height(1));
         let lit = label_rows
             .flat_map(|y| (0..w).map(move |x| y * w + x))
             .filter(|&i| r[i] > 0.7)

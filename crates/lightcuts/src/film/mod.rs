@@ -1,21 +1,21 @@
 //! Film: pixel reconstruction filters, deterministic sample accumulation, image files (EXR and
 //! PNG out; EXR, PNG, JPEG, HDR in) and image comparison against references.
 
+mod accumulation;
 mod atomic;
 mod compare;
 mod exr;
 mod false_color;
-mod film;
 mod font;
 mod image;
 mod io;
 mod png;
 mod rfilter;
 
+pub use self::accumulation::{Film, TileFilm};
 pub use self::compare::{compare, compare_images, relative_errors, write_heatmap, CompareStats};
 pub use self::exr::{read_exr, write_exr};
 pub use self::false_color::{false_color, write_false_color_png};
-pub use self::film::{Film, TileFilm};
 pub use self::image::{Channel, Image};
 pub use self::io::{read_image, write_image};
 pub use self::png::{encode_srgb8, linear_to_srgb, srgb_to_linear, write_png};

@@ -170,15 +170,13 @@ impl TileFilm {
             return;
         };
         let v = value.0.map(f64::from);
-        for iy in iy0..iy1 {
-            let wy = self.wy[iy - iy0];
-            let row = &mut self.sums[iy * self.w..][..self.w];
-            for ix in ix0..ix1 {
-                let w = wy * self.wx[ix - ix0];
+        for (iy, &wy) in (iy0..iy1).zip(&self.wy) {
+            let row = &mut self.sums[iy * self.w..][ix0..ix1];
+            for (s, &wx) in row.iter_mut().zip(&self.wx) {
+                let w = wy * wx;
                 if w == 0.0 {
                     continue;
                 }
-                let s = &mut row[ix];
                 for k in 0..3 {
                     s[k] = s[k].wrapping_add(to_fixed(w * v[k]));
                 }
@@ -201,7 +199,7 @@ fn weights_1d(
     // Pixels whose centre i + 0.5 lies within r of p.
     let lo = (p - 0.5 - r).ceil().max(origin as f32);
     let hi = ((p - 0.5 + r).floor() + 1.0).min((origin + len) as f32);
-    if !(lo < hi) {
+    if lo >= hi {
         return None;
     }
     let (lo, hi) = (lo as usize, hi as usize);
