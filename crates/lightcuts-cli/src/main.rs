@@ -7,7 +7,7 @@ use std::sync::atomic::AtomicBool;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use lightcuts::film::{self, compare};
+use lightcuts::film;
 use lightcuts::integrators::{Brute, Integrator};
 use lightcuts::lights::{self, LightOptions, PointLights};
 use lightcuts::render::{self, RenderOptions};
@@ -253,7 +253,7 @@ fn write_text_atomic(path: &Path, text: &str) -> Result<()> {
 fn cmd_compare(a: CompareArgs) -> Result<()> {
     let t = film::read_image(&a.test)?;
     let r = film::read_image(&a.reference)?;
-    let s = compare::compare_images(&t, &r)?;
+    let s = film::compare_images(&t, &r)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&s).unwrap_or_default());
     } else {

@@ -3,14 +3,14 @@
 
 mod common;
 
-use lightcuts::film::{self, compare};
+use lightcuts::film::{self, CompareStats};
 
 fn check_against_reference(
     scene_rel: &str,
     reference_rel: &str,
     spp: u32,
     area_samples: usize,
-) -> compare::CompareStats {
+) -> CompareStats {
     let root = common::repo_root();
     let reference = film::read_image(&root.join(reference_rel)).unwrap_or_else(|e| panic!("{e}"));
     let scene = common::load(
@@ -19,7 +19,7 @@ fn check_against_reference(
         Some((reference.width, reference.height)),
     );
     let ours = common::render_brute(&scene, spp, area_samples, 0);
-    let stats = compare::compare_images(&ours, &reference).unwrap_or_else(|e| panic!("{e}"));
+    let stats = film::compare_images(&ours, &reference).unwrap_or_else(|e| panic!("{e}"));
     eprintln!("{scene_rel}: {stats:?}");
     stats
 }
