@@ -21,6 +21,7 @@ import os
 import random
 
 ROOM_X, ROOM_Y, ROOM_Z = 8.0, 3.0, 6.0
+MARGIN = 0.6  # lamps keep this far from the walls
 
 
 def f(x: float) -> str:
@@ -181,12 +182,12 @@ def generate(seed: int) -> str:
     out.append(sphere("ball_table", (3.2, 0.97, 3.1), 0.2, "red"))
     out.append(sphere("ball_floor", (5.4, 0.35, 2.2), 0.35, "green"))
 
-    out.append("\n    <!-- 960 pendant lamps: 40 x 24 jittered grid 0.8-1.0 m below the ceiling. -->\n")
+    out.append("\n    <!-- 960 pendant lamps: 40 x 24 jittered grid 0.8-1.0 m below the ceiling, >= 0.6 m from the walls. -->\n")
     nx, nz = 40, 24
     for j in range(nz):
         for i in range(nx):
-            x = (i + 0.5 + 0.5 * (rng.random() - 0.5)) * ROOM_X / nx
-            z = (j + 0.5 + 0.5 * (rng.random() - 0.5)) * ROOM_Z / nz
+            x = MARGIN + (i + 0.5 + 0.5 * (rng.random() - 0.5)) * (ROOM_X - 2 * MARGIN) / nx
+            z = MARGIN + (j + 0.5 + 0.5 * (rng.random() - 0.5)) * (ROOM_Z - 2 * MARGIN) / nz
             y = ROOM_Y - 0.8 - 0.2 * rng.random()
             c = lamp_colour(rng)
             s = 0.012 * math.exp(rng.uniform(-1.15, 1.15))  # ~10x range, mean ~0.016 W/sr
@@ -194,7 +195,7 @@ def generate(seed: int) -> str:
 
     out.append("\n    <!-- 40 small coloured lamps 0.6 m in front of the back wall at 2.4 m. -->\n")
     for i in range(40):
-        x = 0.3 + i * (ROOM_X - 0.6) / 39
+        x = MARGIN + i * (ROOM_X - 2 * MARGIN) / 39
         hue = i / 40
         c = [0.5 + 0.5 * math.cos(2 * math.pi * (hue + k / 3)) for k in range(3)]
         s = 0.01 * (0.5 + rng.random())

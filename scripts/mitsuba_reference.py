@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import platform
 import re
@@ -75,6 +76,13 @@ class SceneEditor:
     def _integrator(self, max_depth: int) -> ET.Element:
         e = ET.Element("integrator", {"type": "path"})
         ET.SubElement(e, "integer", {"name": "max_depth", "value": str(max_depth)})
+        spp = self.args.spp_per_render
+        if self.args.samples_per_pass and spp and spp > self.args.samples_per_pass:
+            if spp % self.args.samples_per_pass:
+                sys.exit(f"spp per render ({spp}) must be a multiple of samples per pass "
+                         f"({self.args.samples_per_pass})")
+            ET.SubElement(e, "integer", {"name": "samples_per_pass",
+                                         "value": str(self.args.samples_per_pass)})
         return e
 
     def _edit_film(self, film: ET.Element):
@@ -114,6 +122,46 @@ class SceneEditor:
                         s.remove(c)
                 s.insert(0, ET.Element("integer", {"name": "sample_count", "value": str(spp)}))
 
+    def _power_weights(self, root: ET.Element) -> bool:
+        """Set sampling_weight = emitted power (luminance) on point and spot emitters.
+
+        Only changes how Mitsuba picks a light per sample (its default is uniform, 1/N), not
+        the expected image. Point: 4 pi I; spot: 2 pi I (1 - cos(cutoff)). Emitters of other
+        types keep their weight (1) -- mixing them with power weights would be arbitrary, so a
+        warning is printed."""
+        changed = False
+        for em in root.iter("emitter"):
+            t = em.get("type")
+            if t not in ("point", "spot"):
+                self.found.setdefault("unweighted", 0)
+                self.found["unweighted"] += 1
+                continue
+            I, cutoff = None, 20.0
+            for c in em:
+                if c.get("name") == "intensity" and c.tag in ("rgb", "float"):
+                    try:
+                        v = [float(x) for x in re.split(r"[,\s]+", c.get("value", "").strip()) if x]
+                    except ValueError:
+                        v = None
+                    if v:
+                        v = v * 3 if len(v) == 1 else v
+                        I = 0.2126 * v[0] + 0.7152 * v[1] + 0.0722 * v[2]
+                if c.get("name") == "cutoff_angle":
+                    try:
+                        cutoff = float(c.get("value"))
+                    except (TypeError, ValueError):
+                        pass
+            if I is None or I <= 0:
+                continue
+            w = 4 * math.pi * I if t == "point" else 2 * math.pi * I * (1 - math.cos(math.radians(cutoff)))
+            for c in list(em):
+                if c.get("name") == "sampling_weight":
+                    em.remove(c)
+            em.append(ET.Element("float", {"name": "sampling_weight", "value": repr(w)}))
+            changed = True
+            self.found["weighted"] = self.found.get("weighted", 0) + 1
+        return changed
+
     def process(self, path: str, max_depth: int, top: bool) -> str:
         """Return the path to load/include instead of `path` (an edited temp copy or itself)."""
         path = os.path.abspath(path)
@@ -145,6 +193,8 @@ class SceneEditor:
                 else:
                     print(f"warning: include {fn} not found beside {path}; left as is",
                           file=sys.stderr)
+        if self.args.power_weights:
+            changed |= self._power_weights(root)
         if top:
             root.insert(0, self._integrator(max_depth))
             root.insert(0, ET.Element("path", {"value": self.top_dir}))
@@ -182,6 +232,9 @@ def load_scene(mi, args, max_depth: int, spp: int | None):
         scene = mi.load_file(top, **defines)
     finally:
         ed.cleanup()
+    if args.power_weights:
+        print(f"power weights: {ed.found.get('weighted', 0)} point/spot emitters weighted, "
+              f"{ed.found.get('unweighted', 0)} other emitters left at weight 1", file=sys.stderr)
     if ed.found["film"] == 0 and (args.width or args.box_filter):
         print("warning: no <film> found in the top-level sensor(s); size/filter not forced",
               file=sys.stderr)
@@ -251,6 +304,12 @@ def main(argv=None):
     p.add_argument("--height", type=int)
     p.add_argument("--box-filter", action="store_true")
     p.add_argument("--halves", action="store_true")
+    p.add_argument("--power-weights", action="store_true",
+                   help="pick point/spot lights in proportion to their power (sampling_weight); "
+                        "same expected image, less noise with many unequal lights")
+    p.add_argument("--samples-per-pass", type=int, default=None,
+                   help="llvm: render in passes of this many spp (bounds memory; default: "
+                        "about 16M samples per pass, rounded to a power of two)")
     p.add_argument("--threads", type=int, default=None, help="render threads (default: all cores)")
     args = p.parse_args(argv)
     if (args.width is None) != (args.height is None):
@@ -284,6 +343,12 @@ def main(argv=None):
             print(f"llvm_ad_rgb unavailable ({e}); using scalar_rgb", file=sys.stderr)
             variant = "scalar_rgb"
     mi.set_variant(variant)
+    if args.samples_per_pass is None and variant.startswith("llvm"):
+        w, h = args.width or 1024, args.height or 1024   # unknown size: assume large
+        spp_pass = 1
+        while spp_pass * 2 * w * h <= (1 << 24):
+            spp_pass *= 2
+        args.samples_per_pass = spp_pass
     if args.threads:
         try:
             dr.set_thread_count(args.threads)
@@ -300,9 +365,11 @@ def main(argv=None):
         "max_depth": args.max_depth,
         "defines": dict(args.define),
         "box_filter": args.box_filter,
+        "power_weights": args.power_weights,
         "host": platform.node(),
         "cpu_count": os.cpu_count(),
         "threads": args.threads,
+        "samples_per_pass": args.samples_per_pass,
     }
 
     if args.halves:

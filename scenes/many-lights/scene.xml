@@ -264,4007 +264,4007 @@
         <ref id="mat_green"/>
     </shape>
 
-    <!-- 960 pendant lamps: 40 x 24 jittered grid 0.8-1.0 m below the ceiling. -->
+    <!-- 960 pendant lamps: 40 x 24 jittered grid 0.8-1.0 m below the ceiling, >= 0.6 m from the walls. -->
     <emitter type="point">
-        <point name="position" x="0.095" y="2.1581" z="0.0721"/>
+        <point name="position" x="0.6808" y="2.1581" z="0.6576"/>
         <rgb name="intensity" value="0.0047, 0.0045, 0.0043"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.2946" y="2.1199" z="0.1657"/>
+        <point name="position" x="0.8504" y="2.1199" z="0.7325"/>
         <rgb name="intensity" value="0.0069, 0.0017, 0.0014"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.5286" y="2.0864" z="0.1797"/>
+        <point name="position" x="1.0493" y="2.0864" z="0.7438"/>
         <rgb name="intensity" value="0.0067, 0.0052, 0.0035"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.6563" y="2.1677" z="0.1224"/>
+        <point name="position" x="1.1579" y="2.1677" z="0.6979"/>
         <rgb name="intensity" value="0.0049, 0.0047, 0.0045"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.9214" y="2.008" z="0.0659"/>
+        <point name="position" x="1.3832" y="2.008" z="0.6528"/>
         <rgb name="intensity" value="0.0085, 0.0081, 0.0077"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.1335" y="2.1242" z="0.1731"/>
+        <point name="position" x="1.5635" y="2.1242" z="0.7385"/>
         <rgb name="intensity" value="0.0049, 0.0047, 0.0044"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.285" y="2.0631" z="0.1685"/>
+        <point name="position" x="1.6922" y="2.0631" z="0.7348"/>
         <rgb name="intensity" value="0.0198, 0.0225, 0.0264"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.522" y="2.1546" z="0.1492"/>
+        <point name="position" x="1.8937" y="2.1546" z="0.7193"/>
         <rgb name="intensity" value="0.0044, 0.005, 0.0058"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.7388" y="2.0317" z="0.1562"/>
+        <point name="position" x="2.078" y="2.0317" z="0.7249"/>
         <rgb name="intensity" value="0.0062, 0.0048, 0.0032"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.8655" y="2.1527" z="0.175"/>
+        <point name="position" x="2.1857" y="2.1527" z="0.74"/>
         <rgb name="intensity" value="0.0251, 0.0196, 0.0131"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.0787" y="2.0015" z="0.1562"/>
+        <point name="position" x="2.3669" y="2.0015" z="0.7249"/>
         <rgb name="intensity" value="0.0091, 0.0071, 0.0047"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.3233" y="2.1737" z="0.1472"/>
+        <point name="position" x="2.5748" y="2.1737" z="0.7177"/>
         <rgb name="intensity" value="0.0325, 0.0253, 0.0169"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.4909" y="2.0009" z="0.0868"/>
+        <point name="position" x="2.7173" y="2.0009" z="0.6695"/>
         <rgb name="intensity" value="0.0065, 0.002, 0.0059"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.6724" y="2.0968" z="0.1444"/>
+        <point name="position" x="2.8716" y="2.0968" z="0.7155"/>
         <rgb name="intensity" value="0.0048, 0.0037, 0.0025"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9263" y="2.1066" z="0.0901"/>
+        <point name="position" x="3.0874" y="2.1066" z="0.6721"/>
         <rgb name="intensity" value="0.0164, 0.0156, 0.0148"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.127" y="2.1675" z="0.131"/>
+        <point name="position" x="3.2579" y="2.1675" z="0.7048"/>
         <rgb name="intensity" value="0.0115, 0.009, 0.006"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.2858" y="2.1526" z="0.089"/>
+        <point name="position" x="3.3929" y="2.1526" z="0.6712"/>
         <rgb name="intensity" value="0.0049, 0.0055, 0.0065"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.4976" y="2.083" z="0.1656"/>
+        <point name="position" x="3.573" y="2.083" z="0.7325"/>
         <rgb name="intensity" value="0.0203, 0.0193, 0.0182"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.7273" y="2.1512" z="0.0721"/>
+        <point name="position" x="3.7682" y="2.1512" z="0.6577"/>
         <rgb name="intensity" value="0.0177, 0.02, 0.0235"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.8721" y="2.0237" z="0.1544"/>
+        <point name="position" x="3.8913" y="2.0237" z="0.7235"/>
         <rgb name="intensity" value="0.0068, 0.0017, 0.0014"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.0603" y="2.0765" z="0.1345"/>
+        <point name="position" x="4.0513" y="2.0765" z="0.7076"/>
         <rgb name="intensity" value="0.0327, 0.0082, 0.0065"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.2919" y="2.032" z="0.1559"/>
+        <point name="position" x="4.2481" y="2.032" z="0.7247"/>
         <rgb name="intensity" value="0.0041, 0.0032, 0.0022"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.4917" y="2.1117" z="0.0745"/>
+        <point name="position" x="4.4179" y="2.1117" z="0.6596"/>
         <rgb name="intensity" value="0.0243, 0.023, 0.0218"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.7281" y="2.0639" z="0.1227"/>
+        <point name="position" x="4.6189" y="2.0639" z="0.6982"/>
         <rgb name="intensity" value="0.0112, 0.0087, 0.0058"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.909" y="2.1231" z="0.1844"/>
+        <point name="position" x="4.7726" y="2.1231" z="0.7475"/>
         <rgb name="intensity" value="0.0298, 0.0232, 0.0155"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.1471" y="2.139" z="0.0645"/>
+        <point name="position" x="4.975" y="2.139" z="0.6516"/>
         <rgb name="intensity" value="0.0052, 0.0041, 0.0027"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.2981" y="2.1292" z="0.0628"/>
+        <point name="position" x="5.1034" y="2.1292" z="0.6502"/>
         <rgb name="intensity" value="0.0264, 0.0206, 0.0137"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.4548" y="2.1874" z="0.153"/>
+        <point name="position" x="5.2366" y="2.1874" z="0.7224"/>
         <rgb name="intensity" value="0.0044, 0.0035, 0.0023"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.7039" y="2.1072" z="0.1383"/>
+        <point name="position" x="5.4483" y="2.1072" z="0.7107"/>
         <rgb name="intensity" value="0.019, 0.0148, 0.0099"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.867" y="2.0866" z="0.0841"/>
+        <point name="position" x="5.5869" y="2.0866" z="0.6673"/>
         <rgb name="intensity" value="0.0201, 0.0228, 0.0268"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.1238" y="2.1176" z="0.1758"/>
+        <point name="position" x="5.8052" y="2.1176" z="0.7407"/>
         <rgb name="intensity" value="0.0329, 0.0256, 0.0171"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.2717" y="2.1225" z="0.1768"/>
+        <point name="position" x="5.9309" y="2.1225" z="0.7414"/>
         <rgb name="intensity" value="0.0202, 0.0158, 0.0105"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.5166" y="2.1299" z="0.1776"/>
+        <point name="position" x="6.1391" y="2.1299" z="0.7421"/>
         <rgb name="intensity" value="0.0177, 0.0138, 0.0092"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6951" y="2.1401" z="0.0688"/>
+        <point name="position" x="6.2908" y="2.1401" z="0.6551"/>
         <rgb name="intensity" value="0.0048, 0.0038, 0.0025"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.872" y="2.1776" z="0.1737"/>
+        <point name="position" x="6.4412" y="2.1776" z="0.739"/>
         <rgb name="intensity" value="0.0139, 0.0132, 0.0125"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.1052" y="2.1136" z="0.1746"/>
+        <point name="position" x="6.6394" y="2.1136" z="0.7397"/>
         <rgb name="intensity" value="0.0155, 0.0121, 0.0081"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.3305" y="2.0319" z="0.1597"/>
+        <point name="position" x="6.8309" y="2.0319" z="0.7278"/>
         <rgb name="intensity" value="0.0043, 0.0034, 0.0022"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.4873" y="2.0461" z="0.1038"/>
+        <point name="position" x="6.9642" y="2.0461" z="0.683"/>
         <rgb name="intensity" value="0.0151, 0.0171, 0.0202"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.7222" y="2.009" z="0.0858"/>
+        <point name="position" x="7.1639" y="2.009" z="0.6686"/>
         <rgb name="intensity" value="0.0044, 0.0034, 0.0023"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.9261" y="2.0643" z="0.0669"/>
+        <point name="position" x="7.3372" y="2.0643" z="0.6536"/>
         <rgb name="intensity" value="0.0051, 0.0049, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.0979" y="2.0131" z="0.3149"/>
+        <point name="position" x="0.6832" y="2.0131" z="0.8519"/>
         <rgb name="intensity" value="0.0046, 0.0186, 0.0065"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.2837" y="2.0282" z="0.377"/>
+        <point name="position" x="0.8412" y="2.0282" z="0.9016"/>
         <rgb name="intensity" value="0.0272, 0.0212, 0.0142"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.4533" y="2.1575" z="0.4027"/>
+        <point name="position" x="0.9853" y="2.1575" z="0.9222"/>
         <rgb name="intensity" value="0.011, 0.0104, 0.0099"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.7203" y="2.179" z="0.3482"/>
+        <point name="position" x="1.2123" y="2.179" z="0.8785"/>
         <rgb name="intensity" value="0.0096, 0.0075, 0.005"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.8518" y="2.0144" z="0.4263"/>
+        <point name="position" x="1.324" y="2.0144" z="0.9411"/>
         <rgb name="intensity" value="0.0169, 0.0132, 0.0088"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.135" y="2.1976" z="0.3317"/>
+        <point name="position" x="1.5647" y="2.1976" z="0.8653"/>
         <rgb name="intensity" value="0.0045, 0.0035, 0.0023"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.3313" y="2.0624" z="0.3409"/>
+        <point name="position" x="1.7316" y="2.0624" z="0.8727"/>
         <rgb name="intensity" value="0.0094, 0.0074, 0.0049"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.479" y="2.0228" z="0.3205"/>
+        <point name="position" x="1.8571" y="2.0228" z="0.8564"/>
         <rgb name="intensity" value="0.0282, 0.0084, 0.0253"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.6756" y="2.0713" z="0.3646"/>
+        <point name="position" x="2.0242" y="2.0713" z="0.8917"/>
         <rgb name="intensity" value="0.0188, 0.0147, 0.0098"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.9488" y="2.1744" z="0.3743"/>
+        <point name="position" x="2.2565" y="2.1744" z="0.8994"/>
         <rgb name="intensity" value="0.0075, 0.0071, 0.0067"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.0595" y="2.0992" z="0.3647"/>
+        <point name="position" x="2.3506" y="2.0992" z="0.8918"/>
         <rgb name="intensity" value="0.0351, 0.0274, 0.0182"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.2635" y="2.0302" z="0.3195"/>
+        <point name="position" x="2.524" y="2.0302" z="0.8556"/>
         <rgb name="intensity" value="0.0333, 0.026, 0.0173"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.4957" y="2.1961" z="0.3542"/>
+        <point name="position" x="2.7214" y="2.1961" z="0.8833"/>
         <rgb name="intensity" value="0.01, 0.0078, 0.0052"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.7282" y="2.0478" z="0.3807"/>
+        <point name="position" x="2.919" y="2.0478" z="0.9045"/>
         <rgb name="intensity" value="0.0051, 0.0015, 0.0045"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9491" y="2.0281" z="0.4245"/>
+        <point name="position" x="3.1067" y="2.0281" z="0.9396"/>
         <rgb name="intensity" value="0.0138, 0.0131, 0.0124"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.0584" y="2.1241" z="0.3675"/>
+        <point name="position" x="3.1997" y="2.1241" z="0.894"/>
         <rgb name="intensity" value="0.0116, 0.0091, 0.006"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.3215" y="2.1551" z="0.3186"/>
+        <point name="position" x="3.4233" y="2.1551" z="0.8549"/>
         <rgb name="intensity" value="0.0041, 0.0032, 0.0021"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.4795" y="2.025" z="0.3276"/>
+        <point name="position" x="3.5576" y="2.025" z="0.8621"/>
         <rgb name="intensity" value="0.0162, 0.0126, 0.0084"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.6628" y="2.0194" z="0.4111"/>
+        <point name="position" x="3.7134" y="2.0194" z="0.9289"/>
         <rgb name="intensity" value="0.0055, 0.0052, 0.0049"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.9002" y="2.0499" z="0.4311"/>
+        <point name="position" x="3.9151" y="2.0499" z="0.9449"/>
         <rgb name="intensity" value="0.0331, 0.0258, 0.0172"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.1282" y="2.0939" z="0.3375"/>
+        <point name="position" x="4.109" y="2.0939" z="0.87"/>
         <rgb name="intensity" value="0.0089, 0.0101, 0.0119"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.2505" y="2.1373" z="0.3581"/>
+        <point name="position" x="4.2129" y="2.1373" z="0.8865"/>
         <rgb name="intensity" value="0.0123, 0.0096, 0.0064"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.5034" y="2.1467" z="0.3866"/>
+        <point name="position" x="4.4279" y="2.1467" z="0.9093"/>
         <rgb name="intensity" value="0.0135, 0.0128, 0.0121"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.7236" y="2.1828" z="0.3785"/>
+        <point name="position" x="4.615" y="2.1828" z="0.9028"/>
         <rgb name="intensity" value="0.0053, 0.0041, 0.0027"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.8826" y="2.198" z="0.4123"/>
+        <point name="position" x="4.7502" y="2.198" z="0.9298"/>
         <rgb name="intensity" value="0.022, 0.0172, 0.0114"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.0915" y="2.1602" z="0.3487"/>
+        <point name="position" x="4.9278" y="2.1602" z="0.879"/>
         <rgb name="intensity" value="0.0232, 0.0263, 0.0309"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.3462" y="2.1304" z="0.4154"/>
+        <point name="position" x="5.1443" y="2.1304" z="0.9323"/>
         <rgb name="intensity" value="0.0249, 0.0195, 0.013"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.4919" y="2.0317" z="0.3752"/>
+        <point name="position" x="5.2681" y="2.0317" z="0.9001"/>
         <rgb name="intensity" value="0.01, 0.0095, 0.009"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.6952" y="2.0612" z="0.4167"/>
+        <point name="position" x="5.4409" y="2.0612" z="0.9334"/>
         <rgb name="intensity" value="0.0177, 0.0138, 0.0092"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.8604" y="2.0435" z="0.3341"/>
+        <point name="position" x="5.5813" y="2.0435" z="0.8673"/>
         <rgb name="intensity" value="0.009, 0.0085, 0.0081"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.062" y="2.0375" z="0.3897"/>
+        <point name="position" x="5.7527" y="2.0375" z="0.9117"/>
         <rgb name="intensity" value="0.013, 0.0124, 0.0117"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.298" y="2.0633" z="0.4172"/>
+        <point name="position" x="5.9533" y="2.0633" z="0.9337"/>
         <rgb name="intensity" value="0.0108, 0.0084, 0.0056"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.5061" y="2.0165" z="0.3607"/>
+        <point name="position" x="6.1302" y="2.0165" z="0.8886"/>
         <rgb name="intensity" value="0.0101, 0.0079, 0.0052"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.7239" y="2.0573" z="0.4363"/>
+        <point name="position" x="6.3153" y="2.0573" z="0.9491"/>
         <rgb name="intensity" value="0.0148, 0.0116, 0.0077"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.8595" y="2.1735" z="0.3341"/>
+        <point name="position" x="6.4306" y="2.1735" z="0.8673"/>
         <rgb name="intensity" value="0.0042, 0.0033, 0.0022"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.1399" y="2.0117" z="0.3836"/>
+        <point name="position" x="6.6689" y="2.0117" z="0.9069"/>
         <rgb name="intensity" value="0.014, 0.0109, 0.0073"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.2968" y="2.0687" z="0.3231"/>
+        <point name="position" x="6.8022" y="2.0687" z="0.8585"/>
         <rgb name="intensity" value="0.0128, 0.0145, 0.017"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.4747" y="2.0471" z="0.3613"/>
+        <point name="position" x="6.9535" y="2.0471" z="0.889"/>
         <rgb name="intensity" value="0.0148, 0.0116, 0.0077"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.7131" y="2.1373" z="0.3362"/>
+        <point name="position" x="7.1562" y="2.1373" z="0.869"/>
         <rgb name="intensity" value="0.0058, 0.0066, 0.0078"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.9029" y="2.0455" z="0.3314"/>
+        <point name="position" x="7.3175" y="2.0455" z="0.8651"/>
         <rgb name="intensity" value="0.02, 0.0226, 0.0266"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.0627" y="2.0183" z="0.6189"/>
+        <point name="position" x="0.6533" y="2.0183" z="1.0951"/>
         <rgb name="intensity" value="0.0048, 0.0037, 0.0025"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.2532" y="2.0709" z="0.6835"/>
+        <point name="position" x="0.8152" y="2.0709" z="1.1468"/>
         <rgb name="intensity" value="0.0281, 0.022, 0.0146"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.4861" y="2.1573" z="0.5867"/>
+        <point name="position" x="1.0132" y="2.1573" z="1.0694"/>
         <rgb name="intensity" value="0.007, 0.0054, 0.0036"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.6506" y="2.1445" z="0.6389"/>
+        <point name="position" x="1.153" y="2.1445" z="1.1111"/>
         <rgb name="intensity" value="0.0223, 0.0174, 0.0116"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.8735" y="2.0403" z="0.6626"/>
+        <point name="position" x="1.3425" y="2.0403" z="1.1301"/>
         <rgb name="intensity" value="0.0095, 0.0074, 0.0049"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.0873" y="2.1898" z="0.6681"/>
+        <point name="position" x="1.5242" y="2.1898" z="1.1345"/>
         <rgb name="intensity" value="0.005, 0.0057, 0.0067"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.2767" y="2.0019" z="0.5714"/>
+        <point name="position" x="1.6852" y="2.0019" z="1.0571"/>
         <rgb name="intensity" value="0.0153, 0.012, 0.008"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.4702" y="2.1797" z="0.5694"/>
+        <point name="position" x="1.8496" y="2.1797" z="1.0555"/>
         <rgb name="intensity" value="0.0083, 0.0094, 0.011"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.6631" y="2.0476" z="0.5879"/>
+        <point name="position" x="2.0136" y="2.0476" z="1.0703"/>
         <rgb name="intensity" value="0.0051, 0.004, 0.0027"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.9355" y="2.1032" z="0.6084"/>
+        <point name="position" x="2.2452" y="2.1032" z="1.0867"/>
         <rgb name="intensity" value="0.0131, 0.0102, 0.0068"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.142" y="2.0435" z="0.6871"/>
+        <point name="position" x="2.4207" y="2.0435" z="1.1496"/>
         <rgb name="intensity" value="0.0049, 0.0047, 0.0044"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.2871" y="2.1673" z="0.6461"/>
+        <point name="position" x="2.544" y="2.1673" z="1.1169"/>
         <rgb name="intensity" value="0.0313, 0.0244, 0.0163"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.4903" y="2.0567" z="0.5895"/>
+        <point name="position" x="2.7168" y="2.0567" z="1.0716"/>
         <rgb name="intensity" value="0.004, 0.0031, 0.0021"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.693" y="2.1197" z="0.6777"/>
+        <point name="position" x="2.889" y="2.1197" z="1.1422"/>
         <rgb name="intensity" value="0.0098, 0.0076, 0.0051"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.8785" y="2.064" z="0.644"/>
+        <point name="position" x="3.0467" y="2.064" z="1.1152"/>
         <rgb name="intensity" value="0.0193, 0.015, 0.01"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.0849" y="2.0049" z="0.6684"/>
+        <point name="position" x="3.2222" y="2.0049" z="1.1347"/>
         <rgb name="intensity" value="0.0254, 0.0198, 0.0132"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.3029" y="2.1692" z="0.5637"/>
+        <point name="position" x="3.4075" y="2.1692" z="1.0509"/>
         <rgb name="intensity" value="0.0067, 0.0063, 0.006"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.5393" y="2.0018" z="0.5713"/>
+        <point name="position" x="3.6084" y="2.0018" z="1.0571"/>
         <rgb name="intensity" value="0.0176, 0.0167, 0.0158"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.6983" y="2.1196" z="0.6197"/>
+        <point name="position" x="3.7436" y="2.1196" z="1.0958"/>
         <rgb name="intensity" value="0.0042, 0.0033, 0.0022"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.8888" y="2.011" z="0.6727"/>
+        <point name="position" x="3.9055" y="2.011" z="1.1382"/>
         <rgb name="intensity" value="0.0082, 0.0078, 0.0074"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.0958" y="2.1477" z="0.58"/>
+        <point name="position" x="4.0814" y="2.1477" z="1.064"/>
         <rgb name="intensity" value="0.0192, 0.0182, 0.0173"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.2656" y="2.1293" z="0.6109"/>
+        <point name="position" x="4.2258" y="2.1293" z="1.0887"/>
         <rgb name="intensity" value="0.0114, 0.0089, 0.0059"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.4759" y="2.0357" z="0.6763"/>
+        <point name="position" x="4.4045" y="2.0357" z="1.141"/>
         <rgb name="intensity" value="0.0045, 0.006, 0.015"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.662" y="2.0086" z="0.6435"/>
+        <point name="position" x="4.5627" y="2.0086" z="1.1148"/>
         <rgb name="intensity" value="0.0066, 0.0063, 0.0059"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.8612" y="2.1991" z="0.5908"/>
+        <point name="position" x="4.732" y="2.1991" z="1.0726"/>
         <rgb name="intensity" value="0.0128, 0.0099, 0.0066"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.1166" y="2.004" z="0.6678"/>
+        <point name="position" x="4.9491" y="2.004" z="1.1342"/>
         <rgb name="intensity" value="0.0291, 0.0277, 0.0262"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.2582" y="2.198" z="0.5741"/>
+        <point name="position" x="5.0695" y="2.198" z="1.0593"/>
         <rgb name="intensity" value="0.0029, 0.0033, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.5431" y="2.0349" z="0.5893"/>
+        <point name="position" x="5.3116" y="2.0349" z="1.0715"/>
         <rgb name="intensity" value="0.005, 0.0039, 0.0026"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.7462" y="2.1838" z="0.5714"/>
+        <point name="position" x="5.4843" y="2.1838" z="1.0572"/>
         <rgb name="intensity" value="0.0296, 0.0231, 0.0154"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.8919" y="2.0576" z="0.6082"/>
+        <point name="position" x="5.6081" y="2.0576" z="1.0866"/>
         <rgb name="intensity" value="0.0065, 0.0062, 0.0059"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.1221" y="2.1767" z="0.5706"/>
+        <point name="position" x="5.8037" y="2.1767" z="1.0564"/>
         <rgb name="intensity" value="0.0051, 0.0049, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.2875" y="2.0841" z="0.6636"/>
+        <point name="position" x="5.9444" y="2.0841" z="1.1309"/>
         <rgb name="intensity" value="0.0251, 0.0196, 0.013"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.4819" y="2.1232" z="0.6265"/>
+        <point name="position" x="6.1097" y="2.1232" z="1.1012"/>
         <rgb name="intensity" value="0.0214, 0.0204, 0.0193"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.7482" y="2.1881" z="0.6752"/>
+        <point name="position" x="6.336" y="2.1881" z="1.1401"/>
         <rgb name="intensity" value="0.0059, 0.0046, 0.0031"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.8895" y="2.0365" z="0.6655"/>
+        <point name="position" x="6.4561" y="2.0365" z="1.1324"/>
         <rgb name="intensity" value="0.0114, 0.0151, 0.0378"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.0556" y="2.1652" z="0.625"/>
+        <point name="position" x="6.5973" y="2.1652" z="1.1"/>
         <rgb name="intensity" value="0.0103, 0.0098, 0.0093"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.2944" y="2.0558" z="0.5909"/>
+        <point name="position" x="6.8002" y="2.0558" z="1.0727"/>
         <rgb name="intensity" value="0.0046, 0.0044, 0.0042"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.5032" y="2.1942" z="0.5709"/>
+        <point name="position" x="6.9778" y="2.1942" z="1.0568"/>
         <rgb name="intensity" value="0.0069, 0.0054, 0.0036"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.6625" y="2.0288" z="0.5834"/>
+        <point name="position" x="7.1131" y="2.0288" z="1.0667"/>
         <rgb name="intensity" value="0.0326, 0.0309, 0.0293"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.9267" y="2.1807" z="0.6818"/>
+        <point name="position" x="7.3377" y="2.1807" z="1.1454"/>
         <rgb name="intensity" value="0.0131, 0.0102, 0.0068"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.0597" y="2.0927" z="0.9137"/>
+        <point name="position" x="0.6507" y="2.0927" z="1.331"/>
         <rgb name="intensity" value="0.0122, 0.0116, 0.011"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.3219" y="2.0618" z="0.9362"/>
+        <point name="position" x="0.8736" y="2.0618" z="1.349"/>
         <rgb name="intensity" value="0.0048, 0.0038, 0.0025"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.4596" y="2.087" z="0.9165"/>
+        <point name="position" x="0.9907" y="2.087" z="1.3332"/>
         <rgb name="intensity" value="0.0071, 0.0068, 0.0064"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.6816" y="2.0775" z="0.901"/>
+        <point name="position" x="1.1793" y="2.0775" z="1.3208"/>
         <rgb name="intensity" value="0.022, 0.0172, 0.0115"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.9456" y="2.0146" z="0.911"/>
+        <point name="position" x="1.4038" y="2.0146" z="1.3288"/>
         <rgb name="intensity" value="0.0089, 0.0022, 0.0018"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.0672" y="2.1908" z="0.8981"/>
+        <point name="position" x="1.5071" y="2.1908" z="1.3185"/>
         <rgb name="intensity" value="0.0072, 0.0069, 0.0065"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.279" y="2.1645" z="0.8502"/>
+        <point name="position" x="1.6872" y="2.1645" z="1.2801"/>
         <rgb name="intensity" value="0.0088, 0.0068, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.5429" y="2.1008" z="0.8873"/>
+        <point name="position" x="1.9115" y="2.1008" z="1.3098"/>
         <rgb name="intensity" value="0.0125, 0.0097, 0.0065"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.7292" y="2.1442" z="0.8256"/>
+        <point name="position" x="2.0698" y="2.1442" z="1.2605"/>
         <rgb name="intensity" value="0.0051, 0.004, 0.0026"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.8633" y="2.0144" z="0.8219"/>
+        <point name="position" x="2.1838" y="2.0144" z="1.2576"/>
         <rgb name="intensity" value="0.0038, 0.003, 0.002"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.1397" y="2.0849" z="0.8336"/>
+        <point name="position" x="2.4187" y="2.0849" z="1.2669"/>
         <rgb name="intensity" value="0.0032, 0.0036, 0.0043"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.2557" y="2.0237" z="0.8613"/>
+        <point name="position" x="2.5173" y="2.0237" z="1.289"/>
         <rgb name="intensity" value="0.004, 0.0032, 0.0021"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.5425" y="2.1554" z="0.8241"/>
+        <point name="position" x="2.7611" y="2.1554" z="1.2593"/>
         <rgb name="intensity" value="0.0262, 0.0204, 0.0136"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.7303" y="2.0674" z="0.8839"/>
+        <point name="position" x="2.9207" y="2.0674" z="1.3071"/>
         <rgb name="intensity" value="0.024, 0.0188, 0.0125"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9395" y="2.1764" z="0.9062"/>
+        <point name="position" x="3.0986" y="2.1764" z="1.325"/>
         <rgb name="intensity" value="0.0097, 0.0092, 0.0088"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.1" y="2.1474" z="0.8572"/>
+        <point name="position" x="3.235" y="2.1474" z="1.2857"/>
         <rgb name="intensity" value="0.0191, 0.0149, 0.01"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.2506" y="2.1631" z="0.8128"/>
+        <point name="position" x="3.3631" y="2.1631" z="1.2502"/>
         <rgb name="intensity" value="0.0133, 0.0104, 0.0069"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.5397" y="2.1653" z="0.8763"/>
+        <point name="position" x="3.6087" y="2.1653" z="1.3011"/>
         <rgb name="intensity" value="0.0139, 0.0108, 0.0072"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.6552" y="2.1559" z="0.8729"/>
+        <point name="position" x="3.7069" y="2.1559" z="1.2983"/>
         <rgb name="intensity" value="0.0289, 0.0072, 0.0058"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.9069" y="2.0459" z="0.8863"/>
+        <point name="position" x="3.9209" y="2.0459" z="1.309"/>
         <rgb name="intensity" value="0.008, 0.009, 0.0106"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.0838" y="2.1222" z="0.8623"/>
+        <point name="position" x="4.0713" y="2.1222" z="1.2898"/>
         <rgb name="intensity" value="0.0134, 0.0127, 0.0121"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.338" y="2.0818" z="0.8312"/>
+        <point name="position" x="4.2873" y="2.0818" z="1.265"/>
         <rgb name="intensity" value="0.0054, 0.0042, 0.0028"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.4876" y="2.0703" z="0.8604"/>
+        <point name="position" x="4.4144" y="2.0703" z="1.2883"/>
         <rgb name="intensity" value="0.0137, 0.013, 0.0123"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.722" y="2.1329" z="0.9063"/>
+        <point name="position" x="4.6137" y="2.1329" z="1.325"/>
         <rgb name="intensity" value="0.0178, 0.0139, 0.0093"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.9115" y="2.167" z="0.8866"/>
+        <point name="position" x="4.7748" y="2.167" z="1.3092"/>
         <rgb name="intensity" value="0.009, 0.007, 0.0047"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.1462" y="2.0072" z="0.853"/>
+        <point name="position" x="4.9743" y="2.0072" z="1.2824"/>
         <rgb name="intensity" value="0.0144, 0.0136, 0.0129"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.3182" y="2.0577" z="0.8568"/>
+        <point name="position" x="5.1205" y="2.0577" z="1.2854"/>
         <rgb name="intensity" value="0.0065, 0.005, 0.0034"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.5167" y="2.0585" z="0.8232"/>
+        <point name="position" x="5.2892" y="2.0585" z="1.2586"/>
         <rgb name="intensity" value="0.0321, 0.025, 0.0167"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.7403" y="2.0629" z="0.8297"/>
+        <point name="position" x="5.4793" y="2.0629" z="1.2637"/>
         <rgb name="intensity" value="0.0109, 0.0104, 0.0098"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.8628" y="2.1271" z="0.8786"/>
+        <point name="position" x="5.5833" y="2.1271" z="1.3029"/>
         <rgb name="intensity" value="0.0193, 0.0151, 0.01"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.0523" y="2.0788" z="0.8437"/>
+        <point name="position" x="5.7445" y="2.0788" z="1.2749"/>
         <rgb name="intensity" value="0.034, 0.0265, 0.0177"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.2713" y="2.0435" z="0.9351"/>
+        <point name="position" x="5.9306" y="2.0435" z="1.348"/>
         <rgb name="intensity" value="0.0125, 0.0119, 0.0113"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.5311" y="2.1767" z="0.8309"/>
+        <point name="position" x="6.1514" y="2.1767" z="1.2647"/>
         <rgb name="intensity" value="0.0052, 0.0049, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6924" y="2.1889" z="0.8989"/>
+        <point name="position" x="6.2885" y="2.1889" z="1.3191"/>
         <rgb name="intensity" value="0.0073, 0.0018, 0.0015"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.8883" y="2.0146" z="0.8659"/>
+        <point name="position" x="6.455" y="2.0146" z="1.2927"/>
         <rgb name="intensity" value="0.0042, 0.0048, 0.0056"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.1367" y="2.0086" z="0.8921"/>
+        <point name="position" x="6.6662" y="2.0086" z="1.3137"/>
         <rgb name="intensity" value="0.0175, 0.0166, 0.0157"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.2598" y="2.1524" z="0.9132"/>
+        <point name="position" x="6.7708" y="2.1524" z="1.3306"/>
         <rgb name="intensity" value="0.0351, 0.0273, 0.0182"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.5027" y="2.0149" z="0.8498"/>
+        <point name="position" x="6.9773" y="2.0149" z="1.2799"/>
         <rgb name="intensity" value="0.0303, 0.0288, 0.0273"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.7238" y="2.0825" z="0.9275"/>
+        <point name="position" x="7.1653" y="2.0825" z="1.342"/>
         <rgb name="intensity" value="0.0059, 0.0046, 0.0031"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.8862" y="2.1763" z="0.8627"/>
+        <point name="position" x="7.3033" y="2.1763" z="1.2902"/>
         <rgb name="intensity" value="0.0057, 0.0044, 0.003"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.0905" y="2.1946" z="1.1295"/>
+        <point name="position" x="0.6769" y="2.1946" z="1.5036"/>
         <rgb name="intensity" value="0.031, 0.0242, 0.0161"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.3452" y="2.1533" z="1.125"/>
+        <point name="position" x="0.8934" y="2.1533" z="1.5"/>
         <rgb name="intensity" value="0.0111, 0.0126, 0.0148"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.4879" y="2.1261" z="1.0898"/>
+        <point name="position" x="1.0148" y="2.1261" z="1.4718"/>
         <rgb name="intensity" value="0.0127, 0.012, 0.0114"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.7382" y="2.0018" z="1.1764"/>
+        <point name="position" x="1.2275" y="2.0018" z="1.5411"/>
         <rgb name="intensity" value="0.0096, 0.0024, 0.0019"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.9067" y="2.1087" z="1.1854"/>
+        <point name="position" x="1.3707" y="2.1087" z="1.5483"/>
         <rgb name="intensity" value="0.0182, 0.0142, 0.0095"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.1226" y="2.0505" z="1.0952"/>
+        <point name="position" x="1.5542" y="2.0505" z="1.4762"/>
         <rgb name="intensity" value="0.0053, 0.005, 0.0048"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.2984" y="2.1254" z="1.1132"/>
+        <point name="position" x="1.7036" y="2.1254" z="1.4905"/>
         <rgb name="intensity" value="0.027, 0.0211, 0.014"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.5417" y="2.0344" z="1.145"/>
+        <point name="position" x="1.9104" y="2.0344" z="1.516"/>
         <rgb name="intensity" value="0.0052, 0.005, 0.0047"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.6945" y="2.1024" z="1.1097"/>
+        <point name="position" x="2.0404" y="2.1024" z="1.4878"/>
         <rgb name="intensity" value="0.0062, 0.007, 0.0082"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.9299" y="2.1426" z="1.1434"/>
+        <point name="position" x="2.2404" y="2.1426" z="1.5147"/>
         <rgb name="intensity" value="0.0063, 0.006, 0.0057"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.1424" y="2.1312" z="1.0748"/>
+        <point name="position" x="2.4211" y="2.1312" z="1.4599"/>
         <rgb name="intensity" value="0.0173, 0.0164, 0.0156"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.3316" y="2.0545" z="1.1283"/>
+        <point name="position" x="2.5819" y="2.0545" z="1.5027"/>
         <rgb name="intensity" value="0.0092, 0.0088, 0.0083"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.5026" y="2.0914" z="1.1396"/>
+        <point name="position" x="2.7273" y="2.0914" z="1.5117"/>
         <rgb name="intensity" value="0.0155, 0.0175, 0.0206"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.6892" y="2.0895" z="1.1155"/>
+        <point name="position" x="2.8858" y="2.0895" z="1.4924"/>
         <rgb name="intensity" value="0.0041, 0.0032, 0.0021"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9181" y="2.0291" z="1.1096"/>
+        <point name="position" x="3.0804" y="2.0291" z="1.4877"/>
         <rgb name="intensity" value="0.0202, 0.0157, 0.0105"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.0566" y="2.056" z="1.0639"/>
+        <point name="position" x="3.1981" y="2.056" z="1.4511"/>
         <rgb name="intensity" value="0.0221, 0.0172, 0.0115"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.276" y="2.1469" z="1.1254"/>
+        <point name="position" x="3.3846" y="2.1469" z="1.5003"/>
         <rgb name="intensity" value="0.0063, 0.006, 0.0057"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.5471" y="2.1369" z="1.1505"/>
+        <point name="position" x="3.6151" y="2.1369" z="1.5204"/>
         <rgb name="intensity" value="0.0216, 0.0169, 0.0112"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.7113" y="2.1393" z="1.1407"/>
+        <point name="position" x="3.7546" y="2.1393" z="1.5126"/>
         <rgb name="intensity" value="0.0265, 0.0207, 0.0138"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.9375" y="2.1826" z="1.1541"/>
+        <point name="position" x="3.9469" y="2.1826" z="1.5233"/>
         <rgb name="intensity" value="0.0085, 0.0081, 0.0076"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.0644" y="2.1034" z="1.1159"/>
+        <point name="position" x="4.0547" y="2.1034" z="1.4927"/>
         <rgb name="intensity" value="0.0065, 0.0051, 0.0034"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.3256" y="2.1641" z="1.1026"/>
+        <point name="position" x="4.2768" y="2.1641" z="1.4821"/>
         <rgb name="intensity" value="0.006, 0.0057, 0.0054"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.5011" y="2.0869" z="1.072"/>
+        <point name="position" x="4.426" y="2.0869" z="1.4576"/>
         <rgb name="intensity" value="0.0276, 0.0313, 0.0368"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.7054" y="2.0251" z="1.1806"/>
+        <point name="position" x="4.5996" y="2.0251" z="1.5445"/>
         <rgb name="intensity" value="0.0097, 0.0076, 0.005"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.938" y="2.0131" z="1.1427"/>
+        <point name="position" x="4.7973" y="2.0131" z="1.5141"/>
         <rgb name="intensity" value="0.0195, 0.0058, 0.0175"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.0991" y="2.1947" z="1.1857"/>
+        <point name="position" x="4.9343" y="2.1947" z="1.5485"/>
         <rgb name="intensity" value="0.0113, 0.0151, 0.0376"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.3261" y="2.1595" z="1.1752"/>
+        <point name="position" x="5.1272" y="2.1595" z="1.5402"/>
         <rgb name="intensity" value="0.0293, 0.0229, 0.0152"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.5062" y="2.0362" z="1.0769"/>
+        <point name="position" x="5.2802" y="2.0362" z="1.4615"/>
         <rgb name="intensity" value="0.0145, 0.0113, 0.0075"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.6952" y="2.1905" z="1.1217"/>
+        <point name="position" x="5.4409" y="2.1905" z="1.4973"/>
         <rgb name="intensity" value="0.0129, 0.01, 0.0067"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.86" y="2.0571" z="1.1353"/>
+        <point name="position" x="5.581" y="2.0571" z="1.5083"/>
         <rgb name="intensity" value="0.0184, 0.0208, 0.0245"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.0658" y="2.1298" z="1.1566"/>
+        <point name="position" x="5.756" y="2.1298" z="1.5253"/>
         <rgb name="intensity" value="0.0239, 0.0187, 0.0125"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.3339" y="2.1342" z="1.176"/>
+        <point name="position" x="5.9838" y="2.1342" z="1.5408"/>
         <rgb name="intensity" value="0.0042, 0.0048, 0.0057"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.4894" y="2.012" z="1.081"/>
+        <point name="position" x="6.116" y="2.012" z="1.4648"/>
         <rgb name="intensity" value="0.0143, 0.0111, 0.0074"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.7151" y="2.1696" z="1.1591"/>
+        <point name="position" x="6.3079" y="2.1696" z="1.5273"/>
         <rgb name="intensity" value="0.0142, 0.0111, 0.0074"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.9177" y="2.0667" z="1.1542"/>
+        <point name="position" x="6.48" y="2.0667" z="1.5234"/>
         <rgb name="intensity" value="0.0213, 0.0166, 0.0111"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.0698" y="2.164" z="1.1307"/>
+        <point name="position" x="6.6093" y="2.164" z="1.5046"/>
         <rgb name="intensity" value="0.0062, 0.0059, 0.0056"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.3292" y="2.1208" z="1.1125"/>
+        <point name="position" x="6.8299" y="2.1208" z="1.49"/>
         <rgb name="intensity" value="0.0102, 0.0097, 0.0092"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.5329" y="2.146" z="1.1687"/>
+        <point name="position" x="7.003" y="2.146" z="1.535"/>
         <rgb name="intensity" value="0.0321, 0.025, 0.0167"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.6688" y="2.1875" z="1.1276"/>
+        <point name="position" x="7.1185" y="2.1875" z="1.5021"/>
         <rgb name="intensity" value="0.0094, 0.0073, 0.0049"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.8688" y="2.1742" z="1.0634"/>
+        <point name="position" x="7.2885" y="2.1742" z="1.4507"/>
         <rgb name="intensity" value="0.0204, 0.0159, 0.0106"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.1365" y="2.0934" z="1.3343"/>
+        <point name="position" x="0.7161" y="2.0934" z="1.6675"/>
         <rgb name="intensity" value="0.0123, 0.0096, 0.0064"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.2786" y="2.0878" z="1.4305"/>
+        <point name="position" x="0.8368" y="2.0878" z="1.7444"/>
         <rgb name="intensity" value="0.0197, 0.0187, 0.0178"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.4601" y="2.0311" z="1.4266"/>
+        <point name="position" x="0.9911" y="2.0311" z="1.7413"/>
         <rgb name="intensity" value="0.0173, 0.0135, 0.009"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.7356" y="2.0012" z="1.3928"/>
+        <point name="position" x="1.2252" y="2.0012" z="1.7142"/>
         <rgb name="intensity" value="0.0068, 0.0053, 0.0035"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.901" y="2.1601" z="1.3868"/>
+        <point name="position" x="1.3659" y="2.1601" z="1.7094"/>
         <rgb name="intensity" value="0.021, 0.0164, 0.0109"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.1087" y="2.0977" z="1.3185"/>
+        <point name="position" x="1.5424" y="2.0977" z="1.6548"/>
         <rgb name="intensity" value="0.0038, 0.003, 0.002"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.2811" y="2.0093" z="1.3305"/>
+        <point name="position" x="1.689" y="2.0093" z="1.6644"/>
         <rgb name="intensity" value="0.0154, 0.0146, 0.0138"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.4761" y="2.0728" z="1.437"/>
+        <point name="position" x="1.8547" y="2.0728" z="1.7496"/>
         <rgb name="intensity" value="0.0042, 0.0032, 0.0022"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.7246" y="2.185" z="1.384"/>
+        <point name="position" x="2.0659" y="2.185" z="1.7072"/>
         <rgb name="intensity" value="0.0093, 0.0023, 0.0019"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.8594" y="2.1126" z="1.3734"/>
+        <point name="position" x="2.1805" y="2.1126" z="1.6987"/>
         <rgb name="intensity" value="0.0191, 0.0149, 0.0099"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.1132" y="2.1339" z="1.4314"/>
+        <point name="position" x="2.3962" y="2.1339" z="1.7451"/>
         <rgb name="intensity" value="0.0238, 0.0186, 0.0124"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.3065" y="2.1915" z="1.3139"/>
+        <point name="position" x="2.5605" y="2.1915" z="1.6512"/>
         <rgb name="intensity" value="0.0056, 0.0044, 0.0029"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.4505" y="2.1038" z="1.3359"/>
+        <point name="position" x="2.6829" y="2.1038" z="1.6687"/>
         <rgb name="intensity" value="0.0065, 0.005, 0.0034"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.6602" y="2.0417" z="1.3482"/>
+        <point name="position" x="2.8611" y="2.0417" z="1.6786"/>
         <rgb name="intensity" value="0.0045, 0.0051, 0.006"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.891" y="2.1727" z="1.3304"/>
+        <point name="position" x="3.0573" y="2.1727" z="1.6643"/>
         <rgb name="intensity" value="0.0187, 0.0178, 0.0169"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.1022" y="2.1372" z="1.3531"/>
+        <point name="position" x="3.2368" y="2.1372" z="1.6824"/>
         <rgb name="intensity" value="0.0111, 0.0106, 0.01"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.3065" y="2.0956" z="1.419"/>
+        <point name="position" x="3.4105" y="2.0956" z="1.7352"/>
         <rgb name="intensity" value="0.0141, 0.011, 0.0073"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.47" y="2.0336" z="1.4249"/>
+        <point name="position" x="3.5495" y="2.0336" z="1.7399"/>
         <rgb name="intensity" value="0.0061, 0.0058, 0.0055"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.6674" y="2.0112" z="1.3972"/>
+        <point name="position" x="3.7173" y="2.0112" z="1.7178"/>
         <rgb name="intensity" value="0.0066, 0.0062, 0.0059"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.8683" y="2.0588" z="1.3913"/>
+        <point name="position" x="3.888" y="2.0588" z="1.7131"/>
         <rgb name="intensity" value="0.0087, 0.0068, 0.0045"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.1365" y="2.0908" z="1.3752"/>
+        <point name="position" x="4.116" y="2.0908" z="1.7001"/>
         <rgb name="intensity" value="0.0069, 0.0054, 0.0036"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.3153" y="2.1989" z="1.407"/>
+        <point name="position" x="4.268" y="2.1989" z="1.7256"/>
         <rgb name="intensity" value="0.0053, 0.0042, 0.0028"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.4739" y="2.0553" z="1.3724"/>
+        <point name="position" x="4.4028" y="2.0553" z="1.6979"/>
         <rgb name="intensity" value="0.0083, 0.0332, 0.0116"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.6523" y="2.1196" z="1.3434"/>
+        <point name="position" x="4.5544" y="2.1196" z="1.6747"/>
         <rgb name="intensity" value="0.0087, 0.0068, 0.0045"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.9387" y="2.0944" z="1.4134"/>
+        <point name="position" x="4.7979" y="2.0944" z="1.7307"/>
         <rgb name="intensity" value="0.0076, 0.0059, 0.004"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.1402" y="2.0074" z="1.4358"/>
+        <point name="position" x="4.9692" y="2.0074" z="1.7486"/>
         <rgb name="intensity" value="0.0049, 0.0038, 0.0025"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.3233" y="2.1854" z="1.3982"/>
+        <point name="position" x="5.1248" y="2.1854" z="1.7186"/>
         <rgb name="intensity" value="0.004, 0.0038, 0.0036"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.5013" y="2.1079" z="1.4149"/>
+        <point name="position" x="5.2761" y="2.1079" z="1.7319"/>
         <rgb name="intensity" value="0.0042, 0.0033, 0.0022"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.7155" y="2.008" z="1.3821"/>
+        <point name="position" x="5.4582" y="2.008" z="1.7057"/>
         <rgb name="intensity" value="0.0041, 0.0032, 0.0021"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.9003" y="2.16" z="1.4011"/>
+        <point name="position" x="5.6152" y="2.16" z="1.7209"/>
         <rgb name="intensity" value="0.0045, 0.0051, 0.006"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.0984" y="2.15" z="1.396"/>
+        <point name="position" x="5.7836" y="2.15" z="1.7168"/>
         <rgb name="intensity" value="0.0304, 0.0076, 0.0061"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.3149" y="2.1619" z="1.4254"/>
+        <point name="position" x="5.9677" y="2.1619" z="1.7403"/>
         <rgb name="intensity" value="0.0039, 0.0037, 0.0035"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.5424" y="2.0331" z="1.4335"/>
+        <point name="position" x="6.1611" y="2.0331" z="1.7468"/>
         <rgb name="intensity" value="0.0143, 0.0136, 0.0129"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.7433" y="2.046" z="1.3162"/>
+        <point name="position" x="6.3318" y="2.046" z="1.653"/>
         <rgb name="intensity" value="0.0073, 0.0057, 0.0038"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.8501" y="2.16" z="1.3359"/>
+        <point name="position" x="6.4226" y="2.16" z="1.6687"/>
         <rgb name="intensity" value="0.0033, 0.0044, 0.0111"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.1104" y="2.1722" z="1.3894"/>
+        <point name="position" x="6.6439" y="2.1722" z="1.7115"/>
         <rgb name="intensity" value="0.01, 0.0078, 0.0052"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.2896" y="2.0931" z="1.3823"/>
+        <point name="position" x="6.7961" y="2.0931" z="1.7059"/>
         <rgb name="intensity" value="0.0249, 0.0236, 0.0224"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.4951" y="2.0657" z="1.3368"/>
+        <point name="position" x="6.9709" y="2.0657" z="1.6694"/>
         <rgb name="intensity" value="0.0214, 0.0167, 0.0111"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.7321" y="2.1635" z="1.328"/>
+        <point name="position" x="7.1723" y="2.1635" z="1.6624"/>
         <rgb name="intensity" value="0.0365, 0.0347, 0.0329"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.8629" y="2.1385" z="1.4055"/>
+        <point name="position" x="7.2835" y="2.1385" z="1.7244"/>
         <rgb name="intensity" value="0.0187, 0.0146, 0.0097"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.1474" y="2.1715" z="1.572"/>
+        <point name="position" x="0.7253" y="2.1715" z="1.8576"/>
         <rgb name="intensity" value="0.0176, 0.0044, 0.0035"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.292" y="2.1037" z="1.6648"/>
+        <point name="position" x="0.8482" y="2.1037" z="1.9318"/>
         <rgb name="intensity" value="0.0103, 0.0098, 0.0093"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.4737" y="2.0512" z="1.5996"/>
+        <point name="position" x="1.0027" y="2.0512" z="1.8797"/>
         <rgb name="intensity" value="0.0044, 0.0041, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.6744" y="2.0248" z="1.566"/>
+        <point name="position" x="1.1732" y="2.0248" z="1.8528"/>
         <rgb name="intensity" value="0.0086, 0.0098, 0.0115"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.9307" y="2.1187" z="1.6123"/>
+        <point name="position" x="1.3911" y="2.1187" z="1.8898"/>
         <rgb name="intensity" value="0.0116, 0.0131, 0.0155"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.0573" y="2.0166" z="1.5811"/>
+        <point name="position" x="1.4987" y="2.0166" z="1.8649"/>
         <rgb name="intensity" value="0.0053, 0.0071, 0.0178"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.2741" y="2.1133" z="1.649"/>
+        <point name="position" x="1.683" y="2.1133" z="1.9192"/>
         <rgb name="intensity" value="0.0229, 0.0217, 0.0206"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.5014" y="2.1649" z="1.5955"/>
+        <point name="position" x="1.8762" y="2.1649" z="1.8764"/>
         <rgb name="intensity" value="0.0075, 0.01, 0.0249"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.7132" y="2.1473" z="1.6667"/>
+        <point name="position" x="2.0563" y="2.1473" z="1.9334"/>
         <rgb name="intensity" value="0.0087, 0.0083, 0.0079"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.9247" y="2.0009" z="1.5784"/>
+        <point name="position" x="2.236" y="2.0009" z="1.8627"/>
         <rgb name="intensity" value="0.0269, 0.0255, 0.0242"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.1335" y="2.0018" z="1.6397"/>
+        <point name="position" x="2.4135" y="2.0018" z="1.9117"/>
         <rgb name="intensity" value="0.0182, 0.0173, 0.0164"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.2838" y="2.0943" z="1.5895"/>
+        <point name="position" x="2.5413" y="2.0943" z="1.8716"/>
         <rgb name="intensity" value="0.0078, 0.0023, 0.007"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.5418" y="2.139" z="1.6731"/>
+        <point name="position" x="2.7605" y="2.139" z="1.9385"/>
         <rgb name="intensity" value="0.0048, 0.0046, 0.0043"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.735" y="2.1534" z="1.6831"/>
+        <point name="position" x="2.9247" y="2.1534" z="1.9465"/>
         <rgb name="intensity" value="0.016, 0.0125, 0.0083"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9218" y="2.1753" z="1.605"/>
+        <point name="position" x="3.0835" y="2.1753" z="1.884"/>
         <rgb name="intensity" value="0.009, 0.007, 0.0047"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.0507" y="2.0442" z="1.619"/>
+        <point name="position" x="3.1931" y="2.0442" z="1.8952"/>
         <rgb name="intensity" value="0.0131, 0.0148, 0.0175"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.2543" y="2.1455" z="1.6152"/>
+        <point name="position" x="3.3662" y="2.1455" z="1.8922"/>
         <rgb name="intensity" value="0.0052, 0.004, 0.0027"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.4629" y="2.1203" z="1.6363"/>
+        <point name="position" x="3.5435" y="2.1203" z="1.9091"/>
         <rgb name="intensity" value="0.0043, 0.0041, 0.0038"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.7452" y="2.0648" z="1.6371"/>
+        <point name="position" x="3.7834" y="2.0648" z="1.9097"/>
         <rgb name="intensity" value="0.0346, 0.027, 0.018"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.9419" y="2.0591" z="1.6251"/>
+        <point name="position" x="3.9506" y="2.0591" z="1.9001"/>
         <rgb name="intensity" value="0.0042, 0.0033, 0.0022"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.094" y="2.0735" z="1.6504"/>
+        <point name="position" x="4.0799" y="2.0735" z="1.9203"/>
         <rgb name="intensity" value="0.0089, 0.007, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.2896" y="2.0968" z="1.6806"/>
+        <point name="position" x="4.2462" y="2.0968" z="1.9445"/>
         <rgb name="intensity" value="0.0231, 0.018, 0.012"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.519" y="2.1987" z="1.6208"/>
+        <point name="position" x="4.4411" y="2.1987" z="1.8967"/>
         <rgb name="intensity" value="0.0101, 0.0115, 0.0135"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.7327" y="2.1035" z="1.5748"/>
+        <point name="position" x="4.6228" y="2.1035" z="1.8598"/>
         <rgb name="intensity" value="0.0323, 0.0252, 0.0168"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.9268" y="2.0831" z="1.6613"/>
+        <point name="position" x="4.7878" y="2.0831" z="1.9291"/>
         <rgb name="intensity" value="0.0064, 0.005, 0.0034"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.073" y="2.1985" z="1.5702"/>
+        <point name="position" x="4.9121" y="2.1985" z="1.8562"/>
         <rgb name="intensity" value="0.0364, 0.0284, 0.0189"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.3128" y="2.1304" z="1.6815"/>
+        <point name="position" x="5.1159" y="2.1304" z="1.9452"/>
         <rgb name="intensity" value="0.0068, 0.0053, 0.0035"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.4813" y="2.1057" z="1.5949"/>
+        <point name="position" x="5.2591" y="2.1057" z="1.8759"/>
         <rgb name="intensity" value="0.0169, 0.0132, 0.0088"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.6981" y="2.1351" z="1.6843"/>
+        <point name="position" x="5.4434" y="2.1351" z="1.9474"/>
         <rgb name="intensity" value="0.0083, 0.0094, 0.011"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.8647" y="2.1544" z="1.5685"/>
+        <point name="position" x="5.585" y="2.1544" z="1.8548"/>
         <rgb name="intensity" value="0.0122, 0.0095, 0.0063"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.0659" y="2.1295" z="1.6702"/>
+        <point name="position" x="5.756" y="2.1295" z="1.9362"/>
         <rgb name="intensity" value="0.0326, 0.0309, 0.0293"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.2802" y="2.1393" z="1.6764"/>
+        <point name="position" x="5.9382" y="2.1393" z="1.9411"/>
         <rgb name="intensity" value="0.0235, 0.0183, 0.0122"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.4605" y="2.0568" z="1.5649"/>
+        <point name="position" x="6.0914" y="2.0568" z="1.8519"/>
         <rgb name="intensity" value="0.0035, 0.004, 0.0047"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.7299" y="2.1979" z="1.5889"/>
+        <point name="position" x="6.3204" y="2.1979" z="1.8712"/>
         <rgb name="intensity" value="0.0055, 0.0052, 0.005"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.9296" y="2.148" z="1.6197"/>
+        <point name="position" x="6.4902" y="2.148" z="1.8958"/>
         <rgb name="intensity" value="0.0137, 0.0107, 0.0071"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.0508" y="2.1283" z="1.6264"/>
+        <point name="position" x="6.5932" y="2.1283" z="1.9011"/>
         <rgb name="intensity" value="0.0214, 0.0167, 0.0111"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.3108" y="2.1868" z="1.5886"/>
+        <point name="position" x="6.8142" y="2.1868" z="1.8709"/>
         <rgb name="intensity" value="0.0328, 0.0312, 0.0296"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.4754" y="2.1475" z="1.6495"/>
+        <point name="position" x="6.9541" y="2.1475" z="1.9196"/>
         <rgb name="intensity" value="0.0091, 0.0086, 0.0081"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.7119" y="2.1838" z="1.6398"/>
+        <point name="position" x="7.1551" y="2.1838" z="1.9118"/>
         <rgb name="intensity" value="0.0148, 0.0168, 0.0197"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.9157" y="2.1942" z="1.5895"/>
+        <point name="position" x="7.3284" y="2.1942" z="1.8716"/>
         <rgb name="intensity" value="0.0205, 0.0195, 0.0185"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.1497" y="2.0376" z="1.8364"/>
+        <point name="position" x="0.7273" y="2.0376" z="2.0692"/>
         <rgb name="intensity" value="0.0362, 0.0344, 0.0326"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.2622" y="2.1837" z="1.8287"/>
+        <point name="position" x="0.8229" y="2.1837" z="2.0629"/>
         <rgb name="intensity" value="0.0166, 0.0188, 0.0221"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.4554" y="2.1979" z="1.8379"/>
+        <point name="position" x="0.9871" y="2.1979" z="2.0704"/>
         <rgb name="intensity" value="0.0368, 0.0287, 0.0192"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.6777" y="2.1264" z="1.9189"/>
+        <point name="position" x="1.1761" y="2.1264" z="2.1351"/>
         <rgb name="intensity" value="0.0091, 0.0071, 0.0047"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.9059" y="2.1359" z="1.8606"/>
+        <point name="position" x="1.37" y="2.1359" z="2.0885"/>
         <rgb name="intensity" value="0.0211, 0.0165, 0.011"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.0876" y="2.0669" z="1.8521"/>
+        <point name="position" x="1.5245" y="2.0669" z="2.0817"/>
         <rgb name="intensity" value="0.0096, 0.0075, 0.005"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.3187" y="2.1462" z="1.8471"/>
+        <point name="position" x="1.7209" y="2.1462" z="2.0777"/>
         <rgb name="intensity" value="0.019, 0.018, 0.0171"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.5081" y="2.1874" z="1.8538"/>
+        <point name="position" x="1.8819" y="2.1874" z="2.083"/>
         <rgb name="intensity" value="0.0153, 0.0146, 0.0138"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.7097" y="2.1049" z="1.9191"/>
+        <point name="position" x="2.0533" y="2.1049" z="2.1353"/>
         <rgb name="intensity" value="0.0071, 0.008, 0.0094"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.8538" y="2.0012" z="1.8991"/>
+        <point name="position" x="2.1757" y="2.0012" z="2.1193"/>
         <rgb name="intensity" value="0.006, 0.0046, 0.0031"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.1476" y="2.159" z="1.8908"/>
+        <point name="position" x="2.4255" y="2.159" z="2.1127"/>
         <rgb name="intensity" value="0.0087, 0.0083, 0.0079"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.2761" y="2.1204" z="1.8924"/>
+        <point name="position" x="2.5347" y="2.1204" z="2.1139"/>
         <rgb name="intensity" value="0.0258, 0.0201, 0.0134"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.5468" y="2.0809" z="1.9299"/>
+        <point name="position" x="2.7648" y="2.0809" z="2.1439"/>
         <rgb name="intensity" value="0.0148, 0.0115, 0.0077"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.7219" y="2.1773" z="1.813"/>
+        <point name="position" x="2.9136" y="2.1773" z="2.0504"/>
         <rgb name="intensity" value="0.0261, 0.0204, 0.0136"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9095" y="2.0115" z="1.8578"/>
+        <point name="position" x="3.0731" y="2.0115" z="2.0863"/>
         <rgb name="intensity" value="0.0042, 0.0047, 0.0055"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.095" y="2.0405" z="1.8132"/>
+        <point name="position" x="3.2307" y="2.0405" z="2.0505"/>
         <rgb name="intensity" value="0.0286, 0.0223, 0.0149"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.2939" y="2.0566" z="1.8423"/>
+        <point name="position" x="3.3998" y="2.0566" z="2.0738"/>
         <rgb name="intensity" value="0.0246, 0.0192, 0.0128"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.4911" y="2.1629" z="1.8761"/>
+        <point name="position" x="3.5675" y="2.1629" z="2.1009"/>
         <rgb name="intensity" value="0.0105, 0.0026, 0.0021"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.6727" y="2.0458" z="1.9157"/>
+        <point name="position" x="3.7218" y="2.0458" z="2.1326"/>
         <rgb name="intensity" value="0.0051, 0.0049, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.8729" y="2.1212" z="1.885"/>
+        <point name="position" x="3.892" y="2.1212" z="2.108"/>
         <rgb name="intensity" value="0.0292, 0.0228, 0.0152"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.0766" y="2.109" z="1.9291"/>
+        <point name="position" x="4.0651" y="2.109" z="2.1433"/>
         <rgb name="intensity" value="0.005, 0.0039, 0.0026"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.3493" y="2.1505" z="1.8459"/>
+        <point name="position" x="4.2969" y="2.1505" z="2.0767"/>
         <rgb name="intensity" value="0.0115, 0.0089, 0.006"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.4878" y="2.0523" z="1.857"/>
+        <point name="position" x="4.4146" y="2.0523" z="2.0856"/>
         <rgb name="intensity" value="0.0029, 0.0032, 0.0038"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.6637" y="2.1165" z="1.9154"/>
+        <point name="position" x="4.5641" y="2.1165" z="2.1323"/>
         <rgb name="intensity" value="0.0052, 0.0059, 0.0069"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.9227" y="2.1344" z="1.8224"/>
+        <point name="position" x="4.7843" y="2.1344" z="2.0579"/>
         <rgb name="intensity" value="0.0085, 0.0066, 0.0044"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.0675" y="2.1941" z="1.9347"/>
+        <point name="position" x="4.9074" y="2.1941" z="2.1478"/>
         <rgb name="intensity" value="0.037, 0.0288, 0.0192"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.2818" y="2.0811" z="1.8241"/>
+        <point name="position" x="5.0896" y="2.0811" z="2.0593"/>
         <rgb name="intensity" value="0.0277, 0.0263, 0.0249"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.4848" y="2.1744" z="1.8544"/>
+        <point name="position" x="5.2621" y="2.1744" z="2.0835"/>
         <rgb name="intensity" value="0.0152, 0.0119, 0.0079"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.6858" y="2.0075" z="1.9323"/>
+        <point name="position" x="5.4329" y="2.0075" z="2.1459"/>
         <rgb name="intensity" value="0.0173, 0.0135, 0.009"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.9333" y="2.1172" z="1.8747"/>
+        <point name="position" x="5.6433" y="2.1172" z="2.0998"/>
         <rgb name="intensity" value="0.0115, 0.0109, 0.0103"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.1388" y="2.069" z="1.8163"/>
+        <point name="position" x="5.818" y="2.069" z="2.053"/>
         <rgb name="intensity" value="0.0078, 0.0089, 0.0104"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.3274" y="2.1593" z="1.933"/>
+        <point name="position" x="5.9783" y="2.1593" z="2.1464"/>
         <rgb name="intensity" value="0.025, 0.0195, 0.013"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.4553" y="2.0341" z="1.8201"/>
+        <point name="position" x="6.087" y="2.0341" z="2.0561"/>
         <rgb name="intensity" value="0.0055, 0.0052, 0.0049"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6864" y="2.1929" z="1.8207"/>
+        <point name="position" x="6.2834" y="2.1929" z="2.0566"/>
         <rgb name="intensity" value="0.0272, 0.0212, 0.0141"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.9485" y="2.1245" z="1.842"/>
+        <point name="position" x="6.5062" y="2.1245" z="2.0736"/>
         <rgb name="intensity" value="0.0273, 0.0259, 0.0246"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.0558" y="2.1209" z="1.9027"/>
+        <point name="position" x="6.5975" y="2.1209" z="2.1221"/>
         <rgb name="intensity" value="0.0181, 0.0142, 0.0094"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.3345" y="2.0906" z="1.9133"/>
+        <point name="position" x="6.8344" y="2.0906" z="2.1306"/>
         <rgb name="intensity" value="0.0148, 0.0116, 0.0077"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.5338" y="2.1445" z="1.8543"/>
+        <point name="position" x="7.0037" y="2.1445" z="2.0834"/>
         <rgb name="intensity" value="0.0071, 0.0055, 0.0037"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.6593" y="2.0956" z="1.8227"/>
+        <point name="position" x="7.1104" y="2.0956" z="2.0582"/>
         <rgb name="intensity" value="0.0075, 0.0071, 0.0067"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.9324" y="2.1071" z="1.8464"/>
+        <point name="position" x="7.3425" y="2.1071" z="2.0771"/>
         <rgb name="intensity" value="0.0052, 0.004, 0.0027"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.0926" y="2.0536" z="2.1632"/>
+        <point name="position" x="0.6787" y="2.0536" z="2.3306"/>
         <rgb name="intensity" value="0.0113, 0.0088, 0.0059"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.3279" y="2.1312" z="2.1614"/>
+        <point name="position" x="0.8787" y="2.1312" z="2.3291"/>
         <rgb name="intensity" value="0.0077, 0.0023, 0.0069"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.4946" y="2.1341" z="2.1629"/>
+        <point name="position" x="1.0204" y="2.1341" z="2.3303"/>
         <rgb name="intensity" value="0.0076, 0.0086, 0.0101"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.7023" y="2.0938" z="2.1819"/>
+        <point name="position" x="1.1969" y="2.0938" z="2.3455"/>
         <rgb name="intensity" value="0.0165, 0.0129, 0.0086"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.9451" y="2.0617" z="2.0744"/>
+        <point name="position" x="1.4033" y="2.0617" z="2.2595"/>
         <rgb name="intensity" value="0.0134, 0.0105, 0.007"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.1311" y="2.1291" z="2.1281"/>
+        <point name="position" x="1.5615" y="2.1291" z="2.3025"/>
         <rgb name="intensity" value="0.0057, 0.0045, 0.003"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.3382" y="2.0515" z="2.1591"/>
+        <point name="position" x="1.7375" y="2.0515" z="2.3273"/>
         <rgb name="intensity" value="0.0303, 0.0288, 0.0273"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.5415" y="2.1356" z="2.1762"/>
+        <point name="position" x="1.9103" y="2.1356" z="2.3409"/>
         <rgb name="intensity" value="0.0101, 0.0096, 0.0091"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.7185" y="2.0806" z="2.1113"/>
+        <point name="position" x="2.0607" y="2.0806" z="2.2891"/>
         <rgb name="intensity" value="0.0271, 0.0308, 0.0362"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.9328" y="2.0087" z="2.1028"/>
+        <point name="position" x="2.2429" y="2.0087" z="2.2822"/>
         <rgb name="intensity" value="0.0091, 0.0103, 0.0121"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.0563" y="2.0095" z="2.1292"/>
+        <point name="position" x="2.3479" y="2.0095" z="2.3034"/>
         <rgb name="intensity" value="0.0045, 0.0043, 0.0041"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.3102" y="2.1841" z="2.1299"/>
+        <point name="position" x="2.5637" y="2.1841" z="2.3039"/>
         <rgb name="intensity" value="0.032, 0.0304, 0.0288"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.5239" y="2.0773" z="2.1773"/>
+        <point name="position" x="2.7453" y="2.0773" z="2.3419"/>
         <rgb name="intensity" value="0.0239, 0.0227, 0.0215"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.6931" y="2.1002" z="2.1575"/>
+        <point name="position" x="2.8891" y="2.1002" z="2.326"/>
         <rgb name="intensity" value="0.0132, 0.0125, 0.0119"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9343" y="2.1919" z="2.1572"/>
+        <point name="position" x="3.0941" y="2.1919" z="2.3257"/>
         <rgb name="intensity" value="0.0235, 0.0184, 0.0122"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.1339" y="2.0016" z="2.1107"/>
+        <point name="position" x="3.2638" y="2.0016" z="2.2886"/>
         <rgb name="intensity" value="0.0275, 0.0215, 0.0143"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.2673" y="2.144" z="2.0874"/>
+        <point name="position" x="3.3772" y="2.144" z="2.2699"/>
         <rgb name="intensity" value="0.0079, 0.0089, 0.0105"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.5291" y="2.1674" z="2.157"/>
+        <point name="position" x="3.5998" y="2.1674" z="2.3256"/>
         <rgb name="intensity" value="0.0351, 0.0274, 0.0183"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.7407" y="2.1227" z="2.1487"/>
+        <point name="position" x="3.7796" y="2.1227" z="2.319"/>
         <rgb name="intensity" value="0.006, 0.0047, 0.0031"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.9003" y="2.086" z="2.1244"/>
+        <point name="position" x="3.9153" y="2.086" z="2.2995"/>
         <rgb name="intensity" value="0.0135, 0.0128, 0.0121"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.1198" y="2.1688" z="2.1195"/>
+        <point name="position" x="4.1018" y="2.1688" z="2.2956"/>
         <rgb name="intensity" value="0.0061, 0.0058, 0.0055"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.3194" y="2.0404" z="2.1344"/>
+        <point name="position" x="4.2715" y="2.0404" z="2.3075"/>
         <rgb name="intensity" value="0.0069, 0.0053, 0.0036"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.4795" y="2.0144" z="2.1591"/>
+        <point name="position" x="4.4075" y="2.0144" z="2.3273"/>
         <rgb name="intensity" value="0.007, 0.0055, 0.0036"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.6792" y="2.1494" z="2.172"/>
+        <point name="position" x="4.5773" y="2.1494" z="2.3376"/>
         <rgb name="intensity" value="0.0213, 0.0202, 0.0192"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.8741" y="2.0949" z="2.1432"/>
+        <point name="position" x="4.743" y="2.0949" z="2.3145"/>
         <rgb name="intensity" value="0.0252, 0.024, 0.0227"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.0508" y="2.0791" z="2.1372"/>
+        <point name="position" x="4.8932" y="2.0791" z="2.3098"/>
         <rgb name="intensity" value="0.0179, 0.0139, 0.0093"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.3169" y="2.1837" z="2.1471"/>
+        <point name="position" x="5.1193" y="2.1837" z="2.3177"/>
         <rgb name="intensity" value="0.0275, 0.0214, 0.0143"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.4991" y="2.0697" z="2.1385"/>
+        <point name="position" x="5.2743" y="2.0697" z="2.3108"/>
         <rgb name="intensity" value="0.0086, 0.0097, 0.0114"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.6626" y="2.1255" z="2.0713"/>
+        <point name="position" x="5.4132" y="2.1255" z="2.2571"/>
         <rgb name="intensity" value="0.009, 0.0086, 0.0081"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.9127" y="2.1817" z="2.1093"/>
+        <point name="position" x="5.6258" y="2.1817" z="2.2875"/>
         <rgb name="intensity" value="0.0121, 0.0095, 0.0063"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.0878" y="2.0296" z="2.1733"/>
+        <point name="position" x="5.7746" y="2.0296" z="2.3387"/>
         <rgb name="intensity" value="0.0092, 0.0071, 0.0048"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.2609" y="2.1552" z="2.1691"/>
+        <point name="position" x="5.9218" y="2.1552" z="2.3353"/>
         <rgb name="intensity" value="0.0041, 0.0039, 0.0037"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.5378" y="2.1817" z="2.1284"/>
+        <point name="position" x="6.1571" y="2.1817" z="2.3027"/>
         <rgb name="intensity" value="0.008, 0.0062, 0.0041"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.7207" y="2.075" z="2.1502"/>
+        <point name="position" x="6.3126" y="2.075" z="2.3202"/>
         <rgb name="intensity" value="0.0114, 0.0108, 0.0103"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.9361" y="2.1371" z="2.1069"/>
+        <point name="position" x="6.4957" y="2.1371" z="2.2855"/>
         <rgb name="intensity" value="0.0146, 0.0139, 0.0131"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.1333" y="2.0965" z="2.1666"/>
+        <point name="position" x="6.6633" y="2.0965" z="2.3332"/>
         <rgb name="intensity" value="0.0145, 0.0164, 0.0193"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.2984" y="2.1846" z="2.1132"/>
+        <point name="position" x="6.8036" y="2.1846" z="2.2905"/>
         <rgb name="intensity" value="0.0073, 0.0069, 0.0066"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.5241" y="2.1327" z="2.179"/>
+        <point name="position" x="6.9955" y="2.1327" z="2.3432"/>
         <rgb name="intensity" value="0.0121, 0.0137, 0.0161"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.6718" y="2.1139" z="2.181"/>
+        <point name="position" x="7.121" y="2.1139" z="2.3448"/>
         <rgb name="intensity" value="0.0065, 0.0051, 0.0034"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.8556" y="2.1903" z="2.1282"/>
+        <point name="position" x="7.2773" y="2.1903" z="2.3026"/>
         <rgb name="intensity" value="0.0138, 0.0157, 0.0184"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.1472" y="2.0931" z="2.3829"/>
+        <point name="position" x="0.7251" y="2.0931" z="2.5063"/>
         <rgb name="intensity" value="0.0081, 0.0063, 0.0042"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.3165" y="2.1181" z="2.3175"/>
+        <point name="position" x="0.869" y="2.1181" z="2.454"/>
         <rgb name="intensity" value="0.0149, 0.0116, 0.0077"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.5227" y="2.1371" z="2.3793"/>
+        <point name="position" x="1.0443" y="2.1371" z="2.5034"/>
         <rgb name="intensity" value="0.0287, 0.0224, 0.0149"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.7397" y="2.1591" z="2.3594"/>
+        <point name="position" x="1.2287" y="2.1591" z="2.4875"/>
         <rgb name="intensity" value="0.0224, 0.0213, 0.0202"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.9009" y="2.1363" z="2.4145"/>
+        <point name="position" x="1.3658" y="2.1363" z="2.5316"/>
         <rgb name="intensity" value="0.0235, 0.0266, 0.0313"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.0662" y="2.1928" z="2.402"/>
+        <point name="position" x="1.5063" y="2.1928" z="2.5216"/>
         <rgb name="intensity" value="0.0057, 0.0054, 0.0051"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.269" y="2.1081" z="2.3796"/>
+        <point name="position" x="1.6786" y="2.1081" z="2.5036"/>
         <rgb name="intensity" value="0.0061, 0.0058, 0.0055"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.4705" y="2.0967" z="2.4261"/>
+        <point name="position" x="1.8499" y="2.0967" z="2.5409"/>
         <rgb name="intensity" value="0.0032, 0.0037, 0.0043"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.7366" y="2.086" z="2.3222"/>
+        <point name="position" x="2.0761" y="2.086" z="2.4578"/>
         <rgb name="intensity" value="0.0082, 0.0064, 0.0043"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.8639" y="2.1733" z="2.3456"/>
+        <point name="position" x="2.1844" y="2.1733" z="2.4765"/>
         <rgb name="intensity" value="0.0047, 0.0053, 0.0062"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.0852" y="2.1221" z="2.3566"/>
+        <point name="position" x="2.3724" y="2.1221" z="2.4852"/>
         <rgb name="intensity" value="0.021, 0.02, 0.0189"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.32" y="2.1383" z="2.3651"/>
+        <point name="position" x="2.572" y="2.1383" z="2.4921"/>
         <rgb name="intensity" value="0.013, 0.0147, 0.0173"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.5174" y="2.1949" z="2.356"/>
+        <point name="position" x="2.7398" y="2.1949" z="2.4848"/>
         <rgb name="intensity" value="0.0087, 0.0068, 0.0045"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.6601" y="2.0101" z="2.3158"/>
+        <point name="position" x="2.8611" y="2.0101" z="2.4526"/>
         <rgb name="intensity" value="0.0205, 0.016, 0.0106"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9099" y="2.0341" z="2.429"/>
+        <point name="position" x="3.0734" y="2.0341" z="2.5432"/>
         <rgb name="intensity" value="0.0375, 0.0293, 0.0195"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.0565" y="2.1621" z="2.3785"/>
+        <point name="position" x="3.198" y="2.1621" z="2.5028"/>
         <rgb name="intensity" value="0.0086, 0.0067, 0.0045"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.3059" y="2.1322" z="2.3596"/>
+        <point name="position" x="3.41" y="2.1322" z="2.4877"/>
         <rgb name="intensity" value="0.0112, 0.0087, 0.0058"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.5399" y="2.0473" z="2.3221"/>
+        <point name="position" x="3.6089" y="2.0473" z="2.4577"/>
         <rgb name="intensity" value="0.0039, 0.0031, 0.002"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.7457" y="2.0642" z="2.3819"/>
+        <point name="position" x="3.7838" y="2.0642" z="2.5055"/>
         <rgb name="intensity" value="0.0229, 0.0217, 0.0206"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.8831" y="2.0567" z="2.4093"/>
+        <point name="position" x="3.9007" y="2.0567" z="2.5274"/>
         <rgb name="intensity" value="0.0039, 0.0052, 0.0129"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.1271" y="2.0088" z="2.3597"/>
+        <point name="position" x="4.1081" y="2.0088" z="2.4877"/>
         <rgb name="intensity" value="0.0197, 0.0154, 0.0102"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.3038" y="2.0784" z="2.3673"/>
+        <point name="position" x="4.2582" y="2.0784" z="2.4938"/>
         <rgb name="intensity" value="0.024, 0.0228, 0.0216"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.468" y="2.1452" z="2.3897"/>
+        <point name="position" x="4.3978" y="2.1452" z="2.5118"/>
         <rgb name="intensity" value="0.007, 0.0055, 0.0036"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.7297" y="2.1975" z="2.3929"/>
+        <point name="position" x="4.6203" y="2.1975" z="2.5143"/>
         <rgb name="intensity" value="0.0242, 0.023, 0.0217"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.9193" y="2.0905" z="2.359"/>
+        <point name="position" x="4.7814" y="2.0905" z="2.4872"/>
         <rgb name="intensity" value="0.01, 0.0113, 0.0133"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.1084" y="2.0172" z="2.352"/>
+        <point name="position" x="4.9422" y="2.0172" z="2.4816"/>
         <rgb name="intensity" value="0.0075, 0.0071, 0.0068"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.2538" y="2.1208" z="2.4082"/>
+        <point name="position" x="5.0657" y="2.1208" z="2.5266"/>
         <rgb name="intensity" value="0.0149, 0.0116, 0.0077"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.4922" y="2.1643" z="2.3248"/>
+        <point name="position" x="5.2683" y="2.1643" z="2.4598"/>
         <rgb name="intensity" value="0.0093, 0.0072, 0.0048"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.657" y="2.083" z="2.4328"/>
+        <point name="position" x="5.4084" y="2.083" z="2.5463"/>
         <rgb name="intensity" value="0.0025, 0.0033, 0.0083"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.9057" y="2.036" z="2.4124"/>
+        <point name="position" x="5.6198" y="2.036" z="2.5299"/>
         <rgb name="intensity" value="0.0165, 0.0157, 0.0149"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.126" y="2.148" z="2.3223"/>
+        <point name="position" x="5.8071" y="2.148" z="2.4578"/>
         <rgb name="intensity" value="0.0075, 0.0058, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.3386" y="2.0406" z="2.382"/>
+        <point name="position" x="5.9878" y="2.0406" z="2.5056"/>
         <rgb name="intensity" value="0.0151, 0.0117, 0.0078"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.4937" y="2.011" z="2.416"/>
+        <point name="position" x="6.1197" y="2.011" z="2.5328"/>
         <rgb name="intensity" value="0.0356, 0.0278, 0.0185"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6911" y="2.1613" z="2.3918"/>
+        <point name="position" x="6.2874" y="2.1613" z="2.5135"/>
         <rgb name="intensity" value="0.016, 0.0125, 0.0083"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.8614" y="2.0389" z="2.3913"/>
+        <point name="position" x="6.4322" y="2.0389" z="2.513"/>
         <rgb name="intensity" value="0.0193, 0.0183, 0.0173"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.0516" y="2.1415" z="2.3862"/>
+        <point name="position" x="6.5939" y="2.1415" z="2.509"/>
         <rgb name="intensity" value="0.0203, 0.023, 0.027"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.3236" y="2.172" z="2.3972"/>
+        <point name="position" x="6.825" y="2.172" z="2.5178"/>
         <rgb name="intensity" value="0.0033, 0.013, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.4782" y="2.0333" z="2.346"/>
+        <point name="position" x="6.9564" y="2.0333" z="2.4768"/>
         <rgb name="intensity" value="0.0125, 0.0119, 0.0113"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.717" y="2.0771" z="2.3369"/>
+        <point name="position" x="7.1595" y="2.0771" z="2.4695"/>
         <rgb name="intensity" value="0.0134, 0.0127, 0.012"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.9225" y="2.0585" z="2.3546"/>
+        <point name="position" x="7.3341" y="2.0585" z="2.4837"/>
         <rgb name="intensity" value="0.0035, 0.0039, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.0951" y="2.1987" z="2.6791"/>
+        <point name="position" x="0.6809" y="2.1987" z="2.7433"/>
         <rgb name="intensity" value="0.0068, 0.002, 0.0061"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.3176" y="2.0832" z="2.6121"/>
+        <point name="position" x="0.8699" y="2.0832" z="2.6896"/>
         <rgb name="intensity" value="0.0044, 0.0034, 0.0023"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.5125" y="2.0911" z="2.6775"/>
+        <point name="position" x="1.0356" y="2.0911" z="2.742"/>
         <rgb name="intensity" value="0.0307, 0.0239, 0.016"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.7266" y="2.1642" z="2.6506"/>
+        <point name="position" x="1.2176" y="2.1642" z="2.7205"/>
         <rgb name="intensity" value="0.0223, 0.0174, 0.0116"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.8778" y="2.042" z="2.6868"/>
+        <point name="position" x="1.3461" y="2.042" z="2.7494"/>
         <rgb name="intensity" value="0.0089, 0.0085, 0.008"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.0925" y="2.0705" z="2.5791"/>
+        <point name="position" x="1.5286" y="2.0705" z="2.6633"/>
         <rgb name="intensity" value="0.0283, 0.0221, 0.0147"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.3174" y="2.0468" z="2.6756"/>
+        <point name="position" x="1.7198" y="2.0468" z="2.7405"/>
         <rgb name="intensity" value="0.034, 0.0265, 0.0177"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.4849" y="2.1125" z="2.6456"/>
+        <point name="position" x="1.8621" y="2.1125" z="2.7165"/>
         <rgb name="intensity" value="0.0088, 0.0068, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.7025" y="2.1061" z="2.5742"/>
+        <point name="position" x="2.0471" y="2.1061" z="2.6594"/>
         <rgb name="intensity" value="0.0259, 0.0202, 0.0134"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.9328" y="2.1995" z="2.6063"/>
+        <point name="position" x="2.2429" y="2.1995" z="2.685"/>
         <rgb name="intensity" value="0.0368, 0.0287, 0.0191"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.0957" y="2.1533" z="2.5685"/>
+        <point name="position" x="2.3813" y="2.1533" z="2.6548"/>
         <rgb name="intensity" value="0.0374, 0.0292, 0.0194"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.32" y="2.1154" z="2.6522"/>
+        <point name="position" x="2.572" y="2.1154" z="2.7217"/>
         <rgb name="intensity" value="0.0153, 0.0119, 0.008"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.5306" y="2.031" z="2.6604"/>
+        <point name="position" x="2.751" y="2.031" z="2.7283"/>
         <rgb name="intensity" value="0.0046, 0.0052, 0.0062"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.6763" y="2.0295" z="2.5879"/>
+        <point name="position" x="2.8749" y="2.0295" z="2.6703"/>
         <rgb name="intensity" value="0.0156, 0.0121, 0.0081"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.8889" y="2.18" z="2.5876"/>
+        <point name="position" x="3.0556" y="2.18" z="2.6701"/>
         <rgb name="intensity" value="0.0172, 0.0134, 0.0089"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.08" y="2.1718" z="2.5765"/>
+        <point name="position" x="3.218" y="2.1718" z="2.6612"/>
         <rgb name="intensity" value="0.0336, 0.0262, 0.0175"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.3393" y="2.086" z="2.6764"/>
+        <point name="position" x="3.4384" y="2.086" z="2.7411"/>
         <rgb name="intensity" value="0.011, 0.0085, 0.0057"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.4604" y="2.146" z="2.6371"/>
+        <point name="position" x="3.5413" y="2.146" z="2.7097"/>
         <rgb name="intensity" value="0.0056, 0.0044, 0.0029"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.7345" y="2.077" z="2.5911"/>
+        <point name="position" x="3.7744" y="2.077" z="2.6729"/>
         <rgb name="intensity" value="0.0031, 0.0035, 0.0041"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.8704" y="2.0524" z="2.5876"/>
+        <point name="position" x="3.8898" y="2.0524" z="2.6701"/>
         <rgb name="intensity" value="0.015, 0.0117, 0.0078"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.0984" y="2.1121" z="2.6443"/>
+        <point name="position" x="4.0836" y="2.1121" z="2.7154"/>
         <rgb name="intensity" value="0.0055, 0.0043, 0.0029"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.2863" y="2.1783" z="2.5759"/>
+        <point name="position" x="4.2433" y="2.1783" z="2.6607"/>
         <rgb name="intensity" value="0.0079, 0.0075, 0.0071"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.5066" y="2.0633" z="2.5731"/>
+        <point name="position" x="4.4306" y="2.0633" z="2.6585"/>
         <rgb name="intensity" value="0.0091, 0.0071, 0.0047"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.6627" y="2.1094" z="2.6004"/>
+        <point name="position" x="4.5633" y="2.1094" z="2.6803"/>
         <rgb name="intensity" value="0.0074, 0.0084, 0.0098"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.8823" y="2.1156" z="2.5829"/>
+        <point name="position" x="4.75" y="2.1156" z="2.6663"/>
         <rgb name="intensity" value="0.0115, 0.009, 0.006"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.1371" y="2.0306" z="2.6323"/>
+        <point name="position" x="4.9665" y="2.0306" z="2.7059"/>
         <rgb name="intensity" value="0.0143, 0.0136, 0.0129"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.2704" y="2.0271" z="2.657"/>
+        <point name="position" x="5.0799" y="2.0271" z="2.7256"/>
         <rgb name="intensity" value="0.0082, 0.0024, 0.0073"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.5159" y="2.0994" z="2.6404"/>
+        <point name="position" x="5.2885" y="2.0994" z="2.7123"/>
         <rgb name="intensity" value="0.0061, 0.0058, 0.0055"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.7208" y="2.0794" z="2.6561"/>
+        <point name="position" x="5.4627" y="2.0794" z="2.7249"/>
         <rgb name="intensity" value="0.031, 0.0242, 0.0161"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.9344" y="2.1462" z="2.6154"/>
+        <point name="position" x="5.6443" y="2.1462" z="2.6923"/>
         <rgb name="intensity" value="0.0093, 0.0124, 0.031"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.1194" y="2.1318" z="2.6474"/>
+        <point name="position" x="5.8015" y="2.1318" z="2.7179"/>
         <rgb name="intensity" value="0.0372, 0.0353, 0.0335"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.3488" y="2.0327" z="2.6083"/>
+        <point name="position" x="5.9965" y="2.0327" z="2.6866"/>
         <rgb name="intensity" value="0.0102, 0.0116, 0.0137"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.5389" y="2.0093" z="2.6598"/>
+        <point name="position" x="6.1581" y="2.0093" z="2.7279"/>
         <rgb name="intensity" value="0.0209, 0.0237, 0.0279"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6511" y="2.0242" z="2.605"/>
+        <point name="position" x="6.2534" y="2.0242" z="2.684"/>
         <rgb name="intensity" value="0.0108, 0.0084, 0.0056"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.8808" y="2.0047" z="2.564"/>
+        <point name="position" x="6.4487" y="2.0047" z="2.6512"/>
         <rgb name="intensity" value="0.0097, 0.011, 0.013"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.1091" y="2.184" z="2.6339"/>
+        <point name="position" x="6.6427" y="2.184" z="2.7072"/>
         <rgb name="intensity" value="0.0088, 0.0068, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.3195" y="2.1444" z="2.6532"/>
+        <point name="position" x="6.8216" y="2.1444" z="2.7226"/>
         <rgb name="intensity" value="0.0251, 0.0284, 0.0334"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.5488" y="2.1035" z="2.5895"/>
+        <point name="position" x="7.0164" y="2.1035" z="2.6716"/>
         <rgb name="intensity" value="0.0122, 0.0139, 0.0163"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.7223" y="2.0091" z="2.6668"/>
+        <point name="position" x="7.1639" y="2.0091" z="2.7335"/>
         <rgb name="intensity" value="0.0214, 0.0242, 0.0285"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.9464" y="2.0201" z="2.6771"/>
+        <point name="position" x="7.3544" y="2.0201" z="2.7416"/>
         <rgb name="intensity" value="0.0277, 0.0264, 0.025"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.0898" y="2.1742" z="2.9282"/>
+        <point name="position" x="0.6764" y="2.1742" z="2.9425"/>
         <rgb name="intensity" value="0.0125, 0.0119, 0.0112"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.3368" y="2.1525" z="2.832"/>
+        <point name="position" x="0.8863" y="2.1525" z="2.8656"/>
         <rgb name="intensity" value="0.0271, 0.0257, 0.0244"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.5477" y="2.1101" z="2.8126"/>
+        <point name="position" x="1.0655" y="2.1101" z="2.8501"/>
         <rgb name="intensity" value="0.0053, 0.006, 0.0071"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.7047" y="2.1839" z="2.8371"/>
+        <point name="position" x="1.199" y="2.1839" z="2.8697"/>
         <rgb name="intensity" value="0.0051, 0.0049, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.8895" y="2.1898" z="2.9027"/>
+        <point name="position" x="1.3561" y="2.1898" z="2.9222"/>
         <rgb name="intensity" value="0.0275, 0.0214, 0.0143"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.125" y="2.1202" z="2.8141"/>
+        <point name="position" x="1.5563" y="2.1202" z="2.8513"/>
         <rgb name="intensity" value="0.0365, 0.0285, 0.019"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.3052" y="2.0904" z="2.9011"/>
+        <point name="position" x="1.7094" y="2.0904" z="2.9208"/>
         <rgb name="intensity" value="0.0065, 0.0062, 0.0059"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.5459" y="2.0599" z="2.8791"/>
+        <point name="position" x="1.914" y="2.0599" z="2.9033"/>
         <rgb name="intensity" value="0.0059, 0.0046, 0.0031"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.6558" y="2.0771" z="2.8343"/>
+        <point name="position" x="2.0074" y="2.0771" z="2.8675"/>
         <rgb name="intensity" value="0.0043, 0.0041, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.8756" y="2.0273" z="2.8336"/>
+        <point name="position" x="2.1943" y="2.0273" z="2.8669"/>
         <rgb name="intensity" value="0.0092, 0.0072, 0.0048"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.0593" y="2.1258" z="2.8942"/>
+        <point name="position" x="2.3504" y="2.1258" z="2.9154"/>
         <rgb name="intensity" value="0.0203, 0.0051, 0.0041"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.296" y="2.0632" z="2.9183"/>
+        <point name="position" x="2.5516" y="2.0632" z="2.9346"/>
         <rgb name="intensity" value="0.0093, 0.0089, 0.0084"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.4578" y="2.1573" z="2.8889"/>
+        <point name="position" x="2.6891" y="2.1573" z="2.9112"/>
         <rgb name="intensity" value="0.0087, 0.0098, 0.0115"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.685" y="2.0361" z="2.8536"/>
+        <point name="position" x="2.8823" y="2.0361" z="2.8829"/>
         <rgb name="intensity" value="0.0042, 0.0032, 0.0022"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.8739" y="2.1856" z="2.9169"/>
+        <point name="position" x="3.0428" y="2.1856" z="2.9335"/>
         <rgb name="intensity" value="0.0097, 0.0129, 0.0323"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.0589" y="2.0172" z="2.8671"/>
+        <point name="position" x="3.2" y="2.0172" z="2.8937"/>
         <rgb name="intensity" value="0.0135, 0.0105, 0.007"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.2768" y="2.1058" z="2.9174"/>
+        <point name="position" x="3.3852" y="2.1058" z="2.9339"/>
         <rgb name="intensity" value="0.0242, 0.023, 0.0218"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.4728" y="2.0344" z="2.8454"/>
+        <point name="position" x="3.5518" y="2.0344" z="2.8763"/>
         <rgb name="intensity" value="0.0113, 0.0128, 0.015"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.688" y="2.0529" z="2.8566"/>
+        <point name="position" x="3.7348" y="2.0529" z="2.8853"/>
         <rgb name="intensity" value="0.008, 0.0063, 0.0042"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.8851" y="2.0299" z="2.8516"/>
+        <point name="position" x="3.9023" y="2.0299" z="2.8812"/>
         <rgb name="intensity" value="0.0374, 0.0355, 0.0336"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.0894" y="2.048" z="2.8772"/>
+        <point name="position" x="4.076" y="2.048" z="2.9017"/>
         <rgb name="intensity" value="0.0258, 0.0246, 0.0233"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.3489" y="2.1604" z="2.8151"/>
+        <point name="position" x="4.2966" y="2.1604" z="2.8521"/>
         <rgb name="intensity" value="0.0191, 0.0149, 0.01"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.4934" y="2.1792" z="2.89"/>
+        <point name="position" x="4.4194" y="2.1792" z="2.912"/>
         <rgb name="intensity" value="0.0133, 0.0151, 0.0178"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.7258" y="2.0161" z="2.8139"/>
+        <point name="position" x="4.617" y="2.0161" z="2.8511"/>
         <rgb name="intensity" value="0.0322, 0.0306, 0.029"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.8764" y="2.1611" z="2.9235"/>
+        <point name="position" x="4.745" y="2.1611" z="2.9388"/>
         <rgb name="intensity" value="0.023, 0.0218, 0.0207"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.0885" y="2.0956" z="2.8251"/>
+        <point name="position" x="4.9252" y="2.0956" z="2.8601"/>
         <rgb name="intensity" value="0.0176, 0.0137, 0.0092"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.3231" y="2.0377" z="2.8836"/>
+        <point name="position" x="5.1246" y="2.0377" z="2.9068"/>
         <rgb name="intensity" value="0.0077, 0.006, 0.004"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.5284" y="2.0289" z="2.8239"/>
+        <point name="position" x="5.2992" y="2.0289" z="2.8591"/>
         <rgb name="intensity" value="0.0021, 0.0083, 0.0029"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.7094" y="2.1718" z="2.8491"/>
+        <point name="position" x="5.453" y="2.1718" z="2.8793"/>
         <rgb name="intensity" value="0.0189, 0.0214, 0.0252"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.8833" y="2.0462" z="2.881"/>
+        <point name="position" x="5.6008" y="2.0462" z="2.9048"/>
         <rgb name="intensity" value="0.0182, 0.0142, 0.0095"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.0514" y="2.0367" z="2.8355"/>
+        <point name="position" x="5.7437" y="2.0367" z="2.8684"/>
         <rgb name="intensity" value="0.024, 0.0072, 0.0216"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.3361" y="2.1594" z="2.9072"/>
+        <point name="position" x="5.9857" y="2.1594" z="2.9258"/>
         <rgb name="intensity" value="0.0096, 0.0075, 0.005"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.5469" y="2.0193" z="2.872"/>
+        <point name="position" x="6.1648" y="2.0193" z="2.8976"/>
         <rgb name="intensity" value="0.024, 0.0272, 0.032"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6994" y="2.1516" z="2.9319"/>
+        <point name="position" x="6.2945" y="2.1516" z="2.9455"/>
         <rgb name="intensity" value="0.0058, 0.0045, 0.003"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.8533" y="2.1351" z="2.9025"/>
+        <point name="position" x="6.4253" y="2.1351" z="2.922"/>
         <rgb name="intensity" value="0.0171, 0.0162, 0.0154"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.0916" y="2.0834" z="2.8245"/>
+        <point name="position" x="6.6279" y="2.0834" z="2.8596"/>
         <rgb name="intensity" value="0.0054, 0.0051, 0.0049"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.3183" y="2.0904" z="2.8626"/>
+        <point name="position" x="6.8205" y="2.0904" z="2.8901"/>
         <rgb name="intensity" value="0.007, 0.0055, 0.0037"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.5022" y="2.0847" z="2.8201"/>
+        <point name="position" x="6.9769" y="2.0847" z="2.8561"/>
         <rgb name="intensity" value="0.0162, 0.0127, 0.0084"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.7065" y="2.1718" z="2.8148"/>
+        <point name="position" x="7.1505" y="2.1718" z="2.8519"/>
         <rgb name="intensity" value="0.0179, 0.0139, 0.0093"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.9007" y="2.1821" z="2.9285"/>
+        <point name="position" x="7.3156" y="2.1821" z="2.9428"/>
         <rgb name="intensity" value="0.0082, 0.0064, 0.0042"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.1079" y="2.1177" z="3.0725"/>
+        <point name="position" x="0.6917" y="2.1177" z="3.058"/>
         <rgb name="intensity" value="0.0137, 0.0155, 0.0183"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.2737" y="2.1205" z="3.0759"/>
+        <point name="position" x="0.8327" y="2.1205" z="3.0607"/>
         <rgb name="intensity" value="0.008, 0.0062, 0.0041"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.5299" y="2.0894" z="3.1773"/>
+        <point name="position" x="1.0504" y="2.0894" z="3.1419"/>
         <rgb name="intensity" value="0.0099, 0.0112, 0.0132"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.66" y="2.1978" z="3.1577"/>
+        <point name="position" x="1.161" y="2.1978" z="3.1262"/>
         <rgb name="intensity" value="0.0248, 0.0235, 0.0223"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.9391" y="2.0732" z="3.1371"/>
+        <point name="position" x="1.3982" y="2.0732" z="3.1097"/>
         <rgb name="intensity" value="0.0364, 0.0284, 0.0189"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.1017" y="2.1281" z="3.1259"/>
+        <point name="position" x="1.5364" y="2.1281" z="3.1007"/>
         <rgb name="intensity" value="0.0149, 0.0116, 0.0078"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.3262" y="2.0255" z="3.1366"/>
+        <point name="position" x="1.7273" y="2.0255" z="3.1093"/>
         <rgb name="intensity" value="0.0189, 0.0147, 0.0098"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.4931" y="2.1449" z="3.1581"/>
+        <point name="position" x="1.8691" y="2.1449" z="3.1265"/>
         <rgb name="intensity" value="0.0041, 0.0032, 0.0021"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.6676" y="2.1163" z="3.1644"/>
+        <point name="position" x="2.0175" y="2.1163" z="3.1315"/>
         <rgb name="intensity" value="0.0106, 0.0082, 0.0055"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.9299" y="2.1892" z="3.1494"/>
+        <point name="position" x="2.2404" y="2.1892" z="3.1195"/>
         <rgb name="intensity" value="0.0121, 0.0094, 0.0063"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.1278" y="2.1924" z="3.1787"/>
+        <point name="position" x="2.4086" y="2.1924" z="3.143"/>
         <rgb name="intensity" value="0.0254, 0.0198, 0.0132"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.3343" y="2.1346" z="3.0815"/>
+        <point name="position" x="2.5842" y="2.1346" z="3.0652"/>
         <rgb name="intensity" value="0.0267, 0.0208, 0.0139"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.5436" y="2.152" z="3.1747"/>
+        <point name="position" x="2.762" y="2.152" z="3.1398"/>
         <rgb name="intensity" value="0.0056, 0.0064, 0.0075"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.6682" y="2.0913" z="3.1722"/>
+        <point name="position" x="2.868" y="2.0913" z="3.1378"/>
         <rgb name="intensity" value="0.0371, 0.0352, 0.0334"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.8845" y="2.1635" z="3.1288"/>
+        <point name="position" x="3.0518" y="2.1635" z="3.1031"/>
         <rgb name="intensity" value="0.0156, 0.0122, 0.0081"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.0852" y="2.1142" z="3.1204"/>
+        <point name="position" x="3.2224" y="2.1142" z="3.0963"/>
         <rgb name="intensity" value="0.0097, 0.0075, 0.005"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.2584" y="2.1717" z="3.1251"/>
+        <point name="position" x="3.3697" y="2.1717" z="3.1001"/>
         <rgb name="intensity" value="0.0059, 0.0046, 0.0031"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.4984" y="2.1538" z="3.0941"/>
+        <point name="position" x="3.5736" y="2.1538" z="3.0752"/>
         <rgb name="intensity" value="0.0134, 0.0104, 0.0069"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.6899" y="2.0713" z="3.1627"/>
+        <point name="position" x="3.7364" y="2.0713" z="3.1302"/>
         <rgb name="intensity" value="0.0179, 0.017, 0.0161"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.9251" y="2.0416" z="3.1411"/>
+        <point name="position" x="3.9363" y="2.0416" z="3.1128"/>
         <rgb name="intensity" value="0.0151, 0.0118, 0.0078"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.058" y="2.0117" z="3.1782"/>
+        <point name="position" x="4.0493" y="2.0117" z="3.1425"/>
         <rgb name="intensity" value="0.0205, 0.016, 0.0107"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.2918" y="2.0235" z="3.1856"/>
+        <point name="position" x="4.248" y="2.0235" z="3.1485"/>
         <rgb name="intensity" value="0.0108, 0.0103, 0.0097"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.5251" y="2.1191" z="3.0844"/>
+        <point name="position" x="4.4463" y="2.1191" z="3.0675"/>
         <rgb name="intensity" value="0.0218, 0.0207, 0.0196"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.7029" y="2.1082" z="3.0919"/>
+        <point name="position" x="4.5974" y="2.1082" z="3.0735"/>
         <rgb name="intensity" value="0.0247, 0.028, 0.0329"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.9223" y="2.0685" z="3.1028"/>
+        <point name="position" x="4.784" y="2.0685" z="3.0822"/>
         <rgb name="intensity" value="0.005, 0.0047, 0.0045"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.1307" y="2.046" z="3.166"/>
+        <point name="position" x="4.9611" y="2.046" z="3.1328"/>
         <rgb name="intensity" value="0.015, 0.0117, 0.0078"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.3353" y="2.1007" z="3.1704"/>
+        <point name="position" x="5.135" y="2.1007" z="3.1363"/>
         <rgb name="intensity" value="0.0333, 0.0317, 0.03"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.4587" y="2.0373" z="3.1422"/>
+        <point name="position" x="5.2399" y="2.0373" z="3.1138"/>
         <rgb name="intensity" value="0.0264, 0.0206, 0.0137"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.665" y="2.0105" z="3.1237"/>
+        <point name="position" x="5.4153" y="2.0105" z="3.0989"/>
         <rgb name="intensity" value="0.0036, 0.0041, 0.0049"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.866" y="2.1304" z="3.1378"/>
+        <point name="position" x="5.5861" y="2.1304" z="3.1102"/>
         <rgb name="intensity" value="0.0047, 0.0037, 0.0025"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.0942" y="2.1167" z="3.172"/>
+        <point name="position" x="5.7801" y="2.1167" z="3.1376"/>
         <rgb name="intensity" value="0.0066, 0.0051, 0.0034"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.323" y="2.0535" z="3.0709"/>
+        <point name="position" x="5.9746" y="2.0535" z="3.0567"/>
         <rgb name="intensity" value="0.037, 0.0289, 0.0193"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.5182" y="2.0832" z="3.0628"/>
+        <point name="position" x="6.1405" y="2.0832" z="3.0502"/>
         <rgb name="intensity" value="0.0084, 0.008, 0.0076"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6604" y="2.0855" z="3.1516"/>
+        <point name="position" x="6.2613" y="2.0855" z="3.1213"/>
         <rgb name="intensity" value="0.0111, 0.0105, 0.01"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.925" y="2.0502" z="3.0954"/>
+        <point name="position" x="6.4863" y="2.0502" z="3.0763"/>
         <rgb name="intensity" value="0.005, 0.0039, 0.0026"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.1437" y="2.0758" z="3.0674"/>
+        <point name="position" x="6.6721" y="2.0758" z="3.0539"/>
         <rgb name="intensity" value="0.0117, 0.0111, 0.0105"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.3103" y="2.0316" z="3.187"/>
+        <point name="position" x="6.8138" y="2.0316" z="3.1496"/>
         <rgb name="intensity" value="0.005, 0.0039, 0.0026"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.4977" y="2.0872" z="3.0747"/>
+        <point name="position" x="6.973" y="2.0872" z="3.0598"/>
         <rgb name="intensity" value="0.0043, 0.0041, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.7" y="2.1818" z="3.1245"/>
+        <point name="position" x="7.145" y="2.1818" z="3.0996"/>
         <rgb name="intensity" value="0.0164, 0.0185, 0.0218"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.9368" y="2.1548" z="3.1328"/>
+        <point name="position" x="7.3462" y="2.1548" z="3.1063"/>
         <rgb name="intensity" value="0.0143, 0.0136, 0.0129"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.0522" y="2.1328" z="3.3373"/>
+        <point name="position" x="0.6444" y="2.1328" z="3.2699"/>
         <rgb name="intensity" value="0.015, 0.0117, 0.0078"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.2533" y="2.149" z="3.3184"/>
+        <point name="position" x="0.8153" y="2.149" z="3.2548"/>
         <rgb name="intensity" value="0.0231, 0.0262, 0.0308"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.5001" y="2.0127" z="3.3948"/>
+        <point name="position" x="1.0251" y="2.0127" z="3.3158"/>
         <rgb name="intensity" value="0.0049, 0.0038, 0.0026"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.714" y="2.188" z="3.3298"/>
+        <point name="position" x="1.2069" y="2.188" z="3.2639"/>
         <rgb name="intensity" value="0.0167, 0.013, 0.0087"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.892" y="2.0125" z="3.3865"/>
+        <point name="position" x="1.3582" y="2.0125" z="3.3092"/>
         <rgb name="intensity" value="0.0043, 0.0041, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.1231" y="2.125" z="3.4022"/>
+        <point name="position" x="1.5546" y="2.125" z="3.3217"/>
         <rgb name="intensity" value="0.0249, 0.0194, 0.0129"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.2666" y="2.1541" z="3.3924"/>
+        <point name="position" x="1.6766" y="2.1541" z="3.3139"/>
         <rgb name="intensity" value="0.0243, 0.0189, 0.0126"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.5493" y="2.1775" z="3.3186"/>
+        <point name="position" x="1.9169" y="2.1775" z="3.2549"/>
         <rgb name="intensity" value="0.0063, 0.006, 0.0057"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.6964" y="2.119" z="3.426"/>
+        <point name="position" x="2.042" y="2.119" z="3.3408"/>
         <rgb name="intensity" value="0.0165, 0.0186, 0.0219"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.8847" y="2.0442" z="3.4082"/>
+        <point name="position" x="2.202" y="2.0442" z="3.3266"/>
         <rgb name="intensity" value="0.015, 0.0117, 0.0078"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.071" y="2.1205" z="3.3946"/>
+        <point name="position" x="2.3603" y="2.1205" z="3.3157"/>
         <rgb name="intensity" value="0.0293, 0.0279, 0.0264"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.2986" y="2.1092" z="3.3361"/>
+        <point name="position" x="2.5538" y="2.1092" z="3.2689"/>
         <rgb name="intensity" value="0.0351, 0.0333, 0.0316"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.4652" y="2.091" z="3.3436"/>
+        <point name="position" x="2.6954" y="2.091" z="3.2749"/>
         <rgb name="intensity" value="0.0085, 0.0067, 0.0044"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.7196" y="2.1658" z="3.3456"/>
+        <point name="position" x="2.9116" y="2.1658" z="3.2765"/>
         <rgb name="intensity" value="0.0236, 0.0224, 0.0212"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.8848" y="2.0319" z="3.4115"/>
+        <point name="position" x="3.0521" y="2.0319" z="3.3292"/>
         <rgb name="intensity" value="0.0063, 0.006, 0.0057"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.1189" y="2.077" z="3.3608"/>
+        <point name="position" x="3.2511" y="2.077" z="3.2886"/>
         <rgb name="intensity" value="0.0229, 0.0178, 0.0119"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.3142" y="2.0884" z="3.3255"/>
+        <point name="position" x="3.4171" y="2.0884" z="3.2604"/>
         <rgb name="intensity" value="0.0046, 0.0044, 0.0041"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.4505" y="2.0929" z="3.4199"/>
+        <point name="position" x="3.5329" y="2.0929" z="3.3359"/>
         <rgb name="intensity" value="0.0348, 0.0331, 0.0314"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.7213" y="2.0997" z="3.3858"/>
+        <point name="position" x="3.7631" y="2.0997" z="3.3086"/>
         <rgb name="intensity" value="0.0133, 0.015, 0.0177"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.9217" y="2.1673" z="3.3906"/>
+        <point name="position" x="3.9335" y="2.1673" z="3.3125"/>
         <rgb name="intensity" value="0.0197, 0.0187, 0.0178"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.1316" y="2.1819" z="3.3669"/>
+        <point name="position" x="4.1118" y="2.1819" z="3.2935"/>
         <rgb name="intensity" value="0.0039, 0.003, 0.002"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.2878" y="2.008" z="3.3183"/>
+        <point name="position" x="4.2447" y="2.008" z="3.2546"/>
         <rgb name="intensity" value="0.0048, 0.0054, 0.0063"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.5338" y="2.0752" z="3.3351"/>
+        <point name="position" x="4.4538" y="2.0752" z="3.2681"/>
         <rgb name="intensity" value="0.0343, 0.0326, 0.0309"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.7295" y="2.1289" z="3.3345"/>
+        <point name="position" x="4.6201" y="2.1289" z="3.2676"/>
         <rgb name="intensity" value="0.0225, 0.0214, 0.0202"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.9007" y="2.0112" z="3.354"/>
+        <point name="position" x="4.7656" y="2.0112" z="3.2832"/>
         <rgb name="intensity" value="0.0055, 0.0053, 0.005"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.0528" y="2.1243" z="3.3309"/>
+        <point name="position" x="4.8949" y="2.1243" z="3.2648"/>
         <rgb name="intensity" value="0.005, 0.0047, 0.0045"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.3" y="2.0744" z="3.3324"/>
+        <point name="position" x="5.105" y="2.0744" z="3.2659"/>
         <rgb name="intensity" value="0.0082, 0.0077, 0.0073"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.5192" y="2.1883" z="3.3412"/>
+        <point name="position" x="5.2913" y="2.1883" z="3.273"/>
         <rgb name="intensity" value="0.0252, 0.0196, 0.0131"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.7414" y="2.0575" z="3.4347"/>
+        <point name="position" x="5.4802" y="2.0575" z="3.3478"/>
         <rgb name="intensity" value="0.0144, 0.0163, 0.0192"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.9232" y="2.1144" z="3.3539"/>
+        <point name="position" x="5.6347" y="2.1144" z="3.2831"/>
         <rgb name="intensity" value="0.0143, 0.0136, 0.0129"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.0574" y="2.1479" z="3.3885"/>
+        <point name="position" x="5.7488" y="2.1479" z="3.3108"/>
         <rgb name="intensity" value="0.0101, 0.0079, 0.0052"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.2636" y="2.171" z="3.365"/>
+        <point name="position" x="5.9241" y="2.171" z="3.292"/>
         <rgb name="intensity" value="0.0294, 0.0229, 0.0153"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.5381" y="2.1169" z="3.3127"/>
+        <point name="position" x="6.1574" y="2.1169" z="3.2502"/>
         <rgb name="intensity" value="0.0179, 0.014, 0.0093"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.7341" y="2.0719" z="3.4075"/>
+        <point name="position" x="6.324" y="2.0719" z="3.326"/>
         <rgb name="intensity" value="0.0194, 0.022, 0.0258"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.9406" y="2.1846" z="3.3957"/>
+        <point name="position" x="6.4995" y="2.1846" z="3.3166"/>
         <rgb name="intensity" value="0.0105, 0.0082, 0.0055"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.1024" y="2.0427" z="3.3126"/>
+        <point name="position" x="6.637" y="2.0427" z="3.2501"/>
         <rgb name="intensity" value="0.0157, 0.0122, 0.0082"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.2754" y="2.1842" z="3.341"/>
+        <point name="position" x="6.7841" y="2.1842" z="3.2728"/>
         <rgb name="intensity" value="0.0043, 0.0041, 0.0038"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.5294" y="2.144" z="3.4307"/>
+        <point name="position" x="7" y="2.144" z="3.3446"/>
         <rgb name="intensity" value="0.0049, 0.0055, 0.0065"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.7008" y="2.1229" z="3.329"/>
+        <point name="position" x="7.1457" y="2.1229" z="3.2632"/>
         <rgb name="intensity" value="0.0068, 0.0053, 0.0035"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.9141" y="2.0127" z="3.3167"/>
+        <point name="position" x="7.327" y="2.0127" z="3.2534"/>
         <rgb name="intensity" value="0.0185, 0.0176, 0.0167"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.1164" y="2.0751" z="3.6008"/>
+        <point name="position" x="0.6989" y="2.0751" z="3.4806"/>
         <rgb name="intensity" value="0.0208, 0.0198, 0.0187"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.3185" y="2.137" z="3.6737"/>
+        <point name="position" x="0.8707" y="2.137" z="3.5389"/>
         <rgb name="intensity" value="0.0338, 0.0263, 0.0176"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.5006" y="2.1083" z="3.6025"/>
+        <point name="position" x="1.0255" y="2.1083" z="3.482"/>
         <rgb name="intensity" value="0.0244, 0.019, 0.0127"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.7008" y="2.059" z="3.5654"/>
+        <point name="position" x="1.1957" y="2.059" z="3.4523"/>
         <rgb name="intensity" value="0.011, 0.0104, 0.0099"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.92" y="2.0155" z="3.6028"/>
+        <point name="position" x="1.382" y="2.0155" z="3.4823"/>
         <rgb name="intensity" value="0.0079, 0.0089, 0.0105"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.0538" y="2.1834" z="3.6426"/>
+        <point name="position" x="1.4957" y="2.1834" z="3.5141"/>
         <rgb name="intensity" value="0.0082, 0.0092, 0.0109"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.2537" y="2.1764" z="3.6492"/>
+        <point name="position" x="1.6657" y="2.1764" z="3.5194"/>
         <rgb name="intensity" value="0.005, 0.0047, 0.0045"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.4502" y="2.1211" z="3.6704"/>
+        <point name="position" x="1.8327" y="2.1211" z="3.5363"/>
         <rgb name="intensity" value="0.0066, 0.0063, 0.006"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.6672" y="2.0816" z="3.6114"/>
+        <point name="position" x="2.0171" y="2.0816" z="3.4892"/>
         <rgb name="intensity" value="0.0249, 0.0194, 0.0129"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.8541" y="2.1244" z="3.6021"/>
+        <point name="position" x="2.176" y="2.1244" z="3.4817"/>
         <rgb name="intensity" value="0.0065, 0.005, 0.0034"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.1291" y="2.0998" z="3.6433"/>
+        <point name="position" x="2.4098" y="2.0998" z="3.5146"/>
         <rgb name="intensity" value="0.0034, 0.0039, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.2831" y="2.041" z="3.6144"/>
+        <point name="position" x="2.5406" y="2.041" z="3.4915"/>
         <rgb name="intensity" value="0.0337, 0.0263, 0.0175"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.4827" y="2.0181" z="3.648"/>
+        <point name="position" x="2.7103" y="2.0181" z="3.5184"/>
         <rgb name="intensity" value="0.0065, 0.0061, 0.0058"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.6695" y="2.0514" z="3.6717"/>
+        <point name="position" x="2.8691" y="2.0514" z="3.5374"/>
         <rgb name="intensity" value="0.0139, 0.0132, 0.0125"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.8855" y="2.1571" z="3.6567"/>
+        <point name="position" x="3.0527" y="2.1571" z="3.5253"/>
         <rgb name="intensity" value="0.0364, 0.0346, 0.0328"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.0587" y="2.1067" z="3.6012"/>
+        <point name="position" x="3.1999" y="2.1067" z="3.4809"/>
         <rgb name="intensity" value="0.0259, 0.0246, 0.0233"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.2737" y="2.0246" z="3.6068"/>
+        <point name="position" x="3.3827" y="2.0246" z="3.4855"/>
         <rgb name="intensity" value="0.0045, 0.0043, 0.0041"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.5142" y="2.0217" z="3.6609"/>
+        <point name="position" x="3.587" y="2.0217" z="3.5287"/>
         <rgb name="intensity" value="0.004, 0.0031, 0.0021"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.6969" y="2.1505" z="3.5686"/>
+        <point name="position" x="3.7424" y="2.1505" z="3.4549"/>
         <rgb name="intensity" value="0.0043, 0.0034, 0.0022"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.9383" y="2.0369" z="3.6136"/>
+        <point name="position" x="3.9476" y="2.0369" z="3.4909"/>
         <rgb name="intensity" value="0.0063, 0.0049, 0.0033"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.0593" y="2.0625" z="3.6606"/>
+        <point name="position" x="4.0504" y="2.0625" z="3.5284"/>
         <rgb name="intensity" value="0.0096, 0.0075, 0.005"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.2858" y="2.0498" z="3.6574"/>
+        <point name="position" x="4.2429" y="2.0498" z="3.5259"/>
         <rgb name="intensity" value="0.0102, 0.0079, 0.0053"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.5469" y="2.0594" z="3.6718"/>
+        <point name="position" x="4.4649" y="2.0594" z="3.5374"/>
         <rgb name="intensity" value="0.0285, 0.0271, 0.0257"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.7166" y="2.1582" z="3.5981"/>
+        <point name="position" x="4.6091" y="2.1582" z="3.4785"/>
         <rgb name="intensity" value="0.0042, 0.004, 0.0038"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.8991" y="2.0349" z="3.5844"/>
+        <point name="position" x="4.7642" y="2.0349" z="3.4675"/>
         <rgb name="intensity" value="0.0047, 0.0054, 0.0063"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.1453" y="2.1417" z="3.5636"/>
+        <point name="position" x="4.9735" y="2.1417" z="3.4509"/>
         <rgb name="intensity" value="0.0041, 0.0039, 0.0037"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.2872" y="2.0739" z="3.5741"/>
+        <point name="position" x="5.0941" y="2.0739" z="3.4593"/>
         <rgb name="intensity" value="0.0235, 0.0183, 0.0122"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.5289" y="2.0878" z="3.5895"/>
+        <point name="position" x="5.2995" y="2.0878" z="3.4716"/>
         <rgb name="intensity" value="0.0063, 0.0072, 0.0084"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.6653" y="2.0834" z="3.6379"/>
+        <point name="position" x="5.4155" y="2.0834" z="3.5103"/>
         <rgb name="intensity" value="0.0062, 0.0049, 0.0032"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.9316" y="2.1219" z="3.6789"/>
+        <point name="position" x="5.6419" y="2.1219" z="3.5431"/>
         <rgb name="intensity" value="0.0177, 0.0138, 0.0092"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.092" y="2.1856" z="3.6062"/>
+        <point name="position" x="5.7782" y="2.1856" z="3.485"/>
         <rgb name="intensity" value="0.0091, 0.0122, 0.0304"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.3356" y="2.1388" z="3.5789"/>
+        <point name="position" x="5.9852" y="2.1388" z="3.4631"/>
         <rgb name="intensity" value="0.0137, 0.013, 0.0123"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.4551" y="2.1468" z="3.6659"/>
+        <point name="position" x="6.0868" y="2.1468" z="3.5327"/>
         <rgb name="intensity" value="0.0039, 0.003, 0.002"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6615" y="2.1158" z="3.6399"/>
+        <point name="position" x="6.2623" y="2.1158" z="3.5119"/>
         <rgb name="intensity" value="0.0106, 0.0083, 0.0055"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.8837" y="2.0206" z="3.652"/>
+        <point name="position" x="6.4512" y="2.0206" z="3.5216"/>
         <rgb name="intensity" value="0.0044, 0.0042, 0.004"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.1141" y="2.1639" z="3.6"/>
+        <point name="position" x="6.647" y="2.1639" z="3.48"/>
         <rgb name="intensity" value="0.0074, 0.0058, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.3165" y="2.1301" z="3.6688"/>
+        <point name="position" x="6.8191" y="2.1301" z="3.535"/>
         <rgb name="intensity" value="0.0244, 0.0277, 0.0325"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.4574" y="2.1059" z="3.6117"/>
+        <point name="position" x="6.9388" y="2.1059" z="3.4894"/>
         <rgb name="intensity" value="0.0159, 0.018, 0.0212"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.6529" y="2.0131" z="3.635"/>
+        <point name="position" x="7.105" y="2.0131" z="3.508"/>
         <rgb name="intensity" value="0.0217, 0.0206, 0.0195"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.8775" y="2.0796" z="3.6129"/>
+        <point name="position" x="7.2959" y="2.0796" z="3.4903"/>
         <rgb name="intensity" value="0.0144, 0.0136, 0.0129"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.1264" y="2.1211" z="3.8166"/>
+        <point name="position" x="0.7074" y="2.1211" z="3.6533"/>
         <rgb name="intensity" value="0.0368, 0.0287, 0.0192"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.2663" y="2.0999" z="3.9021"/>
+        <point name="position" x="0.8263" y="2.0999" z="3.7217"/>
         <rgb name="intensity" value="0.0127, 0.0099, 0.0066"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.5378" y="2.022" z="3.8721"/>
+        <point name="position" x="1.0571" y="2.022" z="3.6977"/>
         <rgb name="intensity" value="0.0038, 0.003, 0.002"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.6924" y="2.037" z="3.8613"/>
+        <point name="position" x="1.1885" y="2.037" z="3.6891"/>
         <rgb name="intensity" value="0.005, 0.0047, 0.0045"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.9046" y="2.1482" z="3.8861"/>
+        <point name="position" x="1.3689" y="2.1482" z="3.7089"/>
         <rgb name="intensity" value="0.0022, 0.003, 0.0075"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.1493" y="2.0394" z="3.9046"/>
+        <point name="position" x="1.5769" y="2.0394" z="3.7237"/>
         <rgb name="intensity" value="0.0053, 0.0051, 0.0048"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.3381" y="2.0039" z="3.8955"/>
+        <point name="position" x="1.7374" y="2.0039" z="3.7164"/>
         <rgb name="intensity" value="0.0016, 0.0066, 0.0023"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.491" y="2.0023" z="3.9205"/>
+        <point name="position" x="1.8674" y="2.0023" z="3.7364"/>
         <rgb name="intensity" value="0.0049, 0.0047, 0.0044"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.744" y="2.1657" z="3.8253"/>
+        <point name="position" x="2.0824" y="2.1657" z="3.6603"/>
         <rgb name="intensity" value="0.0142, 0.0043, 0.0128"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.8847" y="2.0766" z="3.8243"/>
+        <point name="position" x="2.202" y="2.0766" z="3.6594"/>
         <rgb name="intensity" value="0.0036, 0.0041, 0.0048"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.1021" y="2.1943" z="3.8677"/>
+        <point name="position" x="2.3868" y="2.1943" z="3.6942"/>
         <rgb name="intensity" value="0.0072, 0.0056, 0.0038"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.3276" y="2.0785" z="3.913"/>
+        <point name="position" x="2.5785" y="2.0785" z="3.7304"/>
         <rgb name="intensity" value="0.0107, 0.0084, 0.0056"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.4622" y="2.135" z="3.8355"/>
+        <point name="position" x="2.6929" y="2.135" z="3.6684"/>
         <rgb name="intensity" value="0.0043, 0.0013, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.6905" y="2.0534" z="3.9294"/>
+        <point name="position" x="2.8869" y="2.0534" z="3.7435"/>
         <rgb name="intensity" value="0.023, 0.018, 0.012"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9347" y="2.0864" z="3.9191"/>
+        <point name="position" x="3.0945" y="2.0864" z="3.7353"/>
         <rgb name="intensity" value="0.037, 0.0288, 0.0192"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.0638" y="2.0266" z="3.8522"/>
+        <point name="position" x="3.2042" y="2.0266" z="3.6818"/>
         <rgb name="intensity" value="0.0052, 0.0049, 0.0047"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.3238" y="2.0759" z="3.9117"/>
+        <point name="position" x="3.4253" y="2.0759" z="3.7294"/>
         <rgb name="intensity" value="0.0195, 0.0049, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.5162" y="2.1481" z="3.8646"/>
+        <point name="position" x="3.5887" y="2.1481" z="3.6916"/>
         <rgb name="intensity" value="0.0137, 0.0107, 0.0071"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.7034" y="2.1129" z="3.8309"/>
+        <point name="position" x="3.7479" y="2.1129" z="3.6647"/>
         <rgb name="intensity" value="0.0228, 0.0178, 0.0118"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.9456" y="2.1532" z="3.8887"/>
+        <point name="position" x="3.9538" y="2.1532" z="3.7109"/>
         <rgb name="intensity" value="0.0309, 0.0241, 0.0161"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.1418" y="2.1549" z="3.8967"/>
+        <point name="position" x="4.1205" y="2.1549" z="3.7174"/>
         <rgb name="intensity" value="0.0039, 0.0031, 0.0021"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.3" y="2.1049" z="3.8474"/>
+        <point name="position" x="4.255" y="2.1049" z="3.6779"/>
         <rgb name="intensity" value="0.0226, 0.0176, 0.0117"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.515" y="2.0596" z="3.9289"/>
+        <point name="position" x="4.4377" y="2.0596" z="3.7431"/>
         <rgb name="intensity" value="0.0109, 0.0085, 0.0057"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.6573" y="2.0224" z="3.8688"/>
+        <point name="position" x="4.5587" y="2.0224" z="3.695"/>
         <rgb name="intensity" value="0.0098, 0.0111, 0.0131"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.9342" y="2.0047" z="3.8935"/>
+        <point name="position" x="4.7941" y="2.0047" z="3.7148"/>
         <rgb name="intensity" value="0.0085, 0.0066, 0.0044"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.1333" y="2.1382" z="3.839"/>
+        <point name="position" x="4.9633" y="2.1382" z="3.6712"/>
         <rgb name="intensity" value="0.0378, 0.0359, 0.034"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.2604" y="2.188" z="3.8465"/>
+        <point name="position" x="5.0713" y="2.188" z="3.6772"/>
         <rgb name="intensity" value="0.0064, 0.005, 0.0033"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.5386" y="2.1474" z="3.8496"/>
+        <point name="position" x="5.3078" y="2.1474" z="3.6797"/>
         <rgb name="intensity" value="0.0141, 0.011, 0.0073"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.6531" y="2.0948" z="3.9335"/>
+        <point name="position" x="5.4051" y="2.0948" z="3.7468"/>
         <rgb name="intensity" value="0.0039, 0.001, 0.0008"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.8739" y="2.1136" z="3.816"/>
+        <point name="position" x="5.5928" y="2.1136" z="3.6528"/>
         <rgb name="intensity" value="0.0062, 0.0247, 0.0087"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.091" y="2.1697" z="3.887"/>
+        <point name="position" x="5.7773" y="2.1697" z="3.7096"/>
         <rgb name="intensity" value="0.01, 0.003, 0.009"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.3239" y="2.0254" z="3.9339"/>
+        <point name="position" x="5.9753" y="2.0254" z="3.7471"/>
         <rgb name="intensity" value="0.0244, 0.019, 0.0127"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.4936" y="2.166" z="3.8895"/>
+        <point name="position" x="6.1196" y="2.166" z="3.7116"/>
         <rgb name="intensity" value="0.0094, 0.0073, 0.0049"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6705" y="2.1482" z="3.8722"/>
+        <point name="position" x="6.2699" y="2.1482" z="3.6978"/>
         <rgb name="intensity" value="0.0094, 0.0073, 0.0049"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.9244" y="2.0172" z="3.8526"/>
+        <point name="position" x="6.4857" y="2.0172" z="3.6821"/>
         <rgb name="intensity" value="0.0075, 0.0071, 0.0067"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.125" y="2.1113" z="3.9352"/>
+        <point name="position" x="6.6562" y="2.1113" z="3.7481"/>
         <rgb name="intensity" value="0.0076, 0.006, 0.004"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.2846" y="2.0324" z="3.9126"/>
+        <point name="position" x="6.7919" y="2.0324" z="3.73"/>
         <rgb name="intensity" value="0.0074, 0.0058, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.5317" y="2.0559" z="3.9338"/>
+        <point name="position" x="7.0019" y="2.0559" z="3.747"/>
         <rgb name="intensity" value="0.005, 0.0067, 0.0168"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.7138" y="2.0545" z="3.8649"/>
+        <point name="position" x="7.1567" y="2.0545" z="3.692"/>
         <rgb name="intensity" value="0.0366, 0.0347, 0.0329"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.9027" y="2.1664" z="3.9242"/>
+        <point name="position" x="7.3173" y="2.1664" z="3.7393"/>
         <rgb name="intensity" value="0.0316, 0.0246, 0.0164"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.0548" y="2.1868" z="4.0755"/>
+        <point name="position" x="0.6466" y="2.1868" z="3.8604"/>
         <rgb name="intensity" value="0.0228, 0.0258, 0.0304"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.3114" y="2.0195" z="4.0788"/>
+        <point name="position" x="0.8647" y="2.0195" z="3.863"/>
         <rgb name="intensity" value="0.01, 0.0095, 0.009"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.4536" y="2.1176" z="4.1754"/>
+        <point name="position" x="0.9856" y="2.1176" z="3.9404"/>
         <rgb name="intensity" value="0.035, 0.0273, 0.0182"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.7028" y="2.1759" z="4.1158"/>
+        <point name="position" x="1.1974" y="2.1759" z="3.8927"/>
         <rgb name="intensity" value="0.0046, 0.0036, 0.0024"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.9372" y="2.0519" z="4.0723"/>
+        <point name="position" x="1.3966" y="2.0519" z="3.8578"/>
         <rgb name="intensity" value="0.0034, 0.0039, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.1281" y="2.1172" z="4.1762"/>
+        <point name="position" x="1.5589" y="2.1172" z="3.941"/>
         <rgb name="intensity" value="0.0229, 0.0179, 0.0119"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.3184" y="2.1489" z="4.0804"/>
+        <point name="position" x="1.7207" y="2.1489" z="3.8644"/>
         <rgb name="intensity" value="0.005, 0.0015, 0.0045"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.4551" y="2.0623" z="4.1147"/>
+        <point name="position" x="1.8368" y="2.0623" z="3.8918"/>
         <rgb name="intensity" value="0.0096, 0.0075, 0.005"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.6665" y="2.0468" z="4.0839"/>
+        <point name="position" x="2.0165" y="2.0468" z="3.8671"/>
         <rgb name="intensity" value="0.0038, 0.003, 0.002"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.8737" y="2.1733" z="4.0901"/>
+        <point name="position" x="2.1927" y="2.1733" z="3.8721"/>
         <rgb name="intensity" value="0.0176, 0.0199, 0.0234"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.1452" y="2.1368" z="4.158"/>
+        <point name="position" x="2.4234" y="2.1368" z="3.9264"/>
         <rgb name="intensity" value="0.005, 0.0048, 0.0045"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.3377" y="2.0153" z="4.1471"/>
+        <point name="position" x="2.587" y="2.0153" z="3.9176"/>
         <rgb name="intensity" value="0.0309, 0.0294, 0.0278"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.5312" y="2.1661" z="4.1465"/>
+        <point name="position" x="2.7515" y="2.1661" z="3.9172"/>
         <rgb name="intensity" value="0.0148, 0.0115, 0.0077"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.695" y="2.1464" z="4.1767"/>
+        <point name="position" x="2.8908" y="2.1464" z="3.9414"/>
         <rgb name="intensity" value="0.0376, 0.0113, 0.0339"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9248" y="2.1456" z="4.0643"/>
+        <point name="position" x="3.0861" y="2.1456" z="3.8515"/>
         <rgb name="intensity" value="0.008, 0.0076, 0.0072"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.1057" y="2.1605" z="4.0898"/>
+        <point name="position" x="3.2398" y="2.1605" z="3.8718"/>
         <rgb name="intensity" value="0.0138, 0.0157, 0.0185"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.3241" y="2.0934" z="4.1795"/>
+        <point name="position" x="3.4255" y="2.0934" z="3.9436"/>
         <rgb name="intensity" value="0.0152, 0.0119, 0.0079"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.494" y="2.0489" z="4.0755"/>
+        <point name="position" x="3.5699" y="2.0489" z="3.8604"/>
         <rgb name="intensity" value="0.0307, 0.0292, 0.0277"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.7419" y="2.0854" z="4.1816"/>
+        <point name="position" x="3.7806" y="2.0854" z="3.9453"/>
         <rgb name="intensity" value="0.0088, 0.0069, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.9431" y="2.0027" z="4.109"/>
+        <point name="position" x="3.9516" y="2.0027" z="3.8872"/>
         <rgb name="intensity" value="0.0329, 0.0257, 0.0171"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.1143" y="2.0437" z="4.1219"/>
+        <point name="position" x="4.0972" y="2.0437" z="3.8975"/>
         <rgb name="intensity" value="0.0044, 0.0042, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.3372" y="2.1039" z="4.0865"/>
+        <point name="position" x="4.2866" y="2.1039" z="3.8692"/>
         <rgb name="intensity" value="0.0055, 0.0043, 0.0028"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.5335" y="2.1454" z="4.163"/>
+        <point name="position" x="4.4535" y="2.1454" z="3.9304"/>
         <rgb name="intensity" value="0.0143, 0.0136, 0.0129"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.6773" y="2.0525" z="4.1806"/>
+        <point name="position" x="4.5757" y="2.0525" z="3.9445"/>
         <rgb name="intensity" value="0.0287, 0.0224, 0.0149"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.9295" y="2.0103" z="4.0746"/>
+        <point name="position" x="4.79" y="2.0103" z="3.8597"/>
         <rgb name="intensity" value="0.0079, 0.0062, 0.0041"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.1393" y="2.0289" z="4.1804"/>
+        <point name="position" x="4.9684" y="2.0289" z="3.9443"/>
         <rgb name="intensity" value="0.0247, 0.028, 0.0329"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.3237" y="2.1817" z="4.1721"/>
+        <point name="position" x="5.1251" y="2.1817" z="3.9377"/>
         <rgb name="intensity" value="0.0144, 0.0113, 0.0075"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.5222" y="2.1346" z="4.0863"/>
+        <point name="position" x="5.2938" y="2.1346" z="3.869"/>
         <rgb name="intensity" value="0.0074, 0.007, 0.0066"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.6888" y="2.0539" z="4.1659"/>
+        <point name="position" x="5.4355" y="2.0539" z="3.9327"/>
         <rgb name="intensity" value="0.0044, 0.0035, 0.0023"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.8551" y="2.0513" z="4.1166"/>
+        <point name="position" x="5.5768" y="2.0513" z="3.8933"/>
         <rgb name="intensity" value="0.0074, 0.0297, 0.0104"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.0814" y="2.0513" z="4.1672"/>
+        <point name="position" x="5.7692" y="2.0513" z="3.9338"/>
         <rgb name="intensity" value="0.0193, 0.015, 0.01"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.2546" y="2.0211" z="4.1811"/>
+        <point name="position" x="5.9164" y="2.0211" z="3.9448"/>
         <rgb name="intensity" value="0.004, 0.0031, 0.0021"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.5366" y="2.1892" z="4.1448"/>
+        <point name="position" x="6.1561" y="2.1892" z="3.9158"/>
         <rgb name="intensity" value="0.0124, 0.0117, 0.0111"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6909" y="2.088" z="4.1668"/>
+        <point name="position" x="6.2872" y="2.088" z="3.9334"/>
         <rgb name="intensity" value="0.035, 0.0333, 0.0315"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.8997" y="2.1829" z="4.1574"/>
+        <point name="position" x="6.4647" y="2.1829" z="3.9259"/>
         <rgb name="intensity" value="0.0088, 0.0084, 0.008"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.125" y="2.1455" z="4.1363"/>
+        <point name="position" x="6.6563" y="2.1455" z="3.9091"/>
         <rgb name="intensity" value="0.004, 0.0032, 0.0021"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.2746" y="2.0558" z="4.1867"/>
+        <point name="position" x="6.7834" y="2.0558" z="3.9494"/>
         <rgb name="intensity" value="0.0182, 0.0142, 0.0095"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.5044" y="2.1697" z="4.0676"/>
+        <point name="position" x="6.9788" y="2.1697" z="3.8541"/>
         <rgb name="intensity" value="0.0092, 0.0072, 0.0048"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.6655" y="2.1914" z="4.1697"/>
+        <point name="position" x="7.1157" y="2.1914" z="3.9358"/>
         <rgb name="intensity" value="0.0053, 0.006, 0.0071"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.8553" y="2.0749" z="4.152"/>
+        <point name="position" x="7.277" y="2.0749" z="3.9216"/>
         <rgb name="intensity" value="0.0098, 0.0077, 0.0051"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.1217" y="2.0489" z="4.3826"/>
+        <point name="position" x="0.7034" y="2.0489" z="4.106"/>
         <rgb name="intensity" value="0.0083, 0.0079, 0.0075"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.2772" y="2.0315" z="4.3575"/>
+        <point name="position" x="0.8356" y="2.0315" z="4.086"/>
         <rgb name="intensity" value="0.0167, 0.019, 0.0223"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.5205" y="2.0116" z="4.3858"/>
+        <point name="position" x="1.0424" y="2.0116" z="4.1087"/>
         <rgb name="intensity" value="0.0237, 0.0225, 0.0213"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.663" y="2.1836" z="4.3977"/>
+        <point name="position" x="1.1636" y="2.1836" z="4.1181"/>
         <rgb name="intensity" value="0.0177, 0.0138, 0.0092"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.8562" y="2.1731" z="4.4282"/>
+        <point name="position" x="1.3277" y="2.1731" z="4.1425"/>
         <rgb name="intensity" value="0.0024, 0.0097, 0.0034"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.1138" y="2.0619" z="4.3169"/>
+        <point name="position" x="1.5467" y="2.0619" z="4.0535"/>
         <rgb name="intensity" value="0.0139, 0.0132, 0.0125"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.3401" y="2.0602" z="4.4318"/>
+        <point name="position" x="1.7391" y="2.0602" z="4.1454"/>
         <rgb name="intensity" value="0.0084, 0.0095, 0.0112"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.5186" y="2.1572" z="4.3563"/>
+        <point name="position" x="1.8908" y="2.1572" z="4.085"/>
         <rgb name="intensity" value="0.0051, 0.004, 0.0027"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.7192" y="2.1072" z="4.374"/>
+        <point name="position" x="2.0613" y="2.1072" z="4.0992"/>
         <rgb name="intensity" value="0.0085, 0.0081, 0.0076"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.8689" y="2.0846" z="4.4356"/>
+        <point name="position" x="2.1885" y="2.0846" z="4.1485"/>
         <rgb name="intensity" value="0.006, 0.0069, 0.0081"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.0932" y="2.171" z="4.4314"/>
+        <point name="position" x="2.3793" y="2.171" z="4.1451"/>
         <rgb name="intensity" value="0.0039, 0.0031, 0.002"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.2978" y="2.1354" z="4.339"/>
+        <point name="position" x="2.5531" y="2.1354" z="4.0712"/>
         <rgb name="intensity" value="0.0356, 0.0278, 0.0185"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.5164" y="2.1918" z="4.4359"/>
+        <point name="position" x="2.7389" y="2.1918" z="4.1487"/>
         <rgb name="intensity" value="0.0203, 0.0193, 0.0183"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.7193" y="2.0082" z="4.4244"/>
+        <point name="position" x="2.9114" y="2.0082" z="4.1395"/>
         <rgb name="intensity" value="0.0342, 0.0266, 0.0178"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9275" y="2.1131" z="4.3604"/>
+        <point name="position" x="3.0884" y="2.1131" z="4.0883"/>
         <rgb name="intensity" value="0.0016, 0.0021, 0.0052"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.1407" y="2.0395" z="4.431"/>
+        <point name="position" x="3.2696" y="2.0395" z="4.1448"/>
         <rgb name="intensity" value="0.0113, 0.0108, 0.0102"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.2741" y="2.0863" z="4.42"/>
+        <point name="position" x="3.383" y="2.0863" z="4.136"/>
         <rgb name="intensity" value="0.0169, 0.0161, 0.0152"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.4741" y="2.1047" z="4.4143"/>
+        <point name="position" x="3.553" y="2.1047" z="4.1315"/>
         <rgb name="intensity" value="0.0077, 0.006, 0.004"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.71" y="2.1616" z="4.4121"/>
+        <point name="position" x="3.7535" y="2.1616" z="4.1297"/>
         <rgb name="intensity" value="0.0068, 0.0065, 0.0062"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.855" y="2.0028" z="4.3631"/>
+        <point name="position" x="3.8767" y="2.0028" z="4.0905"/>
         <rgb name="intensity" value="0.0045, 0.0035, 0.0023"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.1342" y="2.063" z="4.4089"/>
+        <point name="position" x="4.1141" y="2.063" z="4.1271"/>
         <rgb name="intensity" value="0.0061, 0.0047, 0.0032"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.3253" y="2.1627" z="4.3659"/>
+        <point name="position" x="4.2765" y="2.1627" z="4.0928"/>
         <rgb name="intensity" value="0.0178, 0.0202, 0.0237"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.4848" y="2.1119" z="4.3836"/>
+        <point name="position" x="4.4121" y="2.1119" z="4.1069"/>
         <rgb name="intensity" value="0.0135, 0.0128, 0.0121"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.7002" y="2.0205" z="4.4003"/>
+        <point name="position" x="4.5952" y="2.0205" z="4.1202"/>
         <rgb name="intensity" value="0.0077, 0.006, 0.004"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.8838" y="2.1602" z="4.3316"/>
+        <point name="position" x="4.7512" y="2.1602" z="4.0653"/>
         <rgb name="intensity" value="0.015, 0.0117, 0.0078"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.0889" y="2.179" z="4.3419"/>
+        <point name="position" x="4.9256" y="2.179" z="4.0735"/>
         <rgb name="intensity" value="0.0133, 0.0104, 0.0069"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.2566" y="2.1797" z="4.3805"/>
+        <point name="position" x="5.0681" y="2.1797" z="4.1044"/>
         <rgb name="intensity" value="0.0273, 0.0213, 0.0142"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.5251" y="2.1623" z="4.3571"/>
+        <point name="position" x="5.2963" y="2.1623" z="4.0857"/>
         <rgb name="intensity" value="0.015, 0.0117, 0.0078"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.7429" y="2.0724" z="4.3151"/>
+        <point name="position" x="5.4815" y="2.0724" z="4.0521"/>
         <rgb name="intensity" value="0.036, 0.0342, 0.0324"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.9153" y="2.1434" z="4.4202"/>
+        <point name="position" x="5.628" y="2.1434" z="4.1361"/>
         <rgb name="intensity" value="0.0261, 0.0065, 0.0052"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.0844" y="2.0184" z="4.3456"/>
+        <point name="position" x="5.7718" y="2.0184" z="4.0765"/>
         <rgb name="intensity" value="0.001, 0.0041, 0.0014"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.3389" y="2.0138" z="4.4259"/>
+        <point name="position" x="5.9881" y="2.0138" z="4.1407"/>
         <rgb name="intensity" value="0.0122, 0.0037, 0.011"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.4553" y="2.188" z="4.3725"/>
+        <point name="position" x="6.087" y="2.188" z="4.098"/>
         <rgb name="intensity" value="0.007, 0.0021, 0.0063"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6582" y="2.022" z="4.4036"/>
+        <point name="position" x="6.2594" y="2.022" z="4.1229"/>
         <rgb name="intensity" value="0.0095, 0.009, 0.0086"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.9443" y="2.1721" z="4.3745"/>
+        <point name="position" x="6.5026" y="2.1721" z="4.0996"/>
         <rgb name="intensity" value="0.0172, 0.0134, 0.0089"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.125" y="2.0804" z="4.3604"/>
+        <point name="position" x="6.6562" y="2.0804" z="4.0884"/>
         <rgb name="intensity" value="0.0301, 0.0234, 0.0156"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.2909" y="2.0583" z="4.3939"/>
+        <point name="position" x="6.7973" y="2.0583" z="4.1151"/>
         <rgb name="intensity" value="0.0044, 0.0034, 0.0023"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.508" y="2.1361" z="4.3729"/>
+        <point name="position" x="6.9818" y="2.1361" z="4.0983"/>
         <rgb name="intensity" value="0.0049, 0.0055, 0.0065"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.742" y="2.1507" z="4.3225"/>
+        <point name="position" x="7.1807" y="2.1507" z="4.058"/>
         <rgb name="intensity" value="0.0143, 0.0111, 0.0074"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.8579" y="2.077" z="4.4094"/>
+        <point name="position" x="7.2792" y="2.077" z="4.1275"/>
         <rgb name="intensity" value="0.0137, 0.0107, 0.0071"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.0658" y="2.0964" z="4.6029"/>
+        <point name="position" x="0.6559" y="2.0964" z="4.2823"/>
         <rgb name="intensity" value="0.0095, 0.0029, 0.0086"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.2532" y="2.1443" z="4.5984"/>
+        <point name="position" x="0.8152" y="2.1443" z="4.2787"/>
         <rgb name="intensity" value="0.0166, 0.013, 0.0086"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.4918" y="2.145" z="4.6444"/>
+        <point name="position" x="1.018" y="2.145" z="4.3156"/>
         <rgb name="intensity" value="0.0082, 0.0093, 0.0109"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.7068" y="2.1499" z="4.6563"/>
+        <point name="position" x="1.2007" y="2.1499" z="4.325"/>
         <rgb name="intensity" value="0.0216, 0.0169, 0.0112"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.8645" y="2.1154" z="4.6752"/>
+        <point name="position" x="1.3348" y="2.1154" z="4.3402"/>
         <rgb name="intensity" value="0.0048, 0.0038, 0.0025"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.0646" y="2.1615" z="4.5769"/>
+        <point name="position" x="1.5049" y="2.1615" z="4.2615"/>
         <rgb name="intensity" value="0.0321, 0.025, 0.0167"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.2768" y="2.0968" z="4.6541"/>
+        <point name="position" x="1.6853" y="2.0968" z="4.3233"/>
         <rgb name="intensity" value="0.0087, 0.0083, 0.0078"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.5412" y="2.0993" z="4.6506"/>
+        <point name="position" x="1.91" y="2.0993" z="4.3205"/>
         <rgb name="intensity" value="0.0333, 0.026, 0.0173"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.6619" y="2.0702" z="4.5814"/>
+        <point name="position" x="2.0126" y="2.0702" z="4.2651"/>
         <rgb name="intensity" value="0.0049, 0.0047, 0.0044"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.8691" y="2.1962" z="4.6458"/>
+        <point name="position" x="2.1887" y="2.1962" z="4.3166"/>
         <rgb name="intensity" value="0.0074, 0.0058, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.0628" y="2.0942" z="4.6267"/>
+        <point name="position" x="2.3534" y="2.0942" z="4.3014"/>
         <rgb name="intensity" value="0.0181, 0.0172, 0.0163"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.2858" y="2.1738" z="4.621"/>
+        <point name="position" x="2.543" y="2.1738" z="4.2968"/>
         <rgb name="intensity" value="0.0216, 0.0245, 0.0288"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.5071" y="2.1213" z="4.6369"/>
+        <point name="position" x="2.731" y="2.1213" z="4.3095"/>
         <rgb name="intensity" value="0.018, 0.0054, 0.0162"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.7134" y="2.1407" z="4.5819"/>
+        <point name="position" x="2.9064" y="2.1407" z="4.2655"/>
         <rgb name="intensity" value="0.0073, 0.0022, 0.0065"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9044" y="2.1719" z="4.641"/>
+        <point name="position" x="3.0688" y="2.1719" z="4.3128"/>
         <rgb name="intensity" value="0.0119, 0.0134, 0.0158"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.057" y="2.1406" z="4.6325"/>
+        <point name="position" x="3.1985" y="2.1406" z="4.306"/>
         <rgb name="intensity" value="0.0172, 0.0134, 0.009"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.2597" y="2.148" z="4.6481"/>
+        <point name="position" x="3.3707" y="2.148" z="4.3184"/>
         <rgb name="intensity" value="0.0054, 0.0061, 0.0072"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.4632" y="2.1336" z="4.617"/>
+        <point name="position" x="3.5437" y="2.1336" z="4.2936"/>
         <rgb name="intensity" value="0.0088, 0.0083, 0.0079"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.6552" y="2.1345" z="4.6844"/>
+        <point name="position" x="3.7069" y="2.1345" z="4.3475"/>
         <rgb name="intensity" value="0.0101, 0.0096, 0.0091"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.8993" y="2.0812" z="4.6382"/>
+        <point name="position" x="3.9144" y="2.0812" z="4.3106"/>
         <rgb name="intensity" value="0.0111, 0.0087, 0.0058"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.0792" y="2.1023" z="4.6644"/>
+        <point name="position" x="4.0673" y="2.1023" z="4.3315"/>
         <rgb name="intensity" value="0.0107, 0.0083, 0.0056"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.2887" y="2.1377" z="4.6581"/>
+        <point name="position" x="4.2454" y="2.1377" z="4.3265"/>
         <rgb name="intensity" value="0.0155, 0.0121, 0.0081"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.4942" y="2.1324" z="4.6506"/>
+        <point name="position" x="4.4201" y="2.1324" z="4.3205"/>
         <rgb name="intensity" value="0.0134, 0.0104, 0.007"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.7093" y="2.0956" z="4.6417"/>
+        <point name="position" x="4.6029" y="2.0956" z="4.3134"/>
         <rgb name="intensity" value="0.0047, 0.0037, 0.0025"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.8769" y="2.1387" z="4.6322"/>
+        <point name="position" x="4.7454" y="2.1387" z="4.3058"/>
         <rgb name="intensity" value="0.0187, 0.0146, 0.0097"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.0802" y="2.0667" z="4.6497"/>
+        <point name="position" x="4.9182" y="2.0667" z="4.3198"/>
         <rgb name="intensity" value="0.0117, 0.0092, 0.0061"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.3199" y="2.1694" z="4.6119"/>
+        <point name="position" x="5.1219" y="2.1694" z="4.2895"/>
         <rgb name="intensity" value="0.0066, 0.0017, 0.0013"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.5124" y="2.1033" z="4.5964"/>
+        <point name="position" x="5.2856" y="2.1033" z="4.2771"/>
         <rgb name="intensity" value="0.0058, 0.0045, 0.003"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.7374" y="2.0896" z="4.6683"/>
+        <point name="position" x="5.4768" y="2.0896" z="4.3346"/>
         <rgb name="intensity" value="0.0059, 0.0046, 0.003"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.913" y="2.0026" z="4.6295"/>
+        <point name="position" x="5.6261" y="2.0026" z="4.3036"/>
         <rgb name="intensity" value="0.0174, 0.0136, 0.009"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.1335" y="2.0652" z="4.6345"/>
+        <point name="position" x="5.8135" y="2.0652" z="4.3076"/>
         <rgb name="intensity" value="0.0158, 0.0179, 0.0211"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.3225" y="2.067" z="4.6781"/>
+        <point name="position" x="5.9741" y="2.067" z="4.3425"/>
         <rgb name="intensity" value="0.0044, 0.005, 0.0059"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.4682" y="2.135" z="4.5902"/>
+        <point name="position" x="6.098" y="2.135" z="4.2722"/>
         <rgb name="intensity" value="0.0298, 0.0233, 0.0155"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6612" y="2.0579" z="4.6591"/>
+        <point name="position" x="6.262" y="2.0579" z="4.3272"/>
         <rgb name="intensity" value="0.0059, 0.0046, 0.0031"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.8734" y="2.0348" z="4.5831"/>
+        <point name="position" x="6.4424" y="2.0348" z="4.2665"/>
         <rgb name="intensity" value="0.0014, 0.0057, 0.002"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.1377" y="2.0072" z="4.6526"/>
+        <point name="position" x="6.667" y="2.0072" z="4.3221"/>
         <rgb name="intensity" value="0.0298, 0.0283, 0.0268"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.2506" y="2.0426" z="4.6031"/>
+        <point name="position" x="6.763" y="2.0426" z="4.2825"/>
         <rgb name="intensity" value="0.0231, 0.0219, 0.0208"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.5229" y="2.1747" z="4.6136"/>
+        <point name="position" x="6.9944" y="2.1747" z="4.2909"/>
         <rgb name="intensity" value="0.0142, 0.0135, 0.0128"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.6592" y="2.1451" z="4.6076"/>
+        <point name="position" x="7.1103" y="2.1451" z="4.2861"/>
         <rgb name="intensity" value="0.0179, 0.017, 0.0161"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.9092" y="2.1288" z="4.6659"/>
+        <point name="position" x="7.3228" y="2.1288" z="4.3327"/>
         <rgb name="intensity" value="0.02, 0.019, 0.018"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.105" y="2.1373" z="4.9058"/>
+        <point name="position" x="0.6892" y="2.1373" z="4.5247"/>
         <rgb name="intensity" value="0.0132, 0.0125, 0.0119"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.2909" y="2.0861" z="4.8529"/>
+        <point name="position" x="0.8472" y="2.0861" z="4.4823"/>
         <rgb name="intensity" value="0.009, 0.007, 0.0047"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.5457" y="2.1139" z="4.8603"/>
+        <point name="position" x="1.0638" y="2.1139" z="4.4882"/>
         <rgb name="intensity" value="0.001, 0.0039, 0.0014"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.6872" y="2.1408" z="4.8335"/>
+        <point name="position" x="1.1841" y="2.1408" z="4.4668"/>
         <rgb name="intensity" value="0.0068, 0.0077, 0.0091"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.9169" y="2.1062" z="4.8533"/>
+        <point name="position" x="1.3794" y="2.1062" z="4.4827"/>
         <rgb name="intensity" value="0.0098, 0.0077, 0.0051"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.1323" y="2.1451" z="4.876"/>
+        <point name="position" x="1.5625" y="2.1451" z="4.5008"/>
         <rgb name="intensity" value="0.0339, 0.0264, 0.0176"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.3221" y="2.0121" z="4.8694"/>
+        <point name="position" x="1.7238" y="2.0121" z="4.4955"/>
         <rgb name="intensity" value="0.0366, 0.0348, 0.033"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.4993" y="2.1241" z="4.8693"/>
+        <point name="position" x="1.8744" y="2.1241" z="4.4955"/>
         <rgb name="intensity" value="0.0226, 0.0177, 0.0118"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.737" y="2.0609" z="4.8172"/>
+        <point name="position" x="2.0765" y="2.0609" z="4.4537"/>
         <rgb name="intensity" value="0.0251, 0.0238, 0.0226"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.9118" y="2.1001" z="4.8636"/>
+        <point name="position" x="2.225" y="2.1001" z="4.4909"/>
         <rgb name="intensity" value="0.0048, 0.0038, 0.0025"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.1362" y="2.133" z="4.9075"/>
+        <point name="position" x="2.4157" y="2.133" z="4.526"/>
         <rgb name="intensity" value="0.0117, 0.0092, 0.0061"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.2635" y="2.1052" z="4.8287"/>
+        <point name="position" x="2.5239" y="2.1052" z="4.463"/>
         <rgb name="intensity" value="0.0097, 0.0075, 0.005"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.5096" y="2.0568" z="4.9044"/>
+        <point name="position" x="2.7331" y="2.0568" z="4.5235"/>
         <rgb name="intensity" value="0.0305, 0.0238, 0.0159"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.718" y="2.033" z="4.9321"/>
+        <point name="position" x="2.9103" y="2.033" z="4.5457"/>
         <rgb name="intensity" value="0.0313, 0.0298, 0.0282"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9097" y="2.1147" z="4.8871"/>
+        <point name="position" x="3.0732" y="2.1147" z="4.5097"/>
         <rgb name="intensity" value="0.0243, 0.0276, 0.0324"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.0712" y="2.1561" z="4.8559"/>
+        <point name="position" x="3.2105" y="2.1561" z="4.4847"/>
         <rgb name="intensity" value="0.0314, 0.0245, 0.0163"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.2683" y="2.0647" z="4.9259"/>
+        <point name="position" x="3.3781" y="2.0647" z="4.5407"/>
         <rgb name="intensity" value="0.0213, 0.0202, 0.0192"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.4941" y="2.0914" z="4.8786"/>
+        <point name="position" x="3.57" y="2.0914" z="4.5029"/>
         <rgb name="intensity" value="0.005, 0.0066, 0.0166"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.7406" y="2.0494" z="4.8732"/>
+        <point name="position" x="3.7795" y="2.0494" z="4.4986"/>
         <rgb name="intensity" value="0.0181, 0.0172, 0.0163"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.9089" y="2.1448" z="4.8251"/>
+        <point name="position" x="3.9226" y="2.1448" z="4.4601"/>
         <rgb name="intensity" value="0.0021, 0.0028, 0.0069"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.1446" y="2.0951" z="4.8856"/>
+        <point name="position" x="4.1229" y="2.0951" z="4.5085"/>
         <rgb name="intensity" value="0.0165, 0.0128, 0.0086"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.2972" y="2.1892" z="4.8874"/>
+        <point name="position" x="4.2526" y="2.1892" z="4.5099"/>
         <rgb name="intensity" value="0.0193, 0.015, 0.01"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.5393" y="2.1756" z="4.8171"/>
+        <point name="position" x="4.4584" y="2.1756" z="4.4537"/>
         <rgb name="intensity" value="0.0168, 0.0131, 0.0087"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.704" y="2.1581" z="4.845"/>
+        <point name="position" x="4.5984" y="2.1581" z="4.476"/>
         <rgb name="intensity" value="0.0131, 0.0125, 0.0118"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.8761" y="2.1115" z="4.8511"/>
+        <point name="position" x="4.7447" y="2.1115" z="4.4809"/>
         <rgb name="intensity" value="0.0203, 0.0158, 0.0105"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.1254" y="2.1297" z="4.8178"/>
+        <point name="position" x="4.9566" y="2.1297" z="4.4542"/>
         <rgb name="intensity" value="0.0367, 0.0349, 0.0331"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.2979" y="2.0831" z="4.9341"/>
+        <point name="position" x="5.1032" y="2.0831" z="4.5472"/>
         <rgb name="intensity" value="0.0216, 0.0169, 0.0113"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.5433" y="2.0067" z="4.9145"/>
+        <point name="position" x="5.3118" y="2.0067" z="4.5316"/>
         <rgb name="intensity" value="0.0123, 0.014, 0.0164"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.653" y="2.0022" z="4.8147"/>
+        <point name="position" x="5.4051" y="2.0022" z="4.4518"/>
         <rgb name="intensity" value="0.0063, 0.0049, 0.0033"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.9465" y="2.0472" z="4.8834"/>
+        <point name="position" x="5.6545" y="2.0472" z="4.5067"/>
         <rgb name="intensity" value="0.0188, 0.0179, 0.0169"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.1016" y="2.1266" z="4.8798"/>
+        <point name="position" x="5.7863" y="2.1266" z="4.5038"/>
         <rgb name="intensity" value="0.0182, 0.0142, 0.0095"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.3426" y="2.1767" z="4.8599"/>
+        <point name="position" x="5.9912" y="2.1767" z="4.4879"/>
         <rgb name="intensity" value="0.0039, 0.003, 0.002"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.5333" y="2.1401" z="4.833"/>
+        <point name="position" x="6.1533" y="2.1401" z="4.4664"/>
         <rgb name="intensity" value="0.0328, 0.0311, 0.0295"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6513" y="2.1464" z="4.83"/>
+        <point name="position" x="6.2536" y="2.1464" z="4.464"/>
         <rgb name="intensity" value="0.0055, 0.0043, 0.0029"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.8887" y="2.1109" z="4.8599"/>
+        <point name="position" x="6.4554" y="2.1109" z="4.4879"/>
         <rgb name="intensity" value="0.0224, 0.0175, 0.0117"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.0773" y="2.0123" z="4.8653"/>
+        <point name="position" x="6.6157" y="2.0123" z="4.4922"/>
         <rgb name="intensity" value="0.0036, 0.0145, 0.0051"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.294" y="2.1222" z="4.8985"/>
+        <point name="position" x="6.7999" y="2.1222" z="4.5188"/>
         <rgb name="intensity" value="0.0319, 0.0303, 0.0287"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.4565" y="2.0368" z="4.9115"/>
+        <point name="position" x="6.938" y="2.0368" z="4.5292"/>
         <rgb name="intensity" value="0.0046, 0.0044, 0.0042"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.719" y="2.0445" z="4.9249"/>
+        <point name="position" x="7.1612" y="2.0445" z="4.5399"/>
         <rgb name="intensity" value="0.0223, 0.0174, 0.0116"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.8988" y="2.1474" z="4.8324"/>
+        <point name="position" x="7.314" y="2.1474" z="4.4659"/>
         <rgb name="intensity" value="0.012, 0.0094, 0.0062"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.1421" y="2.1609" z="5.1403"/>
+        <point name="position" x="0.7208" y="2.1609" z="4.7122"/>
         <rgb name="intensity" value="0.0031, 0.0035, 0.0041"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.2714" y="2.1384" z="5.1291"/>
+        <point name="position" x="0.8307" y="2.1384" z="4.7033"/>
         <rgb name="intensity" value="0.0185, 0.021, 0.0247"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.517" y="2.0975" z="5.1798"/>
+        <point name="position" x="1.0394" y="2.0975" z="4.7438"/>
         <rgb name="intensity" value="0.0374, 0.0355, 0.0337"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.6967" y="2.0426" z="5.1407"/>
+        <point name="position" x="1.1922" y="2.0426" z="4.7126"/>
         <rgb name="intensity" value="0.0046, 0.0036, 0.0024"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.8519" y="2.0623" z="5.1838"/>
+        <point name="position" x="1.3241" y="2.0623" z="4.7471"/>
         <rgb name="intensity" value="0.01, 0.0095, 0.009"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.1293" y="2.0739" z="5.1497"/>
+        <point name="position" x="1.5599" y="2.0739" z="4.7198"/>
         <rgb name="intensity" value="0.0186, 0.0211, 0.0248"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.3373" y="2.0616" z="5.1296"/>
+        <point name="position" x="1.7367" y="2.0616" z="4.7037"/>
         <rgb name="intensity" value="0.007, 0.0067, 0.0063"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.5488" y="2.1103" z="5.1034"/>
+        <point name="position" x="1.9165" y="2.1103" z="4.6827"/>
         <rgb name="intensity" value="0.0039, 0.0031, 0.0021"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.6576" y="2.0746" z="5.162"/>
+        <point name="position" x="2.009" y="2.0746" z="4.7296"/>
         <rgb name="intensity" value="0.019, 0.0148, 0.0099"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.9028" y="2.0522" z="5.0686"/>
+        <point name="position" x="2.2173" y="2.0522" z="4.6549"/>
         <rgb name="intensity" value="0.0123, 0.0139, 0.0164"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.1376" y="2.1697" z="5.153"/>
+        <point name="position" x="2.4169" y="2.1697" z="4.7224"/>
         <rgb name="intensity" value="0.0116, 0.0091, 0.0061"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.3385" y="2.1104" z="5.1235"/>
+        <point name="position" x="2.5877" y="2.1104" z="4.6988"/>
         <rgb name="intensity" value="0.0088, 0.01, 0.0118"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.5078" y="2.0571" z="5.1399"/>
+        <point name="position" x="2.7316" y="2.0571" z="4.7119"/>
         <rgb name="intensity" value="0.0329, 0.0313, 0.0296"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.6575" y="2.0631" z="5.1712"/>
+        <point name="position" x="2.8589" y="2.0631" z="4.7369"/>
         <rgb name="intensity" value="0.0091, 0.0027, 0.0082"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9218" y="2.1632" z="5.1254"/>
+        <point name="position" x="3.0835" y="2.1632" z="4.7003"/>
         <rgb name="intensity" value="0.0137, 0.0107, 0.0071"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.0738" y="2.1322" z="5.1045"/>
+        <point name="position" x="3.2127" y="2.1322" z="4.6836"/>
         <rgb name="intensity" value="0.0166, 0.0158, 0.015"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.2523" y="2.0277" z="5.0897"/>
+        <point name="position" x="3.3644" y="2.0277" z="4.6717"/>
         <rgb name="intensity" value="0.013, 0.0101, 0.0067"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.5049" y="2.0835" z="5.149"/>
+        <point name="position" x="3.5792" y="2.0835" z="4.7192"/>
         <rgb name="intensity" value="0.0159, 0.018, 0.0211"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.7271" y="2.106" z="5.1447"/>
+        <point name="position" x="3.768" y="2.106" z="4.7157"/>
         <rgb name="intensity" value="0.0272, 0.0212, 0.0141"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.8678" y="2.165" z="5.1667"/>
+        <point name="position" x="3.8877" y="2.165" z="4.7334"/>
         <rgb name="intensity" value="0.0283, 0.0221, 0.0147"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.1065" y="2.181" z="5.1458"/>
+        <point name="position" x="4.0905" y="2.181" z="4.7166"/>
         <rgb name="intensity" value="0.0044, 0.0034, 0.0023"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.2865" y="2.0161" z="5.1674"/>
+        <point name="position" x="4.2435" y="2.0161" z="4.7339"/>
         <rgb name="intensity" value="0.0044, 0.0042, 0.004"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.4991" y="2.1162" z="5.1785"/>
+        <point name="position" x="4.4243" y="2.1162" z="4.7428"/>
         <rgb name="intensity" value="0.009, 0.0086, 0.0081"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.7275" y="2.1295" z="5.1204"/>
+        <point name="position" x="4.6183" y="2.1295" z="4.6963"/>
         <rgb name="intensity" value="0.0032, 0.0127, 0.0045"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.9128" y="2.0107" z="5.1376"/>
+        <point name="position" x="4.7759" y="2.0107" z="4.7101"/>
         <rgb name="intensity" value="0.0243, 0.0189, 0.0126"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.1293" y="2.1994" z="5.0943"/>
+        <point name="position" x="4.9599" y="2.1994" z="4.6755"/>
         <rgb name="intensity" value="0.0275, 0.0311, 0.0366"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.2955" y="2.1983" z="5.1576"/>
+        <point name="position" x="5.1012" y="2.1983" z="4.7261"/>
         <rgb name="intensity" value="0.0063, 0.006, 0.0057"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.4679" y="2.0638" z="5.095"/>
+        <point name="position" x="5.2477" y="2.0638" z="4.676"/>
         <rgb name="intensity" value="0.0135, 0.0105, 0.007"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.6684" y="2.1742" z="5.1835"/>
+        <point name="position" x="5.4181" y="2.1742" z="4.7468"/>
         <rgb name="intensity" value="0.0225, 0.0213, 0.0202"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.9379" y="2.0503" z="5.1224"/>
+        <point name="position" x="5.6472" y="2.0503" z="4.6979"/>
         <rgb name="intensity" value="0.0175, 0.0199, 0.0234"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.0621" y="2.158" z="5.1412"/>
+        <point name="position" x="5.7528" y="2.158" z="4.713"/>
         <rgb name="intensity" value="0.011, 0.0124, 0.0146"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.2777" y="2.0565" z="5.1836"/>
+        <point name="position" x="5.936" y="2.0565" z="4.7469"/>
         <rgb name="intensity" value="0.0116, 0.0029, 0.0023"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.5391" y="2.0732" z="5.1555"/>
+        <point name="position" x="6.1582" y="2.0732" z="4.7244"/>
         <rgb name="intensity" value="0.0062, 0.0246, 0.0086"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.7169" y="2.1934" z="5.087"/>
+        <point name="position" x="6.3094" y="2.1934" z="4.6696"/>
         <rgb name="intensity" value="0.0148, 0.0115, 0.0077"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.8726" y="2.1233" z="5.0662"/>
+        <point name="position" x="6.4417" y="2.1233" z="4.6529"/>
         <rgb name="intensity" value="0.005, 0.0057, 0.0067"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.0627" y="2.1076" z="5.1668"/>
+        <point name="position" x="6.6033" y="2.1076" z="4.7335"/>
         <rgb name="intensity" value="0.0354, 0.0336, 0.0318"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.3355" y="2.1935" z="5.0968"/>
+        <point name="position" x="6.8352" y="2.1935" z="4.6775"/>
         <rgb name="intensity" value="0.0195, 0.0221, 0.0259"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.4644" y="2.0633" z="5.1106"/>
+        <point name="position" x="6.9447" y="2.0633" z="4.6884"/>
         <rgb name="intensity" value="0.0052, 0.0049, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.6798" y="2.0654" z="5.1588"/>
+        <point name="position" x="7.1279" y="2.0654" z="4.727"/>
         <rgb name="intensity" value="0.0076, 0.0086, 0.0102"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.941" y="2.1144" z="5.1822"/>
+        <point name="position" x="7.3499" y="2.1144" z="4.7457"/>
         <rgb name="intensity" value="0.0043, 0.0034, 0.0023"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.0829" y="2.0433" z="5.3142"/>
+        <point name="position" x="0.6705" y="2.0433" z="4.8514"/>
         <rgb name="intensity" value="0.0063, 0.0059, 0.0056"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.3333" y="2.0207" z="5.3342"/>
+        <point name="position" x="0.8833" y="2.0207" z="4.8674"/>
         <rgb name="intensity" value="0.0324, 0.0308, 0.0292"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.4862" y="2.1678" z="5.3147"/>
+        <point name="position" x="1.0133" y="2.1678" z="4.8518"/>
         <rgb name="intensity" value="0.0042, 0.004, 0.0038"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.7027" y="2.0278" z="5.4276"/>
+        <point name="position" x="1.1973" y="2.0278" z="4.9421"/>
         <rgb name="intensity" value="0.0104, 0.0081, 0.0054"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.9494" y="2.1104" z="5.3466"/>
+        <point name="position" x="1.407" y="2.1104" z="4.8773"/>
         <rgb name="intensity" value="0.0242, 0.0188, 0.0126"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.1287" y="2.1109" z="5.429"/>
+        <point name="position" x="1.5594" y="2.1109" z="4.9432"/>
         <rgb name="intensity" value="0.0246, 0.0234, 0.0222"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.2945" y="2.0211" z="5.3618"/>
+        <point name="position" x="1.7004" y="2.0211" z="4.8894"/>
         <rgb name="intensity" value="0.0041, 0.0032, 0.0021"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.4738" y="2.1707" z="5.3916"/>
+        <point name="position" x="1.8527" y="2.1707" z="4.9133"/>
         <rgb name="intensity" value="0.0172, 0.0134, 0.009"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.7096" y="2.0802" z="5.4344"/>
+        <point name="position" x="2.0532" y="2.0802" z="4.9475"/>
         <rgb name="intensity" value="0.0053, 0.0041, 0.0027"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.8899" y="2.0031" z="5.3307"/>
+        <point name="position" x="2.2064" y="2.0031" z="4.8646"/>
         <rgb name="intensity" value="0.0089, 0.007, 0.0046"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.0776" y="2.0458" z="5.3856"/>
+        <point name="position" x="2.3659" y="2.0458" z="4.9085"/>
         <rgb name="intensity" value="0.0331, 0.0314, 0.0298"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.3464" y="2.0123" z="5.3185"/>
+        <point name="position" x="2.5944" y="2.0123" z="4.8548"/>
         <rgb name="intensity" value="0.0175, 0.0137, 0.0091"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.5073" y="2.1487" z="5.3218"/>
+        <point name="position" x="2.7312" y="2.1487" z="4.8574"/>
         <rgb name="intensity" value="0.0047, 0.0036, 0.0024"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.6744" y="2.1668" z="5.3142"/>
+        <point name="position" x="2.8733" y="2.1668" z="4.8513"/>
         <rgb name="intensity" value="0.0041, 0.0047, 0.0055"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.8971" y="2.0016" z="5.3531"/>
+        <point name="position" x="3.0625" y="2.0016" z="4.8824"/>
         <rgb name="intensity" value="0.0237, 0.0269, 0.0317"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.099" y="2.0983" z="5.3163"/>
+        <point name="position" x="3.2342" y="2.0983" z="4.8531"/>
         <rgb name="intensity" value="0.0215, 0.0168, 0.0112"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.2538" y="2.0888" z="5.3388"/>
+        <point name="position" x="3.3657" y="2.0888" z="4.8711"/>
         <rgb name="intensity" value="0.0153, 0.0173, 0.0204"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.5201" y="2.0351" z="5.3137"/>
+        <point name="position" x="3.5921" y="2.0351" z="4.851"/>
         <rgb name="intensity" value="0.0059, 0.0018, 0.0053"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.6627" y="2.1483" z="5.3545"/>
+        <point name="position" x="3.7133" y="2.1483" z="4.8836"/>
         <rgb name="intensity" value="0.0197, 0.0154, 0.0102"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.9067" y="2.0157" z="5.3215"/>
+        <point name="position" x="3.9207" y="2.0157" z="4.8572"/>
         <rgb name="intensity" value="0.0065, 0.005, 0.0034"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.0727" y="2.128" z="5.3525"/>
+        <point name="position" x="4.0618" y="2.128" z="4.882"/>
         <rgb name="intensity" value="0.0353, 0.0276, 0.0184"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.3287" y="2.173" z="5.3193"/>
+        <point name="position" x="4.2794" y="2.173" z="4.8555"/>
         <rgb name="intensity" value="0.0128, 0.0122, 0.0115"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.5007" y="2.1116" z="5.3447"/>
+        <point name="position" x="4.4256" y="2.1116" z="4.8758"/>
         <rgb name="intensity" value="0.0052, 0.0059, 0.0069"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.6647" y="2.0111" z="5.4156"/>
+        <point name="position" x="4.565" y="2.0111" z="4.9325"/>
         <rgb name="intensity" value="0.0093, 0.0088, 0.0084"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.8923" y="2.0076" z="5.3198"/>
+        <point name="position" x="4.7585" y="2.0076" z="4.8558"/>
         <rgb name="intensity" value="0.0098, 0.0111, 0.0131"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.1466" y="2.0675" z="5.3231"/>
+        <point name="position" x="4.9746" y="2.0675" z="4.8585"/>
         <rgb name="intensity" value="0.0127, 0.0144, 0.0169"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.2968" y="2.0471" z="5.3269"/>
+        <point name="position" x="5.1023" y="2.0471" z="4.8615"/>
         <rgb name="intensity" value="0.028, 0.0317, 0.0373"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.4616" y="2.1304" z="5.3136"/>
+        <point name="position" x="5.2424" y="2.1304" z="4.8509"/>
         <rgb name="intensity" value="0.0183, 0.0173, 0.0164"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.7041" y="2.1273" z="5.4305"/>
+        <point name="position" x="5.4485" y="2.1273" z="4.9444"/>
         <rgb name="intensity" value="0.0347, 0.027, 0.018"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.8919" y="2.1817" z="5.3883"/>
+        <point name="position" x="5.6081" y="2.1817" z="4.9106"/>
         <rgb name="intensity" value="0.0044, 0.0035, 0.0023"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.0597" y="2.1951" z="5.3594"/>
+        <point name="position" x="5.7507" y="2.1951" z="4.8875"/>
         <rgb name="intensity" value="0.0125, 0.0119, 0.0113"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.3117" y="2.1789" z="5.4169"/>
+        <point name="position" x="5.9649" y="2.1789" z="4.9335"/>
         <rgb name="intensity" value="0.0048, 0.0045, 0.0043"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.4805" y="2.0782" z="5.3307"/>
+        <point name="position" x="6.1084" y="2.0782" z="4.8645"/>
         <rgb name="intensity" value="0.006, 0.0068, 0.0079"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6711" y="2.1679" z="5.3134"/>
+        <point name="position" x="6.2705" y="2.1679" z="4.8507"/>
         <rgb name="intensity" value="0.0067, 0.0052, 0.0035"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.8724" y="2.005" z="5.3894"/>
+        <point name="position" x="6.4416" y="2.005" z="4.9116"/>
         <rgb name="intensity" value="0.0211, 0.02, 0.019"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.1438" y="2.0779" z="5.3266"/>
+        <point name="position" x="6.6722" y="2.0779" z="4.8613"/>
         <rgb name="intensity" value="0.0097, 0.0076, 0.005"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.3188" y="2.1086" z="5.3226"/>
+        <point name="position" x="6.821" y="2.1086" z="4.8581"/>
         <rgb name="intensity" value="0.0061, 0.0015, 0.0012"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.4782" y="2.1475" z="5.3786"/>
+        <point name="position" x="6.9565" y="2.1475" z="4.9028"/>
         <rgb name="intensity" value="0.0074, 0.0058, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.7154" y="2.0401" z="5.3369"/>
+        <point name="position" x="7.1581" y="2.0401" z="4.8695"/>
         <rgb name="intensity" value="0.0067, 0.0052, 0.0035"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.864" y="2.079" z="5.4182"/>
+        <point name="position" x="7.2844" y="2.079" z="4.9346"/>
         <rgb name="intensity" value="0.0084, 0.0065, 0.0043"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.1073" y="2.0976" z="5.6393"/>
+        <point name="position" x="0.6912" y="2.0976" z="5.1114"/>
         <rgb name="intensity" value="0.0084, 0.0025, 0.0076"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.2975" y="2.1119" z="5.6235"/>
+        <point name="position" x="0.8528" y="2.1119" z="5.0988"/>
         <rgb name="intensity" value="0.0077, 0.006, 0.004"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.464" y="2.1522" z="5.5926"/>
+        <point name="position" x="0.9944" y="2.1522" z="5.074"/>
         <rgb name="intensity" value="0.0168, 0.016, 0.0151"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.6746" y="2.0114" z="5.5703"/>
+        <point name="position" x="1.1734" y="2.0114" z="5.0562"/>
         <rgb name="intensity" value="0.004, 0.0045, 0.0053"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.8696" y="2.0765" z="5.6225"/>
+        <point name="position" x="1.3392" y="2.0765" z="5.098"/>
         <rgb name="intensity" value="0.0039, 0.0037, 0.0035"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.0704" y="2.1148" z="5.6062"/>
+        <point name="position" x="1.5098" y="2.1148" z="5.085"/>
         <rgb name="intensity" value="0.021, 0.0199, 0.0189"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.3452" y="2.0183" z="5.5825"/>
+        <point name="position" x="1.7434" y="2.0183" z="5.066"/>
         <rgb name="intensity" value="0.0085, 0.0081, 0.0077"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.4862" y="2.1407" z="5.6732"/>
+        <point name="position" x="1.8633" y="2.1407" z="5.1385"/>
         <rgb name="intensity" value="0.019, 0.0181, 0.0171"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.7226" y="2.0319" z="5.6374"/>
+        <point name="position" x="2.0642" y="2.0319" z="5.1099"/>
         <rgb name="intensity" value="0.0103, 0.0098, 0.0093"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.9342" y="2.154" z="5.6653"/>
+        <point name="position" x="2.2441" y="2.154" z="5.1322"/>
         <rgb name="intensity" value="0.022, 0.0171, 0.0114"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.0906" y="2.198" z="5.6212"/>
+        <point name="position" x="2.377" y="2.198" z="5.097"/>
         <rgb name="intensity" value="0.0156, 0.0122, 0.0081"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.3366" y="2.1862" z="5.6684"/>
+        <point name="position" x="2.5861" y="2.1862" z="5.1347"/>
         <rgb name="intensity" value="0.0056, 0.0043, 0.0029"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.462" y="2.0491" z="5.6758"/>
+        <point name="position" x="2.6927" y="2.0491" z="5.1407"/>
         <rgb name="intensity" value="0.0154, 0.012, 0.008"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.7393" y="2.0173" z="5.6186"/>
+        <point name="position" x="2.9284" y="2.0173" z="5.0949"/>
         <rgb name="intensity" value="0.0278, 0.0216, 0.0144"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9138" y="2.0031" z="5.5723"/>
+        <point name="position" x="3.0767" y="2.0031" z="5.0578"/>
         <rgb name="intensity" value="0.0101, 0.0078, 0.0052"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.0531" y="2.1421" z="5.6195"/>
+        <point name="position" x="3.1951" y="2.1421" z="5.0956"/>
         <rgb name="intensity" value="0.0063, 0.0049, 0.0033"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.2856" y="2.1652" z="5.5917"/>
+        <point name="position" x="3.3927" y="2.1652" z="5.0733"/>
         <rgb name="intensity" value="0.0142, 0.0135, 0.0128"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.4622" y="2.0055" z="5.6333"/>
+        <point name="position" x="3.5429" y="2.0055" z="5.1066"/>
         <rgb name="intensity" value="0.0173, 0.0135, 0.009"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.6843" y="2.0486" z="5.6434"/>
+        <point name="position" x="3.7316" y="2.0486" z="5.1147"/>
         <rgb name="intensity" value="0.0158, 0.0124, 0.0082"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.9244" y="2.1209" z="5.6697"/>
+        <point name="position" x="3.9357" y="2.1209" z="5.1358"/>
         <rgb name="intensity" value="0.013, 0.0102, 0.0068"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.1075" y="2.0403" z="5.6284"/>
+        <point name="position" x="4.0914" y="2.0403" z="5.1027"/>
         <rgb name="intensity" value="0.006, 0.0068, 0.008"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.3206" y="2.0706" z="5.628"/>
+        <point name="position" x="4.2725" y="2.0706" z="5.1024"/>
         <rgb name="intensity" value="0.0046, 0.0044, 0.0042"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.4768" y="2.0848" z="5.6122"/>
+        <point name="position" x="4.4053" y="2.0848" z="5.0898"/>
         <rgb name="intensity" value="0.0043, 0.0034, 0.0023"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.6641" y="2.1107" z="5.5964"/>
+        <point name="position" x="4.5645" y="2.1107" z="5.0771"/>
         <rgb name="intensity" value="0.0107, 0.0102, 0.0096"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.9398" y="2.0963" z="5.6166"/>
+        <point name="position" x="4.7989" y="2.0963" z="5.0933"/>
         <rgb name="intensity" value="0.0062, 0.0059, 0.0056"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.0688" y="2.1892" z="5.6681"/>
+        <point name="position" x="4.9085" y="2.1892" z="5.1345"/>
         <rgb name="intensity" value="0.0315, 0.0095, 0.0284"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.3044" y="2.1478" z="5.6435"/>
+        <point name="position" x="5.1087" y="2.1478" z="5.1148"/>
         <rgb name="intensity" value="0.0231, 0.018, 0.012"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.4858" y="2.1157" z="5.631"/>
+        <point name="position" x="5.2629" y="2.1157" z="5.1048"/>
         <rgb name="intensity" value="0.0053, 0.0042, 0.0028"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.6541" y="2.1982" z="5.6448"/>
+        <point name="position" x="5.406" y="2.1982" z="5.1159"/>
         <rgb name="intensity" value="0.0061, 0.0047, 0.0032"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.915" y="2.1833" z="5.5967"/>
+        <point name="position" x="5.6277" y="2.1833" z="5.0774"/>
         <rgb name="intensity" value="0.0062, 0.0049, 0.0032"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.0757" y="2.1725" z="5.5703"/>
+        <point name="position" x="5.7643" y="2.1725" z="5.0563"/>
         <rgb name="intensity" value="0.0221, 0.0251, 0.0295"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.3381" y="2.1875" z="5.6507"/>
+        <point name="position" x="5.9873" y="2.1875" z="5.1206"/>
         <rgb name="intensity" value="0.0082, 0.0064, 0.0042"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.468" y="2.1499" z="5.5932"/>
+        <point name="position" x="6.0978" y="2.1499" z="5.0746"/>
         <rgb name="intensity" value="0.0205, 0.016, 0.0107"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6584" y="2.1836" z="5.6503"/>
+        <point name="position" x="6.2597" y="2.1836" z="5.1202"/>
         <rgb name="intensity" value="0.0236, 0.0184, 0.0123"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.9235" y="2.0739" z="5.6607"/>
+        <point name="position" x="6.485" y="2.0739" z="5.1285"/>
         <rgb name="intensity" value="0.0151, 0.0143, 0.0136"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.0989" y="2.1579" z="5.6798"/>
+        <point name="position" x="6.6341" y="2.1579" z="5.1438"/>
         <rgb name="intensity" value="0.0057, 0.0045, 0.003"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.3001" y="2.117" z="5.6188"/>
+        <point name="position" x="6.8051" y="2.117" z="5.095"/>
         <rgb name="intensity" value="0.0075, 0.0059, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.487" y="2.0556" z="5.6505"/>
+        <point name="position" x="6.9639" y="2.0556" z="5.1204"/>
         <rgb name="intensity" value="0.0138, 0.0131, 0.0124"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.6999" y="2.1473" z="5.5778"/>
+        <point name="position" x="7.1449" y="2.1473" z="5.0622"/>
         <rgb name="intensity" value="0.0072, 0.0068, 0.0064"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.8869" y="2.1217" z="5.5869"/>
+        <point name="position" x="7.3038" y="2.1217" z="5.0695"/>
         <rgb name="intensity" value="0.0029, 0.0033, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.0555" y="2.1971" z="5.8721"/>
+        <point name="position" x="0.6472" y="2.1971" z="5.2976"/>
         <rgb name="intensity" value="0.0053, 0.0042, 0.0028"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.2721" y="2.1886" z="5.8759"/>
+        <point name="position" x="0.8313" y="2.1886" z="5.3007"/>
         <rgb name="intensity" value="0.0239, 0.0187, 0.0125"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.4908" y="2.0712" z="5.8911"/>
+        <point name="position" x="1.0172" y="2.0712" z="5.3128"/>
         <rgb name="intensity" value="0.0367, 0.0348, 0.033"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.6962" y="2.0316" z="5.8673"/>
+        <point name="position" x="1.1918" y="2.0316" z="5.2938"/>
         <rgb name="intensity" value="0.025, 0.0238, 0.0225"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.8958" y="2.0413" z="5.9258"/>
+        <point name="position" x="1.3615" y="2.0413" z="5.3407"/>
         <rgb name="intensity" value="0.0069, 0.0066, 0.0062"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.0808" y="2.1485" z="5.8133"/>
+        <point name="position" x="1.5187" y="2.1485" z="5.2506"/>
         <rgb name="intensity" value="0.0127, 0.0144, 0.0169"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.2963" y="2.1251" z="5.9332"/>
+        <point name="position" x="1.7019" y="2.1251" z="5.3465"/>
         <rgb name="intensity" value="0.0085, 0.0081, 0.0077"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.5359" y="2.0906" z="5.8647"/>
+        <point name="position" x="1.9056" y="2.0906" z="5.2917"/>
         <rgb name="intensity" value="0.0058, 0.0045, 0.003"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.7171" y="2.1885" z="5.8129"/>
+        <point name="position" x="2.0596" y="2.1885" z="5.2503"/>
         <rgb name="intensity" value="0.0161, 0.0153, 0.0145"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.8873" y="2.1788" z="5.8955"/>
+        <point name="position" x="2.2042" y="2.1788" z="5.3164"/>
         <rgb name="intensity" value="0.002, 0.0026, 0.0066"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.1301" y="2.0687" z="5.8339"/>
+        <point name="position" x="2.4106" y="2.0687" z="5.2671"/>
         <rgb name="intensity" value="0.0119, 0.0135, 0.0159"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.3172" y="2.0444" z="5.8408"/>
+        <point name="position" x="2.5696" y="2.0444" z="5.2726"/>
         <rgb name="intensity" value="0.0072, 0.0069, 0.0065"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.4544" y="2.1136" z="5.8157"/>
+        <point name="position" x="2.6863" y="2.1136" z="5.2526"/>
         <rgb name="intensity" value="0.0169, 0.0191, 0.0225"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.747" y="2.174" z="5.8785"/>
+        <point name="position" x="2.9349" y="2.174" z="5.3028"/>
         <rgb name="intensity" value="0.0213, 0.0241, 0.0284"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.8883" y="2.1807" z="5.8425"/>
+        <point name="position" x="3.0551" y="2.1807" z="5.274"/>
         <rgb name="intensity" value="0.0068, 0.0053, 0.0035"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.1099" y="2.147" z="5.8336"/>
+        <point name="position" x="3.2435" y="2.147" z="5.2669"/>
         <rgb name="intensity" value="0.014, 0.0133, 0.0126"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.2988" y="2.0466" z="5.9341"/>
+        <point name="position" x="3.404" y="2.0466" z="5.3473"/>
         <rgb name="intensity" value="0.0111, 0.0106, 0.01"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.5124" y="2.0992" z="5.8178"/>
+        <point name="position" x="3.5856" y="2.0992" z="5.2543"/>
         <rgb name="intensity" value="0.0045, 0.0035, 0.0024"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.7052" y="2.0325" z="5.8517"/>
+        <point name="position" x="3.7494" y="2.0325" z="5.2813"/>
         <rgb name="intensity" value="0.0016, 0.0021, 0.0052"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.944" y="2.0272" z="5.923"/>
+        <point name="position" x="3.9524" y="2.0272" z="5.3384"/>
         <rgb name="intensity" value="0.023, 0.018, 0.012"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.0925" y="2.1141" z="5.8135"/>
+        <point name="position" x="4.0786" y="2.1141" z="5.2508"/>
         <rgb name="intensity" value="0.0119, 0.0135, 0.0159"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.3144" y="2.1053" z="5.9187"/>
+        <point name="position" x="4.2673" y="2.1053" z="5.3349"/>
         <rgb name="intensity" value="0.0039, 0.003, 0.002"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.4746" y="2.0005" z="5.9334"/>
+        <point name="position" x="4.4034" y="2.0005" z="5.3467"/>
         <rgb name="intensity" value="0.016, 0.0124, 0.0083"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.6531" y="2.0709" z="5.8185"/>
+        <point name="position" x="4.5552" y="2.0709" z="5.2548"/>
         <rgb name="intensity" value="0.0111, 0.0087, 0.0058"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.9463" y="2.0172" z="5.8494"/>
+        <point name="position" x="4.8043" y="2.0172" z="5.2795"/>
         <rgb name="intensity" value="0.0302, 0.0286, 0.0271"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.1471" y="2.1194" z="5.8476"/>
+        <point name="position" x="4.9751" y="2.1194" z="5.2781"/>
         <rgb name="intensity" value="0.0082, 0.0078, 0.0074"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.316" y="2.1687" z="5.8143"/>
+        <point name="position" x="5.1186" y="2.1687" z="5.2515"/>
         <rgb name="intensity" value="0.0053, 0.0212, 0.0074"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.5085" y="2.1896" z="5.8649"/>
+        <point name="position" x="5.2822" y="2.1896" z="5.2919"/>
         <rgb name="intensity" value="0.0163, 0.0155, 0.0147"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.7379" y="2.0775" z="5.88"/>
+        <point name="position" x="5.4772" y="2.0775" z="5.304"/>
         <rgb name="intensity" value="0.0131, 0.0102, 0.0068"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.9016" y="2.0945" z="5.899"/>
+        <point name="position" x="5.6164" y="2.0945" z="5.3192"/>
         <rgb name="intensity" value="0.0101, 0.0079, 0.0052"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.0742" y="2.1935" z="5.9252"/>
+        <point name="position" x="5.763" y="2.1935" z="5.3401"/>
         <rgb name="intensity" value="0.0233, 0.0182, 0.0121"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.3144" y="2.1757" z="5.8526"/>
+        <point name="position" x="5.9672" y="2.1757" z="5.2821"/>
         <rgb name="intensity" value="0.0048, 0.0054, 0.0064"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.4898" y="2.0889" z="5.8516"/>
+        <point name="position" x="6.1163" y="2.0889" z="5.2813"/>
         <rgb name="intensity" value="0.0082, 0.0064, 0.0043"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.6968" y="2.0141" z="5.8899"/>
+        <point name="position" x="6.2923" y="2.0141" z="5.3119"/>
         <rgb name="intensity" value="0.0071, 0.0095, 0.0237"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.9005" y="2.1171" z="5.8857"/>
+        <point name="position" x="6.4654" y="2.1171" z="5.3085"/>
         <rgb name="intensity" value="0.0273, 0.0213, 0.0142"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.0508" y="2.1815" z="5.8602"/>
+        <point name="position" x="6.5931" y="2.1815" z="5.2882"/>
         <rgb name="intensity" value="0.004, 0.0031, 0.0021"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.3218" y="2.1125" z="5.8429"/>
+        <point name="position" x="6.8235" y="2.1125" z="5.2744"/>
         <rgb name="intensity" value="0.005, 0.0039, 0.0026"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.4852" y="2.0241" z="5.8788"/>
+        <point name="position" x="6.9624" y="2.0241" z="5.303"/>
         <rgb name="intensity" value="0.0045, 0.0035, 0.0023"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.7478" y="2.0604" z="5.8668"/>
+        <point name="position" x="7.1856" y="2.0604" z="5.2935"/>
         <rgb name="intensity" value="0.0202, 0.0229, 0.027"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.9169" y="2.1536" z="5.8254"/>
+        <point name="position" x="7.3294" y="2.1536" z="5.2603"/>
         <rgb name="intensity" value="0.0363, 0.0283, 0.0189"/>
     </emitter>
 
     <!-- 40 small coloured lamps 0.6 m in front of the back wall at 2.4 m. -->
     <emitter type="point">
-        <point name="position" x="0.3" y="2.4" z="5.4"/>
+        <point name="position" x="0.6" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0087, 0.0022, 0.0022"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.4897" y="2.4" z="5.4"/>
+        <point name="position" x="0.7744" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0052, 0.001, 0.0017"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.6795" y="2.4" z="5.4"/>
+        <point name="position" x="0.9487" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0137, 0.0018, 0.0056"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="0.8692" y="2.4" z="5.4"/>
+        <point name="position" x="1.1231" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0129, 0.0011, 0.0065"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.059" y="2.4" z="5.4"/>
+        <point name="position" x="1.2974" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0102, 0.0005, 0.0063"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.2487" y="2.4" z="5.4"/>
+        <point name="position" x="1.4718" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0103, 0.0002, 0.0076"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.4385" y="2.4" z="5.4"/>
+        <point name="position" x="1.6462" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0044, 0, 0.0039"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.6282" y="2.4" z="5.4"/>
+        <point name="position" x="1.8205" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0055, 0, 0.0059"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="1.8179" y="2.4" z="5.4"/>
+        <point name="position" x="1.9949" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0071, 0.0001, 0.0091"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.0077" y="2.4" z="5.4"/>
+        <point name="position" x="2.1692" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0057, 0.0003, 0.0087"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.1974" y="2.4" z="5.4"/>
+        <point name="position" x="2.3436" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0046, 0.0006, 0.0086"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.3872" y="2.4" z="5.4"/>
+        <point name="position" x="2.5179" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0022, 0.0006, 0.005"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.5769" y="2.4" z="5.4"/>
+        <point name="position" x="2.6923" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0048, 0.0023, 0.0138"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.7667" y="2.4" z="5.4"/>
+        <point name="position" x="2.8667" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0028, 0.0023, 0.0101"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="2.9564" y="2.4" z="5.4"/>
+        <point name="position" x="3.041" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0028, 0.004, 0.0135"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.1462" y="2.4" z="5.4"/>
+        <point name="position" x="3.2154" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.002, 0.005, 0.0133"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.3359" y="2.4" z="5.4"/>
+        <point name="position" x="3.3897" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0012, 0.0057, 0.0123"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.5256" y="2.4" z="5.4"/>
+        <point name="position" x="3.5641" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0005, 0.0045, 0.0079"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.7154" y="2.4" z="5.4"/>
+        <point name="position" x="3.7385" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0003, 0.0063, 0.0091"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="3.9051" y="2.4" z="5.4"/>
+        <point name="position" x="3.9128" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0001, 0.0102, 0.0122"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.0949" y="2.4" z="5.4"/>
+        <point name="position" x="4.0872" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0, 0.0071, 0.0071"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.2846" y="2.4" z="5.4"/>
+        <point name="position" x="4.2615" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0001, 0.0068, 0.0057"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.4744" y="2.4" z="5.4"/>
+        <point name="position" x="4.4359" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0002, 0.0089, 0.0062"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.6641" y="2.4" z="5.4"/>
+        <point name="position" x="4.6103" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0004, 0.0064, 0.0037"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="4.8538" y="2.4" z="5.4"/>
+        <point name="position" x="4.7846" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0009, 0.0086, 0.004"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.0436" y="2.4" z="5.4"/>
+        <point name="position" x="4.959" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0013, 0.009, 0.0034"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.2333" y="2.4" z="5.4"/>
+        <point name="position" x="5.1333" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0025, 0.0121, 0.0036"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.4231" y="2.4" z="5.4"/>
+        <point name="position" x="5.3077" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0017, 0.0061, 0.0014"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.6128" y="2.4" z="5.4"/>
+        <point name="position" x="5.4821" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0023, 0.0066, 0.0011"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.8026" y="2.4" z="5.4"/>
+        <point name="position" x="5.6564" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0061, 0.0139, 0.0016"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="5.9923" y="2.4" z="5.4"/>
+        <point name="position" x="5.8308" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.006, 0.0112, 0.0008"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.1821" y="2.4" z="5.4"/>
+        <point name="position" x="6.0051" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0033, 0.0051, 0.0002"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.3718" y="2.4" z="5.4"/>
+        <point name="position" x="6.1795" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0059, 0.0076, 0.0001"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.5615" y="2.4" z="5.4"/>
+        <point name="position" x="6.3538" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.01, 0.0107, 0"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.7513" y="2.4" z="5.4"/>
+        <point name="position" x="6.5282" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0083, 0.0074, 0"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="6.941" y="2.4" z="5.4"/>
+        <point name="position" x="6.7026" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0093, 0.0069, 0.0002"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.1308" y="2.4" z="5.4"/>
+        <point name="position" x="6.8769" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0121, 0.0074, 0.0006"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.3205" y="2.4" z="5.4"/>
+        <point name="position" x="7.0513" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0083, 0.0042, 0.0007"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.5103" y="2.4" z="5.4"/>
+        <point name="position" x="7.2256" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0132, 0.0053, 0.0017"/>
     </emitter>
     <emitter type="point">
-        <point name="position" x="7.7" y="2.4" z="5.4"/>
+        <point name="position" x="7.4" y="2.4" z="5.4"/>
         <rgb name="intensity" value="0.0074, 0.0024, 0.0014"/>
     </emitter>
 

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Regenerate the bundled scenes' Mitsuba 3 references (exact commands used for the committed files).
+#   scripts/render_references.sh            # all
+#   scripts/render_references.sh cornell    # one of: cornell many bitterli
+# Renders run one at a time (the machine is shared). Needs scripts/peers/setup-mitsuba.sh first.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PY="${PY:-$HOME/.cache/lightcuts-peers/venv/bin/python}"
+[ -x "$PY" ] || bash scripts/peers/setup-mitsuba.sh
+REF="$PY scripts/mitsuba_reference.py"
+COMMON=(--variant llvm_ad_rgb --max-depth 2 --box-filter --halves --seed 0 --width 256 --height 256)
+what="${1:-all}"
+
+if [ "$what" = all ] || [ "$what" = cornell ]; then
+    $REF scenes/cornell-box/scene.xml -o scenes/cornell-box/reference.exr "${COMMON[@]}" --spp 8192
+fi
+if [ "$what" = all ] || [ "$what" = many ]; then
+    python3 scripts/gen_many_lights.py
+    # Power-proportional light selection: same expected image, ~2x less noise than uniform.
+    $REF scenes/many-lights/scene.xml -o scenes/many-lights/reference.exr "${COMMON[@]}" \
+        --spp 4096 --power-weights
+fi
+if [ "$what" = all ] || [ "$what" = bitterli ]; then
+    BITTERLI="${SHARED_SCENES:-/work/shared/scenes}/bitterli-cornell-box/scenes/cornell-box/scene.xml"
+    mkdir -p scenes/references
+    $REF "$BITTERLI" -o scenes/references/bitterli-cornell-box-direct.exr "${COMMON[@]}" --spp 8192
+fi
