@@ -202,10 +202,10 @@ def generate(seed: int) -> str:
         out.append(point((x, 2.4, ROOM_Z - 0.6), [s * v for v in c]))
 
     out.append("\n    <!-- 4 spot lights aimed at the furniture. -->\n")
-    out.append(spot((3.5, 2.9, 1.5), (3.3, 0.77, 3.1), (1.2, 1.1, 0.9), 25, 18))
-    out.append(spot((7.0, 2.9, 1.0), (7.1, 0.45, 3.0), (0.9, 0.7, 0.5), 30, 22))
-    out.append(spot((0.5, 2.9, 4.5), (0.55, 1.1, 2.35), (0.6, 0.8, 1.1), 28, 20))
-    out.append(spot((2.3, 2.95, 4.0), (2.3, 1.2, 5.5), (1.0, 0.9, 0.8), 35, 30))
+    out.append(spot((3.5, 2.9, 1.5), (3.3, 0.77, 3.1), (4.8, 4.4, 3.6), 25, 18))
+    out.append(spot((7.0, 2.9, 1.0), (7.1, 0.45, 3.0), (3.6, 2.8, 2.0), 30, 22))
+    out.append(spot((0.5, 2.9, 4.5), (0.55, 1.1, 2.35), (2.4, 3.2, 4.4), 28, 20))
+    out.append(spot((2.3, 2.95, 4.0), (2.3, 1.2, 5.5), (4.0, 3.6, 3.2), 35, 30))
     out.append("</scene>\n")
     return "".join(out)
 

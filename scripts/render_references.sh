@@ -16,9 +16,10 @@ if [ "$what" = all ] || [ "$what" = cornell ]; then
 fi
 if [ "$what" = all ] || [ "$what" = many ]; then
     python3 scripts/gen_many_lights.py
-    # Power-proportional light selection: same expected image, ~2x less noise than uniform.
+    # Power-proportional light selection: same expected image, less noise than uniform.
+    # 32768 spp: ~9 CPU-minutes, the cap; the noise left is ~1% (see scenes/README.md).
     $REF scenes/many-lights/scene.xml -o scenes/many-lights/reference.exr "${COMMON[@]}" \
-        --spp 4096 --power-weights
+        --spp 32768 --power-weights
 fi
 if [ "$what" = all ] || [ "$what" = bitterli ]; then
     BITTERLI="${SHARED_SCENES:-/work/shared/scenes}/bitterli-cornell-box/scenes/cornell-box/scene.xml"

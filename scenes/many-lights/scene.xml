@@ -4273,7 +4273,7 @@
         <transform name="to_world">
             <lookat origin="3.5, 2.9, 1.5" target="3.3, 0.77, 3.1" up="0, 1, 0"/>
         </transform>
-        <rgb name="intensity" value="1.2, 1.1, 0.9"/>
+        <rgb name="intensity" value="4.8, 4.4, 3.6"/>
         <float name="cutoff_angle" value="25"/>
         <float name="beam_width" value="18"/>
     </emitter>
@@ -4281,7 +4281,7 @@
         <transform name="to_world">
             <lookat origin="7, 2.9, 1" target="7.1, 0.45, 3" up="0, 1, 0"/>
         </transform>
-        <rgb name="intensity" value="0.9, 0.7, 0.5"/>
+        <rgb name="intensity" value="3.6, 2.8, 2"/>
         <float name="cutoff_angle" value="30"/>
         <float name="beam_width" value="22"/>
     </emitter>
@@ -4289,7 +4289,7 @@
         <transform name="to_world">
             <lookat origin="0.5, 2.9, 4.5" target="0.55, 1.1, 2.35" up="0, 1, 0"/>
         </transform>
-        <rgb name="intensity" value="0.6, 0.8, 1.1"/>
+        <rgb name="intensity" value="2.4, 3.2, 4.4"/>
         <float name="cutoff_angle" value="28"/>
         <float name="beam_width" value="20"/>
     </emitter>
@@ -4297,7 +4297,7 @@
         <transform name="to_world">
             <lookat origin="2.3, 2.95, 4" target="2.3, 1.2, 5.5" up="0, 1, 0"/>
         </transform>
-        <rgb name="intensity" value="1, 0.9, 0.8"/>
+        <rgb name="intensity" value="4, 3.6, 3.2"/>
         <float name="cutoff_angle" value="35"/>
         <float name="beam_width" value="30"/>
     </emitter>
