@@ -111,33 +111,46 @@ fn intersect_node_scalar(node: &CwBvhNode, ray: &NodeRay, t_max: f32) -> u32 {
 fn intersect_node_sse(node: &CwBvhNode, ray: &NodeRay, t_max: f32) -> u32 {
     use std::arch::x86_64::*;
 
+    /// The 8 min and 8 max quantised planes of one axis as four vectors of 4 floats:
+    /// [min 0-3, min 4-7, max 0-3, max 4-7]. Widening bytes with unpacks costs far less
+    /// than building each float from a scalar.
     #[inline(always)]
-    fn quads(v: &[u8; 8]) -> [__m128; 2] {
-        // SAFETY: SSE2 is enabled (cfg above); plain register construction.
+    fn planes(min: &[u8; 8], max: &[u8; 8]) -> [__m128; 4] {
+        let (min, max) = (u64::from_le_bytes(*min), u64::from_le_bytes(*max));
+        // SAFETY: SSE2 is enabled (cfg above); register operations only.
         unsafe {
+            let bytes = _mm_set_epi64x(max as i64, min as i64);
+            let zero = _mm_setzero_si128();
+            let lo16 = _mm_unpacklo_epi8(bytes, zero);
+            let hi16 = _mm_unpackhi_epi8(bytes, zero);
             [
-                _mm_set_ps(v[3] as f32, v[2] as f32, v[1] as f32, v[0] as f32),
-                _mm_set_ps(v[7] as f32, v[6] as f32, v[5] as f32, v[4] as f32),
+                _mm_cvtepi32_ps(_mm_unpacklo_epi16(lo16, zero)),
+                _mm_cvtepi32_ps(_mm_unpackhi_epi16(lo16, zero)),
+                _mm_cvtepi32_ps(_mm_unpacklo_epi16(hi16, zero)),
+                _mm_cvtepi32_ps(_mm_unpackhi_epi16(hi16, zero)),
             ]
         }
     }
 
     let (scale, near_orig, far_orig) = slab_constants(node, ray);
     let (child_bits8, bit_index8) = node.get_child_and_index_bits(ray.oct_inv4);
-    let lo = [&node.child_min_x, &node.child_min_y, &node.child_min_z];
-    let hi = [&node.child_max_x, &node.child_max_y, &node.child_max_z];
+    let axes = [
+        (&node.child_min_x, &node.child_max_x),
+        (&node.child_min_y, &node.child_max_y),
+        (&node.child_min_z, &node.child_max_z),
+    ];
     let mut hit_mask = 0u32;
     // SAFETY: SSE2 is enabled (cfg above); only register arithmetic, no memory access.
     unsafe {
         let mut t0 = [_mm_setzero_ps(); 2];
         let mut t1 = [_mm_set1_ps(t_max); 2];
-        for a in 0..3 {
+        for (a, (lo, hi)) in axes.into_iter().enumerate() {
+            let [lo0, lo1, hi0, hi1] = planes(lo, hi);
             let (qn, qf) = if ray.neg[a] {
-                (hi[a], lo[a])
+                ([hi0, hi1], [lo0, lo1])
             } else {
-                (lo[a], hi[a])
+                ([lo0, lo1], [hi0, hi1])
             };
-            let (qn, qf) = (quads(qn), quads(qf));
             let s = _mm_set1_ps(scale[a]);
             let on = _mm_set1_ps(near_orig[a]);
             let of = _mm_set1_ps(far_orig[a]);
