@@ -152,7 +152,7 @@ fn degenerate_triangles_never_hit_nor_panic() {
         indices: vec![[0, 0, 1], [0, 1, 2], [0, 1, 3], [0, 1, 9]],
         ..Default::default()
     };
-    let accel = Accel::build(&[bad.clone()]);
+    let accel = Accel::build(std::slice::from_ref(&bad));
     assert_eq!(accel.triangle_count(), 0);
     let good = mesh(&square_at(-5.0));
     let mixed = Accel::build(&[bad, good]);
