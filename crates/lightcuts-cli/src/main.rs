@@ -7,7 +7,7 @@ use std::sync::atomic::AtomicBool;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use lightcuts::film;
+use lightcuts::film::{self, RFilter};
 use lightcuts::integrators::{Brute, Integrator};
 use lightcuts::lights::{self, LightOptions, PointLights};
 use lightcuts::render::{self, RenderOptions};
@@ -40,6 +40,23 @@ enum Command {
 enum IntegratorKind {
     /// Exact sum over all point lights, one shadow ray each (the reference).
     Brute,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum FilterKind {
+    Box,
+    Tent,
+    Gaussian,
+}
+
+impl FilterKind {
+    fn filter(self) -> RFilter {
+        match self {
+            FilterKind::Box => RFilter::Box,
+            FilterKind::Tent => RFilter::Tent { radius: 1.0 },
+            FilterKind::Gaussian => RFilter::Gaussian { stddev: 0.5 },
+        }
+    }
 }
 
 #[derive(Args)]
@@ -86,6 +103,9 @@ struct RenderArgs {
     /// Film height override (with --width).
     #[arg(long)]
     height: Option<usize>,
+    /// Override the scene's pixel filter (Mitsuba defaults: tent radius 1, gaussian stddev 0.5).
+    #[arg(long, value_enum)]
+    rfilter: Option<FilterKind>,
     /// PNG exposure in stops.
     #[arg(long, default_value_t = 0.0)]
     exposure: f32,
@@ -135,6 +155,7 @@ fn load(
     a: &SceneArgs,
     width: Option<usize>,
     height: Option<usize>,
+    filter: Option<RFilter>,
 ) -> Result<(Scene, Diagnostics)> {
     let mut diag = Diagnostics::new(a.strict);
     diag.quiet = a.quiet;
@@ -142,6 +163,7 @@ fn load(
         defines: a.define.clone(),
         width,
         height,
+        filter,
     };
     let scene = scene::load(&a.scene, &opts, &diag)?;
     Ok((scene, diag))
@@ -157,7 +179,12 @@ fn light_options(a: &SceneArgs, seed: u64) -> LightOptions {
 fn cmd_render(a: RenderArgs) -> Result<()> {
     check_output_extension(&a.output)?;
     let load_start = std::time::Instant::now();
-    let (scene, diag) = load(&a.scene, a.width, a.height)?;
+    let (scene, diag) = load(
+        &a.scene,
+        a.width,
+        a.height,
+        a.rfilter.map(FilterKind::filter),
+    )?;
     let lights = lights::from_scene(&scene, &light_options(&a.scene, a.seed));
     let load_seconds = load_start.elapsed().as_secs_f64();
     let integrator: Box<dyn Integrator + '_> = match a.integrator {
@@ -268,7 +295,7 @@ fn cmd_compare(a: CompareArgs) -> Result<()> {
 }
 
 fn cmd_info(a: InfoArgs) -> Result<()> {
-    let (scene, diag) = load(&a.scene, None, None)?;
+    let (scene, diag) = load(&a.scene, None, None, None)?;
     let lights = lights::from_scene(&scene, &light_options(&a.scene, 0));
     let mut kinds = std::collections::BTreeMap::<&str, usize>::new();
     for e in &scene.emitters {

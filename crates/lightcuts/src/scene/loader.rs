@@ -24,6 +24,8 @@ pub struct LoadOptions {
     /// Film size overrides (`--width`, `--height`); the projection follows the new aspect.
     pub width: Option<usize>,
     pub height: Option<usize>,
+    /// Pixel filter override (`--rfilter`), e.g. a box filter to compare with a reference.
+    pub filter: Option<RFilter>,
 }
 
 pub fn load(path: &Path, opts: &LoadOptions, diag: &Diagnostics) -> Result<Scene> {
@@ -306,6 +308,9 @@ impl<'a> Builder<'a> {
             crop = None;
         } else if opts.width.is_some() != opts.height.is_some() {
             return Err(Error::Other("give both --width and --height".into()));
+        }
+        if let Some(f) = opts.filter {
+            filter = f;
         }
         let mut spp = 4;
         if let Some(sm) = s.child_tagged("sampler") {

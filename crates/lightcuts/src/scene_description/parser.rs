@@ -422,12 +422,14 @@ impl<'a> Parser<'a> {
                 let id = c.plugin.id.as_deref().unwrap_or("");
                 match self.ids.get(id) {
                     Some((t, _)) => t.clone(),
-                    None => return Err(Error::scene(
-                        &c.plugin.loc,
-                        format!(
+                    None => {
+                        return Err(Error::scene(
+                            &c.plugin.loc,
+                            format!(
                             "<ref id=\"{id}\">: unknown id \"{id}\" (no element has id=\"{id}\")"
                         ),
-                    )),
+                        ))
+                    }
                 }
             } else {
                 c.plugin.clone()

@@ -45,6 +45,7 @@ pub fn load(
             .collect(),
         width: size.map(|s| s.0),
         height: size.map(|s| s.1),
+        filter: None,
     };
     scene::load(path, &opts, &diag).unwrap_or_else(|e| panic!("{e}"))
 }
