@@ -51,6 +51,11 @@ pub fn load_str(xml: &str, base: &Path, opts: &LoadOptions, diag: &Diagnostics) 
 
 /// Plugin tags that only matter through `<ref>`s from elsewhere.
 const REFERENCED_ONLY: &[&str] = &["bsdf", "texture", "spectrum"];
+/// BSDF plugins `bsdfs::from_plugin` builds; others fall back to grey diffuse with a warning,
+/// so their properties are not reported again as unused.
+const BSDFS: &[&str] = &[
+    "diffuse", "twosided", "plastic", "roughplastic", "conductor", "roughconductor", "dielectric", "thindielectric", "mask",
+];
 /// Tags that later issues will handle (participating media).
 const NOT_YET: &[&str] = &["medium", "phase", "volume"];
 
@@ -92,8 +97,9 @@ fn build<'a>(
         match p.tag.as_str() {
             "shape" => b.shape(p)?,
             "emitter" => {
-                b.consumed.push(p);
+                // Skipped emitters were already warned about: no "unused property" noise.
                 if let Some(e) = emitters::from_plugin(p, diag)? {
+                    b.consumed.push(p);
                     b.emitters.push(e);
                 }
             }
@@ -231,8 +237,10 @@ impl<'a> Builder<'a> {
         if let Some(&i) = self.bsdf_index.get(&key) {
             return Ok(i);
         }
-        self.consumed.push(p);
         let bsdf = bsdfs::from_plugin(p, self.diag)?;
+        if BSDFS.contains(&p.kind.as_str()) {
+            self.consumed.push(p);
+        }
         let i = self.bsdfs.len();
         self.bsdfs.push(bsdf);
         self.bsdf_index.insert(key, i);

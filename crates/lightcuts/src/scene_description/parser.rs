@@ -354,6 +354,12 @@ impl<'a> Parser<'a> {
     }
 
     fn parse_root(&mut self, xml: &str, base: &Path) -> Result<Plugin> {
+        // Mitsuba's file resolver holds the main scene's folder, so a file that an included
+        // fragment names relative to the scene (cbox's `fragments/shapes.xml` naming
+        // `meshes/..`) resolves too, after the fragment's own folder.
+        if let Some(dir) = base.parent() {
+            self.resource_dirs.push(dir.to_path_buf());
+        }
         let file = Arc::new(base.to_path_buf());
         let doc = parse_xml(xml, &file)?;
         let root = doc.root_element();
