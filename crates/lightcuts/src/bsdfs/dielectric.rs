@@ -1,9 +1,11 @@
 //! Mitsuba's `dielectric` (a smooth interface between two dielectrics, refracting) and
 //! `thindielectric` (a thin slab: reflects or passes straight through, with interreflection
-//! inside the slab summed in closed form). Both are delta-only and two-sided.
+//! inside the slab summed in closed form), both delta-only and two-sided, and
+//! `roughdielectric`, their microfacet counterpart.
 
 use super::fresnel::{fresnel_dielectric, reflect, refract};
 use super::ior::lookup_ior;
+use super::microfacet::Roughness;
 use crate::color::Rgb;
 use crate::error::{Diagnostics, Result};
 use crate::math::{Vec2, Vec3};
@@ -91,6 +93,71 @@ impl ThinDielectric {
             Some((reflect(to_view), self.specular_reflectance.eval(uv)))
         } else {
             Some((-to_view, self.specular_transmittance.eval(uv)))
+        }
+    }
+}
+
+/// `roughdielectric`: a microfacet interface between two dielectrics (Walter et al. 2007),
+/// reflecting and refracting, as Mitsuba: `distribution` ("beckmann"), `alpha` or
+/// `alpha_u`/`alpha_v` (0.1), `int_ior` ("bk7"), `ext_ior` ("air"),
+/// `specular_reflectance`, `specular_transmittance` (1). Two-sided; `eval` with `to_light`
+/// on the other side is the transmission lobe, scaled for radiance like [`Dielectric`].
+#[derive(Clone, Debug)]
+pub struct RoughDielectric {
+    pub eta: f32,
+    pub specular_reflectance: Texture,
+    pub specular_transmittance: Texture,
+    pub roughness: Roughness,
+}
+
+impl RoughDielectric {
+    pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<RoughDielectric> {
+        let d = Dielectric::from_plugin(plugin, diag)?;
+        if d.eta == 1.0 {
+            return Err(plugin.error("int_ior and ext_ior must differ"));
+        }
+        Ok(RoughDielectric {
+            eta: d.eta,
+            specular_reflectance: d.specular_reflectance,
+            specular_transmittance: d.specular_transmittance,
+            roughness: Roughness::from_plugin(plugin, diag)?,
+        })
+    }
+
+    pub fn eval(&self, uv: Vec2, to_view: Vec3, to_light: Vec3) -> Rgb {
+        let (ci, co) = (to_view.z, to_light.z);
+        if ci == 0.0 || co == 0.0 {
+            return Rgb::ZERO;
+        }
+        let reflection = ci * co > 0.0;
+        // Relative IOR across the interface as seen from the viewer's side.
+        let (eta, inv_eta) = if ci > 0.0 {
+            (self.eta, 1.0 / self.eta)
+        } else {
+            (1.0 / self.eta, self.eta)
+        };
+        // Generalised half vector, oriented into the upper hemisphere.
+        let m = (to_view + to_light * if reflection { 1.0 } else { eta }).normalize();
+        let m = if m.z < 0.0 { -m } else { m };
+        let (i_m, o_m) = (to_view.dot(m), to_light.dot(m));
+        // Each direction must see the front of the microfacet from its own side.
+        if !(i_m * ci > 0.0 && o_m * co > 0.0) {
+            return Rgb::ZERO;
+        }
+        let d = self.roughness.at(uv);
+        let dg = d.d(m) * d.g(to_view, to_light, m);
+        if dg == 0.0 || !dg.is_finite() {
+            return Rgb::ZERO;
+        }
+        let f = fresnel_dielectric(i_m, self.eta).r;
+        if reflection {
+            self.specular_reflectance.eval(uv) * (f * dg / (4.0 * ci.abs()))
+        } else {
+            let denom = i_m + eta * o_m;
+            // Radiance is compressed by (1/η)² on entering, as Mitsuba's radiance mode.
+            let scale = inv_eta * inv_eta;
+            let v = (1.0 - f) * (dg * eta * eta * i_m * o_m * scale / (ci * denom * denom)).abs();
+            self.specular_transmittance.eval(uv) * v
         }
     }
 }

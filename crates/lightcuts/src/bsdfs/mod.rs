@@ -1,5 +1,6 @@
 //! BSDFs, one file per Mitsuba plugin: `diffuse`, `twosided`, `plastic`/`roughplastic`,
-//! `conductor`/`roughconductor`, `dielectric`/`thindielectric`, `mask`, with the shared
+//! `conductor`/`roughconductor`, `dielectric`/`thindielectric`/`roughdielectric`, `mask`,
+//! with the shared
 //! `fresnel`, `microfacet` and `ior` vocabulary.
 //!
 //! Conventions, as Mitsuba 3: directions are unit vectors in the local shading frame
@@ -23,7 +24,7 @@ use crate::scene_description::Plugin;
 use crate::textures::Texture;
 
 pub use conductor::{Conductor, ConductorIor, RoughConductor};
-pub use dielectric::{Dielectric, ThinDielectric};
+pub use dielectric::{Dielectric, RoughDielectric, ThinDielectric};
 pub use diffuse::Diffuse;
 pub use mask::Mask;
 pub use microfacet::{MicrofacetDistribution, MicrofacetType, Roughness};
@@ -40,12 +41,14 @@ pub enum Bsdf {
     RoughConductor(RoughConductor),
     Dielectric(Dielectric),
     ThinDielectric(ThinDielectric),
+    RoughDielectric(RoughDielectric),
     Mask(Box<Mask>),
 }
 
 impl Bsdf {
     /// f(to_view, to_light) · |cos θ_light| for the non-delta lobes, in the local shading
     /// frame. Zero where Mitsuba returns zero: one-sided BSDFs need both cosines > 0;
+    /// `roughdielectric` also transmits (to_light on the other side, radiance-scaled);
     /// `twosided` mirrors both directions when `to_view.z < 0`; `mask` includes its
     /// opacity factor.
     pub fn eval(&self, uv: Vec2, to_view: Vec3, to_light: Vec3) -> Rgb {
@@ -55,6 +58,7 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.eval(uv, to_view, to_light),
             Bsdf::RoughPlastic(b) => b.eval(uv, to_view, to_light),
             Bsdf::RoughConductor(b) => b.eval(uv, to_view, to_light),
+            Bsdf::RoughDielectric(b) => b.eval(uv, to_view, to_light),
             Bsdf::Mask(b) => b.eval(uv, to_view, to_light),
             Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => Rgb::ZERO,
         }
@@ -86,7 +90,7 @@ impl Bsdf {
     /// `mask`'s pass-through is reported by [`opacity`](Self::opacity) instead).
     pub fn has_transmission(&self) -> bool {
         match self {
-            Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => true,
+            Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) | Bsdf::RoughDielectric(_) => true,
             Bsdf::Mask(b) => b.nested.has_transmission(),
             Bsdf::TwoSided(b) => b.front.has_transmission() || b.back.has_transmission(),
             _ => false,
@@ -106,7 +110,10 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.sample_delta(uv, to_view, u),
             Bsdf::TwoSided(b) => b.sample_delta(uv, to_view, u),
             Bsdf::Mask(b) => b.sample_delta(uv, to_view, u),
-            Bsdf::Diffuse(_) | Bsdf::RoughPlastic(_) | Bsdf::RoughConductor(_) => None,
+            Bsdf::Diffuse(_)
+            | Bsdf::RoughPlastic(_)
+            | Bsdf::RoughConductor(_)
+            | Bsdf::RoughDielectric(_) => None,
         }
     }
 
@@ -132,7 +139,8 @@ impl Bsdf {
             Bsdf::Conductor(_)
             | Bsdf::RoughConductor(_)
             | Bsdf::Dielectric(_)
-            | Bsdf::ThinDielectric(_) => Rgb::ZERO,
+            | Bsdf::ThinDielectric(_)
+            | Bsdf::RoughDielectric(_) => Rgb::ZERO,
         }
     }
 }
@@ -160,6 +168,7 @@ pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Bsdf> {
         "roughconductor" => Bsdf::RoughConductor(RoughConductor::from_plugin(plugin, diag)?),
         "dielectric" => Bsdf::Dielectric(Dielectric::from_plugin(plugin, diag)?),
         "thindielectric" => Bsdf::ThinDielectric(ThinDielectric::from_plugin(plugin, diag)?),
+        "roughdielectric" => Bsdf::RoughDielectric(RoughDielectric::from_plugin(plugin, diag)?),
         "mask" => Bsdf::Mask(Box::new(Mask::from_plugin(plugin, diag)?)),
         "bumpmap" | "normalmap" => {
             let nested = plugin
@@ -216,7 +225,14 @@ mod tests {
         for k in 0..n {
             let u = rng.next_2d();
             let wo = match d {
-                Some(d) if k % 2 == 1 => fresnel::reflect_about(wi, d.sample(u)),
+                Some(d) if k % 2 == 1 => {
+                    // Back-facing microfacets generate nothing (the density below assumes so).
+                    let m = d.sample(u);
+                    if wi.dot(m) <= 0.0 {
+                        continue;
+                    }
+                    fresnel::reflect_about(wi, m)
+                }
                 _ => square_to_cosine_hemisphere(u),
             };
             if wo.z <= 0.0 {
@@ -653,6 +669,123 @@ mod tests {
             panic!()
         };
         assert!((w.eta - 1.333 / 1.000277).abs() < 1e-5);
+    }
+
+    /// ∫ of roughdielectric's eval over the whole sphere for a viewer outside, with the
+    /// radiance scaling of the transmitted part undone, by a four-way mixture of cosine
+    /// (both sides) and microfacet reflection/refraction sampling.
+    fn rough_dielectric_albedo(b: &Bsdf, wi: Vec3, n: usize) -> f32 {
+        let Bsdf::RoughDielectric(rd) = b else {
+            panic!()
+        };
+        let d = rd.roughness.at(Vec2::ZERO);
+        let eta = rd.eta;
+        let mut rng = Rng::new(21, 3);
+        let mut sum = 0.0f64;
+        for k in 0..n {
+            let u = rng.next_2d();
+            let wo = match k % 4 {
+                0 => square_to_cosine_hemisphere(u),
+                1 => -square_to_cosine_hemisphere(u),
+                // Microfacets facing away from wi generate nothing: the densities below
+                // account only for front-facing ones.
+                2 => {
+                    let m = d.sample(u);
+                    if wi.dot(m) <= 0.0 {
+                        continue;
+                    }
+                    fresnel::reflect_about(wi, m)
+                }
+                _ => {
+                    let m = d.sample(u);
+                    if wi.dot(m) <= 0.0 {
+                        continue;
+                    }
+                    let f = fresnel::fresnel_dielectric(wi.dot(m), eta);
+                    if f.r >= 1.0 {
+                        continue;
+                    }
+                    m * (wi.dot(m) * f.eta_ti + f.cos_theta_t) - wi * f.eta_ti
+                }
+            };
+            if wo.z == 0.0 || !wo.is_finite() {
+                continue;
+            }
+            // Every strategy can produce directions on either side, so the mixture density
+            // sums all four wherever wo is.
+            let mut pdf = wo.z.abs() / PI;
+            let h = (wi + wo).normalize();
+            if h.z > 0.0 {
+                pdf += d.pdf(h) / (4.0 * wo.dot(h).abs());
+            }
+            let mut m = (wi + wo * eta).normalize();
+            if m.z < 0.0 {
+                m = -m;
+            }
+            if wi.dot(m) > 0.0 && wo.dot(m) < 0.0 {
+                let denom = wi.dot(m) + eta * wo.dot(m);
+                pdf += d.pdf(m) * eta * eta * wo.dot(m).abs() / (denom * denom);
+            }
+            pdf *= 0.25;
+            let mut v = b.eval(Vec2::ZERO, wi, wo).r();
+            if wo.z < 0.0 {
+                v *= eta * eta;
+            }
+            if pdf > 0.0 {
+                sum += (v / pdf) as f64;
+            }
+        }
+        (sum / n as f64) as f32
+    }
+
+    #[test]
+    fn rough_dielectric_furnace_and_reciprocity() {
+        for kind in ["beckmann", "ggx"] {
+            for alpha in [0.1, 0.3] {
+                let p = with(
+                    plugin("bsdf", "roughdielectric"),
+                    "distribution",
+                    Value::String(kind.into()),
+                );
+                let b = build(with(p, "alpha", Value::Float(alpha)));
+                assert!(!b.is_delta_only() && b.has_transmission());
+                for wi in [dir(0.0, 0.0), dir(0.6, 1.0), dir(1.2, 2.0)] {
+                    let a = rough_dielectric_albedo(&b, wi, 200_000);
+                    assert!(a <= 1.02, "{kind} {alpha} {wi:?}: {a}");
+                    if wi.z > 0.5 {
+                        assert!(a > 0.85, "{kind} {alpha} {wi:?}: {a}");
+                    }
+                }
+                // Generalised reciprocity of the radiance-scaled BTDF:
+                // f(a, b) / η_a² = f(b, a) / η_b², with η the IOR on each direction's side.
+                let Bsdf::RoughDielectric(rd) = &b else {
+                    panic!()
+                };
+                let ior = |v: Vec3| if v.z > 0.0 { 1.0 } else { rd.eta };
+                let mut rng = Rng::new(1, 2);
+                for _ in 0..200 {
+                    let x = square_to_cosine_hemisphere(rng.next_2d());
+                    let mut y = square_to_cosine_hemisphere(rng.next_2d());
+                    if rng.next_f32() < 0.5 {
+                        y.z = -y.z;
+                    }
+                    let (x, y) = if rng.next_f32() < 0.5 {
+                        (x, y)
+                    } else {
+                        (-x, -y)
+                    };
+                    if x.z.abs() < 1e-2 || y.z.abs() < 1e-2 {
+                        continue;
+                    }
+                    let f_xy = b.eval(Vec2::ZERO, x, y).r() / y.z.abs() / ior(x).powi(2);
+                    let f_yx = b.eval(Vec2::ZERO, y, x).r() / x.z.abs() / ior(y).powi(2);
+                    assert!(
+                        (f_xy - f_yx).abs() <= 1e-3 * f_xy.abs().max(1e-3),
+                        "{x:?} {y:?}: {f_xy} vs {f_yx}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]
