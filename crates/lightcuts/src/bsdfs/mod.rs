@@ -1,12 +1,13 @@
 //! BSDFs, one file per Mitsuba plugin: `diffuse`, `twosided`, `plastic`/`roughplastic`,
 //! `conductor`/`roughconductor`, `dielectric`/`thindielectric`/`roughdielectric`, `mask`,
-//! with the shared
+//! `blendbsdf`, with the shared
 //! `fresnel`, `microfacet` and `ior` vocabulary.
 //!
 //! Conventions, as Mitsuba 3: directions are unit vectors in the local shading frame
 //! (z = shading normal), both pointing away from the surface; `to_view` is Mitsuba's `wi`,
 //! `to_light` its `wo`. `eval` returns f · |cos θ_light| for the non-delta lobes only.
 
+pub mod blendbsdf;
 pub mod conductor;
 pub mod dielectric;
 pub mod diffuse;
@@ -23,6 +24,7 @@ use crate::math::{Vec2, Vec3};
 use crate::scene_description::Plugin;
 use crate::textures::Texture;
 
+pub use blendbsdf::BlendBsdf;
 pub use conductor::{Conductor, ConductorIor, RoughConductor};
 pub use dielectric::{Dielectric, RoughDielectric, ThinDielectric};
 pub use diffuse::Diffuse;
@@ -43,6 +45,7 @@ pub enum Bsdf {
     ThinDielectric(ThinDielectric),
     RoughDielectric(RoughDielectric),
     Mask(Box<Mask>),
+    Blend(Box<BlendBsdf>),
 }
 
 impl Bsdf {
@@ -60,6 +63,7 @@ impl Bsdf {
             Bsdf::RoughConductor(b) => b.eval(uv, to_view, to_light),
             Bsdf::RoughDielectric(b) => b.eval(uv, to_view, to_light),
             Bsdf::Mask(b) => b.eval(uv, to_view, to_light),
+            Bsdf::Blend(b) => b.eval(uv, to_view, to_light),
             Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => Rgb::ZERO,
         }
     }
@@ -71,6 +75,7 @@ impl Bsdf {
             Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => true,
             Bsdf::TwoSided(b) => b.front.is_delta_only() && b.back.is_delta_only(),
             Bsdf::Mask(b) => b.nested.is_delta_only(),
+            Bsdf::Blend(b) => b.first.is_delta_only() && b.second.is_delta_only(),
             _ => false,
         }
     }
@@ -82,6 +87,7 @@ impl Bsdf {
             Bsdf::Plastic(_) => true,
             Bsdf::TwoSided(b) => b.front.has_delta() || b.back.has_delta(),
             Bsdf::Mask(b) => b.nested.has_delta(),
+            Bsdf::Blend(b) => b.first.has_delta() || b.second.has_delta(),
             _ => false,
         }
     }
@@ -93,6 +99,7 @@ impl Bsdf {
             Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) | Bsdf::RoughDielectric(_) => true,
             Bsdf::Mask(b) => b.nested.has_transmission(),
             Bsdf::TwoSided(b) => b.front.has_transmission() || b.back.has_transmission(),
+            Bsdf::Blend(b) => b.first.has_transmission() || b.second.has_transmission(),
             _ => false,
         }
     }
@@ -110,6 +117,7 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.sample_delta(uv, to_view, u),
             Bsdf::TwoSided(b) => b.sample_delta(uv, to_view, u),
             Bsdf::Mask(b) => b.sample_delta(uv, to_view, u),
+            Bsdf::Blend(b) => b.sample_delta(uv, to_view, u),
             Bsdf::Diffuse(_)
             | Bsdf::RoughPlastic(_)
             | Bsdf::RoughConductor(_)
@@ -123,6 +131,7 @@ impl Bsdf {
         match self {
             Bsdf::Mask(b) => b.opacity(uv),
             Bsdf::TwoSided(b) => b.opacity(uv),
+            Bsdf::Blend(b) => b.opacity(uv),
             _ => 1.0,
         }
     }
@@ -136,6 +145,7 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.diffuse_reflectance(uv),
             Bsdf::RoughPlastic(b) => b.diffuse_reflectance(uv),
             Bsdf::Mask(b) => b.diffuse_reflectance(uv),
+            Bsdf::Blend(b) => b.diffuse_reflectance(uv),
             Bsdf::Conductor(_)
             | Bsdf::RoughConductor(_)
             | Bsdf::Dielectric(_)
@@ -170,6 +180,7 @@ pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Bsdf> {
         "thindielectric" => Bsdf::ThinDielectric(ThinDielectric::from_plugin(plugin, diag)?),
         "roughdielectric" => Bsdf::RoughDielectric(RoughDielectric::from_plugin(plugin, diag)?),
         "mask" => Bsdf::Mask(Box::new(Mask::from_plugin(plugin, diag)?)),
+        "blendbsdf" => Bsdf::Blend(Box::new(BlendBsdf::from_plugin(plugin, diag)?)),
         "bumpmap" | "normalmap" => {
             let nested = plugin
                 .child_tagged("bsdf")
