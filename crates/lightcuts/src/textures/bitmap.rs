@@ -4,7 +4,9 @@
 //! stored row; bilinear filtering centres texels at (i + 0.5) / res and wraps each of the four
 //! fetched texel indices on its own, so `repeat` blends across the seam.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, Weak};
 
 use image::{DynamicImage, ImageReader, Limits};
 
@@ -107,6 +109,27 @@ impl Image {
         Ok(image)
     }
 
+    /// [`load`](Self::load), sharing the decoded texels with any other live texture that
+    /// loaded the same file with the same `raw` flag (scenes often repeat a texture inline).
+    pub fn load_shared(path: &Path, raw: bool, diag: &Diagnostics) -> Result<Arc<Image>> {
+        type Cache = Mutex<HashMap<(PathBuf, bool), Weak<Image>>>;
+        static CACHE: std::sync::OnceLock<Cache> = std::sync::OnceLock::new();
+        let key = (
+            std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf()),
+            raw,
+        );
+        let cache = CACHE.get_or_init(Default::default);
+        // Held across the decode so that a file is decoded once even if requested twice.
+        let mut map = cache.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(image) = map.get(&key).and_then(Weak::upgrade) {
+            return Ok(image);
+        }
+        let image = Arc::new(Image::load(path, raw, diag)?);
+        map.retain(|_, w| w.strong_count() > 0);
+        map.insert(key, Arc::downgrade(&image));
+        Ok(image)
+    }
+
     fn from_dynamic(img: DynamicImage, raw: bool) -> Image {
         let (width, height) = (img.width(), img.height());
         let texels = match img {
@@ -160,7 +183,7 @@ pub fn srgb_to_linear(c: f32) -> f32 {
 #[derive(Clone, Debug)]
 pub struct Bitmap {
     pub path: PathBuf,
-    image: Image,
+    image: Arc<Image>,
     pub filter: FilterType,
     pub wrap: WrapMode,
     pub to_uv: UvTransform,
@@ -171,7 +194,7 @@ pub struct Bitmap {
 impl Bitmap {
     pub fn new(
         path: PathBuf,
-        image: Image,
+        image: Arc<Image>,
         filter: FilterType,
         wrap: WrapMode,
         to_uv: UvTransform,
@@ -228,7 +251,7 @@ impl Bitmap {
         let _ = plugin.string_opt("format")?;
         let _ = plugin.bool("accel", true)?;
         let path = PathBuf::from(filename);
-        let image = Image::load(&path, raw, diag).map_err(|e| plugin.error(e))?;
+        let image = Image::load_shared(&path, raw, diag).map_err(|e| plugin.error(e))?;
         Ok(Bitmap::new(path, image, filter, wrap, to_uv))
     }
 
@@ -291,7 +314,13 @@ mod tests {
             height: 2,
             texels,
         };
-        Bitmap::new("tiny".into(), image, filter, wrap, UvTransform::IDENTITY)
+        Bitmap::new(
+            "tiny".into(),
+            Arc::new(image),
+            filter,
+            wrap,
+            UvTransform::IDENTITY,
+        )
     }
 
     #[test]
@@ -506,6 +535,21 @@ mod tests {
             assert!(im.width > 1 && im.height > 1);
             assert!(im.texels.iter().all(|t| t.is_finite()));
         }
+    }
+
+    #[test]
+    fn the_same_file_is_decoded_once() {
+        let path = temp_path("shared.png");
+        image::RgbImage::from_pixel(3, 2, image::Rgb([50, 60, 70]))
+            .save(&path)
+            .unwrap();
+        let d = Diagnostics::new(false);
+        let a = Image::load_shared(&path, false, &d).unwrap();
+        let b = Image::load_shared(&path, false, &d).unwrap();
+        assert!(Arc::ptr_eq(&a, &b));
+        let raw = Image::load_shared(&path, true, &d).unwrap();
+        assert!(!Arc::ptr_eq(&a, &raw));
+        assert!(raw.texel(0, 0).r() > a.texel(0, 0).r());
     }
 
     fn find_ext(dir: &Path, ext: &str, out: &mut Vec<PathBuf>) {
