@@ -256,8 +256,8 @@ mod tests {
                 pdf = 0.5 * pdf + 0.5 * pm;
             }
             let f = b.eval(Vec2::ZERO, wi, wo);
-            for c in 0..3 {
-                sum[c] += (f.0[c] / pdf) as f64;
+            for (s, v) in sum.iter_mut().zip(f.0) {
+                *s += (v / pdf) as f64;
             }
         }
         Rgb(sum.map(|s| (s / n as f64) as f32))

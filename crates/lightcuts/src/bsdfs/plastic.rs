@@ -114,7 +114,7 @@ impl Plastic {
         let ps = f_i * self.specular_sampling_weight;
         let pd = (1.0 - f_i) * (1.0 - self.specular_sampling_weight);
         let prob = if ps + pd > 0.0 { ps / (ps + pd) } else { 0.0 };
-        if !(u.x < prob) {
+        if u.x >= prob || prob <= 0.0 {
             return None;
         }
         let spec = self

@@ -203,9 +203,9 @@ impl Bitmap {
         let mut sum = [0f64; 3];
         let mut max = Rgb::splat(f32::NEG_INFINITY);
         for t in &image.texels {
-            for c in 0..3 {
-                sum[c] += t.0[c] as f64;
-                max.0[c] = max.0[c].max(t.0[c]);
+            for ((s, m), v) in sum.iter_mut().zip(max.0.iter_mut()).zip(t.0) {
+                *s += v as f64;
+                *m = m.max(v);
             }
         }
         let mean = Rgb(sum.map(|s| (s / n) as f32));
