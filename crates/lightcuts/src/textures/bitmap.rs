@@ -41,7 +41,7 @@ impl WrapMode {
             WrapMode::Repeat => i.rem_euclid(n),
             WrapMode::Mirror => {
                 // Reflect about the edges: ..., 1, 0 | 0, 1, ..., n-1 | n-1, n-2, ...
-                let i = if i < 0 { -i - 1 } else { i };
+                let i = if i < 0 { !i } else { i }; // !i = -i - 1 without overflow
                 let period = i / n;
                 let r = i % n;
                 if period % 2 == 1 {
@@ -278,6 +278,9 @@ impl Bitmap {
             return Rgb::ZERO;
         }
         let res = Vec2::new(self.image.width as f32, self.image.height as f32);
+        // Far-out uvs carry no sub-texel precision anyway; bounding them keeps the integer
+        // texel arithmetic below from overflowing.
+        let uv = uv.clamp(Vec2::splat(-1e12), Vec2::splat(1e12));
         match self.filter {
             FilterType::Nearest => {
                 let p = (uv * res).floor();
@@ -332,6 +335,27 @@ mod tests {
         assert_eq!(got, [2, 2, 1, 0, 0, 1, 2, 2, 1, 0, 0]);
         let got: Vec<i64> = (-4..7).map(|i| WrapMode::Clamp.wrap(i, n)).collect();
         assert_eq!(got, [0, 0, 0, 0, 0, 1, 2, 2, 2, 2, 2]);
+        for mode in [WrapMode::Repeat, WrapMode::Mirror, WrapMode::Clamp] {
+            for i in [i64::MIN, i64::MAX] {
+                assert!((0..n).contains(&mode.wrap(i, n)));
+            }
+        }
+    }
+
+    #[test]
+    fn extreme_uvs_do_not_panic() {
+        for wrap in [WrapMode::Repeat, WrapMode::Mirror, WrapMode::Clamp] {
+            for filter in [FilterType::Bilinear, FilterType::Nearest] {
+                let b = tiny(filter, wrap);
+                for uv in [
+                    Vec2::splat(1e30),
+                    Vec2::splat(-1e30),
+                    Vec2::new(f32::NAN, 0.0),
+                ] {
+                    assert!(b.eval(uv).is_finite());
+                }
+            }
+        }
     }
 
     #[test]
