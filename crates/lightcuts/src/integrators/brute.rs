@@ -25,10 +25,10 @@ pub fn contribution(
     stats: &mut SampleStats,
 ) -> Rgb {
     let Some(inc) = inc else { return Rgb::ZERO };
-    if !sp.same_side(inc.wi) {
+    let bsdf = &scene.bsdfs[sp.bsdf];
+    if !sp.same_side(inc.wi) && !bsdf.has_transmission() {
         return Rgb::ZERO;
     }
-    let bsdf = &scene.bsdfs[sp.bsdf];
     let f = bsdf.eval(sp.uv, sp.to_view, sp.frame.to_local(inc.wi));
     let value = f * inc.value;
     if value.is_black() {

@@ -93,11 +93,15 @@ pub fn trace_eye(scene: &Scene, mut ray: Ray, mut t_max: f32, rng: &mut Rng) -> 
         let bsdf_index = scene.shapes[s.shape].bsdf;
         let bsdf = &scene.bsdfs[bsdf_index];
         let opacity = bsdf.opacity(s.uv);
-        if opacity < 1.0 && rng.next_f32() >= opacity {
-            // A `mask` lets the ray through: continue on the far side.
-            ray = Ray::new(offset_origin(s.p, s.ng, ray.d), ray.d);
-            t_max = f32::INFINITY;
-            continue;
+        if opacity < 1.0 {
+            // A `mask` is chosen stochastically: through it with probability 1 − α, else shaded.
+            // Its eval already carries the factor α, which the 1/α here cancels.
+            if rng.next_f32() >= opacity {
+                ray = Ray::new(offset_origin(s.p, s.ng, ray.d), ray.d);
+                t_max = f32::INFINITY;
+                continue;
+            }
+            weight *= 1.0 / opacity;
         }
         let frame = Frame::from_normal(s.ns);
         let to_view = frame.to_local(to_view_world);

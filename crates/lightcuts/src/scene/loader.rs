@@ -54,7 +54,15 @@ const REFERENCED_ONLY: &[&str] = &["bsdf", "texture", "spectrum"];
 /// BSDF plugins `bsdfs::from_plugin` builds; others fall back to grey diffuse with a warning,
 /// so their properties are not reported again as unused.
 const BSDFS: &[&str] = &[
-    "diffuse", "twosided", "plastic", "roughplastic", "conductor", "roughconductor", "dielectric", "thindielectric", "mask",
+    "diffuse",
+    "twosided",
+    "plastic",
+    "roughplastic",
+    "conductor",
+    "roughconductor",
+    "dielectric",
+    "thindielectric",
+    "mask",
 ];
 /// Tags that later issues will handle (participating media).
 const NOT_YET: &[&str] = &["medium", "phase", "volume"];
