@@ -165,6 +165,21 @@ pub fn default_bsdf() -> Bsdf {
 /// Builds a `<bsdf>` plugin. Unknown types give a warning (an error under --strict) and
 /// Mitsuba's default grey diffuse 0.5. `bumpmap` and `normalmap` are not supported: their
 /// nested BSDF is used unperturbed, with a warning.
+/// The BSDF plugins [`from_plugin`] builds (others fall back to grey diffuse with a warning).
+pub const PLUGINS: &[&str] = &[
+    "diffuse",
+    "twosided",
+    "plastic",
+    "roughplastic",
+    "conductor",
+    "roughconductor",
+    "dielectric",
+    "thindielectric",
+    "roughdielectric",
+    "mask",
+    "blendbsdf",
+];
+
 pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Bsdf> {
     if plugin.tag != "bsdf" {
         return Err(plugin.error(format!("expected a <bsdf>, found <{}>", plugin.tag)));

@@ -51,19 +51,6 @@ pub fn load_str(xml: &str, base: &Path, opts: &LoadOptions, diag: &Diagnostics) 
 
 /// Plugin tags that only matter through `<ref>`s from elsewhere.
 const REFERENCED_ONLY: &[&str] = &["bsdf", "texture", "spectrum"];
-/// BSDF plugins `bsdfs::from_plugin` builds; others fall back to grey diffuse with a warning,
-/// so their properties are not reported again as unused.
-const BSDFS: &[&str] = &[
-    "diffuse",
-    "twosided",
-    "plastic",
-    "roughplastic",
-    "conductor",
-    "roughconductor",
-    "dielectric",
-    "thindielectric",
-    "mask",
-];
 /// Tags that later issues will handle (participating media).
 const NOT_YET: &[&str] = &["medium", "phase", "volume"];
 
@@ -104,6 +91,8 @@ fn build<'a>(
         let p = child.plugin.as_ref();
         match p.tag.as_str() {
             "shape" => b.shape(p)?,
+            // A top-level area emitter with an id is a definition that shapes `<ref>`.
+            "emitter" if p.kind == "area" && p.id.is_some() => {}
             "emitter" => {
                 // Skipped emitters were already warned about: no "unused property" noise.
                 if let Some(e) = emitters::from_plugin(p, diag)? {
@@ -246,7 +235,8 @@ impl<'a> Builder<'a> {
             return Ok(i);
         }
         let bsdf = bsdfs::from_plugin(p, self.diag)?;
-        if BSDFS.contains(&p.kind.as_str()) {
+        // Fallbacks were warned about already: their properties are not reported as unused.
+        if bsdfs::PLUGINS.contains(&p.kind.as_str()) {
             self.consumed.push(p);
         }
         let i = self.bsdfs.len();
