@@ -12,7 +12,7 @@ COMMON=(--variant llvm_ad_rgb --max-depth 2 --box-filter --halves --seed 0 --wid
 what="${1:-all}"
 
 if [ "$what" = all ] || [ "$what" = cornell ]; then
-    $REF scenes/cornell-box/scene.xml -o scenes/cornell-box/reference.exr "${COMMON[@]}" --spp 8192
+    $REF scenes/cornell-box/scene.xml -o scenes/cornell-box/reference.exr "${COMMON[@]}" --spp 16384
 fi
 if [ "$what" = all ] || [ "$what" = many ]; then
     python3 scripts/gen_many_lights.py
@@ -24,5 +24,5 @@ fi
 if [ "$what" = all ] || [ "$what" = bitterli ]; then
     BITTERLI="${SHARED_SCENES:-/work/shared/scenes}/bitterli-cornell-box/scenes/cornell-box/scene.xml"
     mkdir -p scenes/references
-    $REF "$BITTERLI" -o scenes/references/bitterli-cornell-box-direct.exr "${COMMON[@]}" --spp 8192
+    $REF "$BITTERLI" -o scenes/references/bitterli-cornell-box-direct.exr "${COMMON[@]}" --spp 16384
 fi
