@@ -3,7 +3,7 @@
 
     python scripts/mitsuba_reference.py SCENE.xml -o OUT.exr [--variant scalar_rgb|llvm_ad_rgb]
         [--spp N] [--seed N] [--max-depth N] [-D name=value]... [--width W --height H]
-        [--box-filter] [--halves] [--threads N]
+        [--box-filter] [--halves] [--power-weights] [--samples-per-pass N] [--threads N]
 
 Run it with the interpreter of the venv made by scripts/peers/setup-mitsuba.sh
 ($HOME/.cache/lightcuts-peers/venv/bin/python).
@@ -27,6 +27,11 @@ relative RMSE = sqrt(mean over pixels and channels of (a-b)^2) / mean(mean image
 over all pixels and over non-emitter pixels. Emitter pixels are found exactly, by a cheap extra
 pass with max_depth=1 (only directly visible emission): a pixel is an emitter pixel when any of
 its samples saw emission, dilated by one pixel to catch partly covered edge pixels.
+
+--power-weights sets sampling_weight = power on point and spot emitters, so Mitsuba picks lights
+in proportion to their power instead of uniformly: same expected image, less noise with many
+unequal lights. On llvm variants the render runs in passes (samples_per_pass, ~16M samples per
+pass) to bound memory; Mitsuba 3.9.1 warns that this parameter is deprecated (harmless).
 
 A JSON sidecar OUT.json records spp, variant, seeds, max_depth, size, filter, noise figures,
 CPU seconds (this process, all threads: getrusage) and wall seconds.
@@ -226,6 +231,8 @@ def load_scene(mi, args, max_depth: int, spp: int | None):
         for name, value in args.define:
             if re.search(r"\$" + re.escape(name) + r"\b", all_text):
                 defines[name] = value
+            elif name == "max_depth":
+                pass  # taken as --max-depth when that is not given
             else:
                 print(f"note: -D {name}={value} is not referenced once the integrator/film/"
                       f"sampler are forced; ignored", file=sys.stderr)
@@ -298,7 +305,8 @@ def main(argv=None):
                    help="scalar_rgb or llvm_ad_rgb (default: llvm_ad_rgb if it works, else scalar_rgb)")
     p.add_argument("--spp", type=int, default=None, help="total samples per pixel (both halves)")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--max-depth", type=int, default=2, help="path max_depth (2 = direct only)")
+    p.add_argument("--max-depth", type=int, default=None,
+                   help="path max_depth (default: -D max_depth=N if given, else 2 = direct only)")
     p.add_argument("-D", dest="define", action="append", default=[], metavar="name=value")
     p.add_argument("--width", type=int)
     p.add_argument("--height", type=int)
@@ -321,6 +329,9 @@ def main(argv=None):
         k, v = d.split("=", 1)
         defs.append((k, v))
     args.define = defs
+    if args.max_depth is None:
+        given = [v for k, v in defs if k == "max_depth"]
+        args.max_depth = int(given[-1]) if given else 2
     if args.halves and args.spp is not None and args.spp < 2:
         p.error("--halves needs --spp >= 2")
 
