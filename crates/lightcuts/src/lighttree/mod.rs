@@ -6,8 +6,15 @@
 //! Builders: `agglomerative` (bottom-up, minimising the cluster metric) and `topdown`
 //! (binned splits under the same metric).
 
+mod agglomerative;
+mod common;
+#[cfg(test)]
+mod tests;
+mod topdown;
+
 use crate::color::Rgb;
 use crate::lights::PointLights;
+use crate::math::sampling::Rng;
 use crate::math::{Bounds3, Vec3};
 
 /// The three point-light types; each gets its own tree.
@@ -47,7 +54,19 @@ impl LightNode {
     pub fn is_leaf(&self) -> bool {
         self.children == LEAF
     }
+    /// The scalar intensity I_C of the metric and of the representative choice:
+    /// `intensity.sum()` (negative or non-finite sums count as 0).
+    pub fn weight(&self) -> f32 {
+        common::weight(self.intensity)
+    }
+    /// Walter 2005's cluster size I_C · (α_C² + c² (1 − cos β_C)²), α = box diagonal,
+    /// β = cone half-angle; pass c = the scene diagonal for oriented lights, 0 otherwise.
+    pub fn size(&self, c: f32) -> f32 {
+        self.weight() * common::geometric(self.bounds.diagonal().length_squared(), self.cone_cos, c)
+    }
 }
+
+const _: () = assert!(std::mem::size_of::<LightNode>() <= 64);
 
 #[derive(Clone, Debug)]
 pub struct LightTree {
@@ -62,6 +81,16 @@ impl LightTree {
     }
     pub fn bytes(&self) -> usize {
         self.nodes.len() * std::mem::size_of::<LightNode>()
+    }
+    /// Sum of [`LightNode::size`] over all nodes (the quality measure the builders minimise),
+    /// with c = `scene_diagonal` for the oriented tree and 0 for the others.
+    pub fn total_size(&self, scene_diagonal: f32) -> f64 {
+        let c = if self.kind == LightType::Oriented {
+            scene_diagonal
+        } else {
+            0.0
+        };
+        self.nodes.iter().map(|n| n.size(c) as f64).sum()
     }
 }
 
@@ -89,6 +118,32 @@ pub struct LightTrees {
 }
 
 impl LightTrees {
+    /// One tree per light type, built with `opts.method`; deterministic for a given
+    /// `opts.seed`. Leaves: one light each (`rep` = its index in its type's list). Interior
+    /// nodes: summed intensity, box union, cone union (oriented), and the representative of
+    /// one child picked with probability ∝ that child's `Rgb::sum()` intensity.
+    pub fn build(lights: &PointLights, opts: &BuildOptions) -> LightTrees {
+        let tree = |kind: LightType, stream: u64| {
+            let oriented = kind == LightType::Oriented;
+            let c = if oriented && opts.scene_diagonal.is_finite() {
+                opts.scene_diagonal
+            } else {
+                0.0
+            };
+            let prims = common::prims(lights, kind);
+            let mut rng = Rng::new(opts.seed, stream);
+            let nodes = match opts.method {
+                BuildMethod::TopDown => topdown::build(prims, oriented, c, &mut rng),
+                BuildMethod::Agglomerative => agglomerative::build(prims, oriented, c, &mut rng),
+            };
+            LightTree { kind, nodes }
+        };
+        LightTrees {
+            omni: tree(LightType::Omni, 0x11),
+            oriented: tree(LightType::Oriented, 0x22),
+            directional: tree(LightType::Directional, 0x33),
+        }
+    }
     pub fn bytes(&self) -> usize {
         self.omni.bytes() + self.oriented.bytes() + self.directional.bytes()
     }

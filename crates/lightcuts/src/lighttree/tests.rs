@@ -1,0 +1,446 @@
+use super::*;
+use crate::lights::{DirectionalLight, OmniLight, OrientedLight};
+
+const METHODS: [BuildMethod; 2] = [BuildMethod::TopDown, BuildMethod::Agglomerative];
+
+fn opts(method: BuildMethod, seed: u64) -> BuildOptions {
+    BuildOptions {
+        method,
+        seed,
+        scene_diagonal: 10.0,
+    }
+}
+
+fn rand3(rng: &mut Rng) -> Vec3 {
+    Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32())
+}
+
+fn rand_dir(rng: &mut Rng) -> Vec3 {
+    loop {
+        let v = rand3(rng) * 2.0 - Vec3::ONE;
+        if v.length_squared() > 1e-4 && v.length_squared() <= 1.0 {
+            return v.normalize();
+        }
+    }
+}
+
+fn rand_rgb(rng: &mut Rng) -> Rgb {
+    Rgb::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 5.0
+}
+
+/// `n` lights of every type; `clustered` puts them in a few tight blobs with similar normals.
+fn random_lights(n: usize, seed: u64, clustered: bool) -> PointLights {
+    let mut rng = Rng::new(seed, 7);
+    let centres: Vec<Vec3> = (0..8).map(|_| rand3(&mut rng) * 10.0).collect();
+    let normals: Vec<Vec3> = (0..8).map(|_| rand_dir(&mut rng)).collect();
+    let pos = |rng: &mut Rng, k: usize| {
+        if clustered {
+            centres[k % 8] + (rand3(rng) - Vec3::splat(0.5)) * 0.5
+        } else {
+            rand3(rng) * 10.0
+        }
+    };
+    let mut lights = PointLights::default();
+    for k in 0..n {
+        let p = pos(&mut rng, k);
+        lights.omni.push(OmniLight {
+            position: p,
+            intensity: rand_rgb(&mut rng),
+            spot: None,
+        });
+        let p = pos(&mut rng, k);
+        let normal = if clustered {
+            (normals[k % 8] + rand_dir(&mut rng) * 0.2).normalize()
+        } else {
+            rand_dir(&mut rng)
+        };
+        lights.oriented.push(OrientedLight {
+            position: p,
+            normal,
+            intensity: rand_rgb(&mut rng),
+        });
+        let direction = if clustered {
+            (normals[(k + 3) % 8] + rand_dir(&mut rng) * 0.1).normalize()
+        } else {
+            rand_dir(&mut rng)
+        };
+        lights.directional.push(DirectionalLight {
+            direction,
+            intensity: rand_rgb(&mut rng),
+        });
+    }
+    lights
+}
+
+/// The light's leaf data as the tree must store it: (point, normal, intensity).
+fn light_data(lights: &PointLights, kind: LightType, i: usize) -> (Vec3, Vec3, Rgb) {
+    match kind {
+        LightType::Omni => (
+            lights.omni[i].position,
+            Vec3::ZERO,
+            lights.omni[i].intensity,
+        ),
+        LightType::Oriented => {
+            let l = &lights.oriented[i];
+            (l.position, l.normal, l.intensity)
+        }
+        LightType::Directional => {
+            let l = &lights.directional[i];
+            (-l.direction, Vec3::ZERO, l.intensity)
+        }
+    }
+}
+
+fn type_len(lights: &PointLights, kind: LightType) -> usize {
+    match kind {
+        LightType::Omni => lights.omni.len(),
+        LightType::Oriented => lights.oriented.len(),
+        LightType::Directional => lights.directional.len(),
+    }
+}
+
+fn close(a: Rgb, b: Rgb, tol: f32) -> bool {
+    (0..3).all(|k| (a.0[k] - b.0[k]).abs() <= tol * (1.0 + a.0[k].abs().max(b.0[k].abs())))
+}
+
+fn node_is_finite(n: &LightNode) -> bool {
+    n.intensity.is_finite()
+        && n.cone_axis.is_finite()
+        && n.cone_cos.is_finite()
+        && (n.bounds.min.is_finite() && n.bounds.max.is_finite())
+}
+
+/// Checks every structural invariant; returns the leaf ids below each node's subtree as
+/// sets were checked.
+fn check_tree(tree: &LightTree, lights: &PointLights) {
+    let kind = tree.kind;
+    let n = type_len(lights, kind);
+    if n == 0 {
+        assert!(tree.nodes.is_empty());
+        return;
+    }
+    assert_eq!(tree.nodes.len(), 2 * n - 1, "{kind:?}");
+    // Post-order over an explicit stack: leaves below each node.
+    let mut below: Vec<Vec<u32>> = vec![Vec::new(); tree.nodes.len()];
+    let mut seen_as_child = vec![false; tree.nodes.len()];
+    for i in (0..tree.nodes.len()).rev() {
+        let node = &tree.nodes[i];
+        assert!(node_is_finite(node), "{kind:?} node {i}: {node:?}");
+        if node.is_leaf() {
+            let id = node.rep as usize;
+            assert!(id < n);
+            let (p, normal, intensity) = light_data(lights, kind, id);
+            assert_eq!(node.count, 1);
+            assert!((node.bounds.min - p).abs().max_element() < 1e-6);
+            assert!((node.bounds.max - p).abs().max_element() < 1e-6);
+            assert_eq!(node.intensity, intensity);
+            assert_eq!(node.cone_cos, 1.0);
+            if kind == LightType::Oriented {
+                assert!((node.cone_axis - normal.normalize()).length() < 1e-5);
+            } else {
+                assert_eq!(node.cone_axis, Vec3::ZERO);
+            }
+            below[i] = vec![node.rep];
+            continue;
+        }
+        let c = node.children as usize;
+        assert!(
+            c > i && c + 1 < tree.nodes.len(),
+            "{kind:?} node {i} children {c}"
+        );
+        assert!(!seen_as_child[c] && !seen_as_child[c + 1]);
+        seen_as_child[c] = true;
+        seen_as_child[c + 1] = true;
+        let (a, b) = (&tree.nodes[c], &tree.nodes[c + 1]);
+        assert_eq!(node.count, a.count + b.count);
+        assert!(close(node.intensity, a.intensity + b.intensity, 1e-5));
+        for child in [a, b] {
+            assert!(
+                node.bounds.contains(child.bounds.min) && node.bounds.contains(child.bounds.max)
+            );
+        }
+        let mut ids = std::mem::take(&mut below[c]);
+        ids.extend(std::mem::take(&mut below[c + 1]));
+        assert_eq!(ids.len(), node.count as usize);
+        assert!(ids.contains(&node.rep), "{kind:?} node {i}: rep not below");
+        if kind == LightType::Oriented {
+            assert!((node.cone_axis.length() - 1.0).abs() < 1e-4);
+            assert!(node.cone_cos >= -1.0 && node.cone_cos <= 1.0);
+            for &id in &ids {
+                let normal = light_data(lights, kind, id as usize).1.normalize();
+                assert!(
+                    normal.dot(node.cone_axis) >= node.cone_cos - 1e-4,
+                    "{kind:?} node {i}: normal outside cone"
+                );
+            }
+        } else {
+            assert_eq!((node.cone_axis, node.cone_cos), (Vec3::ZERO, 1.0));
+        }
+        below[i] = ids;
+    }
+    assert!(!seen_as_child[0]);
+    assert!(seen_as_child[1..].iter().all(|&s| s));
+    let mut all = std::mem::take(&mut below[0]);
+    all.sort_unstable();
+    assert_eq!(
+        all,
+        (0..n as u32).collect::<Vec<_>>(),
+        "{kind:?}: each light in one leaf"
+    );
+}
+
+#[test]
+fn lighttree_invariants_random_sets() {
+    for method in METHODS {
+        for (seed, n, clustered) in [
+            (1, 1, false),
+            (2, 2, false),
+            (3, 37, false),
+            (4, 300, true),
+            (5, 1000, false),
+        ] {
+            let lights = random_lights(n, seed, clustered);
+            let trees = LightTrees::build(&lights, &opts(method, seed));
+            for tree in trees.iter() {
+                check_tree(tree, &lights);
+            }
+        }
+    }
+}
+
+#[test]
+fn lighttree_no_lights_gives_empty_trees() {
+    for method in METHODS {
+        let trees = LightTrees::build(&PointLights::default(), &opts(method, 0));
+        assert!(trees
+            .iter()
+            .all(|t| t.nodes.is_empty() && t.root().is_none()));
+        assert_eq!(trees.bytes(), 0);
+    }
+}
+
+#[test]
+fn lighttree_is_deterministic_for_a_seed() {
+    let lights = random_lights(500, 9, false);
+    for method in METHODS {
+        let a = LightTrees::build(&lights, &opts(method, 42));
+        let b = LightTrees::build(&lights, &opts(method, 42));
+        for (ta, tb) in a.iter().zip(b.iter()) {
+            assert_eq!(ta.nodes.len(), tb.nodes.len());
+            for (x, y) in ta.nodes.iter().zip(&tb.nodes) {
+                assert_eq!((x.rep, x.children, x.count), (y.rep, y.children, y.count));
+                assert_eq!(
+                    (x.bounds, x.intensity, x.cone_cos),
+                    (y.bounds, y.intensity, y.cone_cos)
+                );
+            }
+        }
+        // And the seed matters: some representative differs for another seed.
+        let c = LightTrees::build(&lights, &opts(method, 43));
+        assert!(a
+            .omni
+            .nodes
+            .iter()
+            .zip(&c.omni.nodes)
+            .any(|(x, y)| x.rep != y.rep));
+    }
+}
+
+/// Root representative frequencies over many seeds against intensity / total
+/// (3-sigma binomial band). Catches 50/50 picks and always-the-left-child picks.
+fn check_rep_frequencies(intensities: &[f32], method: BuildMethod) {
+    let positions = [
+        Vec3::ZERO,
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(0.0, 3.0, 0.5),
+    ];
+    let mut lights = PointLights::default();
+    for (k, &i) in intensities.iter().enumerate() {
+        lights.omni.push(OmniLight {
+            position: positions[k],
+            intensity: Rgb::new(i, 0.5 * i, 0.25 * i),
+            spot: None,
+        });
+        lights.oriented.push(OrientedLight {
+            position: positions[k],
+            normal: Vec3::new(k as f32, 1.0, 0.0).normalize(),
+            intensity: Rgb::splat(i),
+        });
+        lights.directional.push(DirectionalLight {
+            direction: -Vec3::new(1.0, k as f32, 0.5).normalize(),
+            intensity: Rgb::splat(i),
+        });
+    }
+    let trials = 6000;
+    let total: f32 = intensities.iter().sum();
+    let mut counts = [[0usize; 3]; 3];
+    for seed in 0..trials {
+        let trees = LightTrees::build(&lights, &opts(method, seed));
+        for (t, tree) in trees.iter().enumerate() {
+            counts[t][tree.root().unwrap().rep as usize] += 1;
+        }
+    }
+    for (t, c) in counts.iter().enumerate() {
+        for (k, &i) in intensities.iter().enumerate() {
+            let p = (i / total) as f64;
+            let f = c[k] as f64 / trials as f64;
+            let sigma = (p * (1.0 - p) / trials as f64).sqrt();
+            assert!(
+                (f - p).abs() <= 3.0 * sigma + 1e-9,
+                "{method:?} tree {t}: light {k} (I={i}) picked {f:.4}, expected {p:.4}"
+            );
+        }
+    }
+}
+
+#[test]
+fn lighttree_rep_probability_proportional_to_intensity() {
+    for method in METHODS {
+        check_rep_frequencies(&[1.0, 3.0], method);
+        check_rep_frequencies(&[3.0, 1.0], method);
+        check_rep_frequencies(&[1.0, 2.0, 5.0], method);
+        check_rep_frequencies(&[4.0, 2.0, 1.0], method);
+    }
+}
+
+#[test]
+fn lighttree_zero_intensity_lights() {
+    let mut lights = random_lights(64, 11, false);
+    for (k, l) in lights.omni.iter_mut().enumerate() {
+        if k % 2 == 0 {
+            l.intensity = Rgb::ZERO;
+        }
+    }
+    for l in lights.oriented.iter_mut() {
+        l.intensity = Rgb::ZERO;
+    }
+    lights.directional.truncate(2);
+    lights.directional[0].intensity = Rgb::ZERO;
+    for method in METHODS {
+        for seed in 0..50 {
+            let trees = LightTrees::build(&lights, &opts(method, seed));
+            for tree in trees.iter() {
+                check_tree(tree, &lights);
+            }
+            // A zero-intensity light never represents a cluster with positive intensity.
+            for n in &trees.omni.nodes {
+                if n.weight() > 0.0 {
+                    assert!(!lights.omni[n.rep as usize].intensity.is_black());
+                }
+            }
+            assert_eq!(trees.directional.root().unwrap().rep, 1);
+            // All-zero tree stays balanced enough (no degenerate chains).
+            assert!(depth(&trees.oriented) <= 12, "{method:?}");
+        }
+    }
+}
+
+fn depth(tree: &LightTree) -> usize {
+    let mut best = 0;
+    let mut stack = vec![(0usize, 1usize)];
+    while let Some((i, d)) = stack.pop() {
+        best = best.max(d);
+        let n = &tree.nodes[i];
+        if !n.is_leaf() {
+            stack.push((n.children as usize, d + 1));
+            stack.push((n.children as usize + 1, d + 1));
+        }
+    }
+    best
+}
+
+#[test]
+fn lighttree_coincident_lights() {
+    let mut lights = PointLights::default();
+    for k in 0..1000 {
+        lights.omni.push(OmniLight {
+            position: Vec3::new(1.0, 2.0, 3.0),
+            intensity: Rgb::splat(1.0 + (k % 3) as f32),
+            spot: None,
+        });
+        lights.oriented.push(OrientedLight {
+            position: Vec3::new(1.0, 2.0, 3.0),
+            normal: Vec3::Y,
+            intensity: Rgb::ONE,
+        });
+        lights.directional.push(DirectionalLight {
+            direction: Vec3::NEG_Z,
+            intensity: Rgb::ONE,
+        });
+    }
+    for method in METHODS {
+        let trees = LightTrees::build(&lights, &opts(method, 3));
+        for tree in trees.iter() {
+            check_tree(tree, &lights);
+            assert!(
+                depth(tree) <= 20,
+                "{method:?} {:?}: depth {}",
+                tree.kind,
+                depth(tree)
+            );
+            assert_eq!(tree.total_size(10.0), 0.0);
+        }
+    }
+}
+
+#[test]
+fn lighttree_opposite_normals_cone() {
+    // Two antiparallel normals: the union cone must still hold both (half-angle ≥ 90°).
+    let mut lights = PointLights::default();
+    for normal in [Vec3::Z, Vec3::NEG_Z, Vec3::X] {
+        lights.oriented.push(OrientedLight {
+            position: Vec3::ZERO,
+            normal,
+            intensity: Rgb::ONE,
+        });
+    }
+    for method in METHODS {
+        let trees = LightTrees::build(&lights, &opts(method, 0));
+        check_tree(&trees.oriented, &lights);
+        assert!(trees.oriented.root().unwrap().cone_cos <= 1e-4);
+    }
+}
+
+#[test]
+fn lighttree_cone_union_contains_both() {
+    let mut rng = Rng::new(5, 5);
+    for _ in 0..2000 {
+        let (a, b) = (rand_dir(&mut rng), rand_dir(&mut rng));
+        let (ca, cb) = (rng.next_f32() * 2.0 - 1.0, rng.next_f32() * 2.0 - 1.0);
+        let (axis, cos) = common::cone_union(a, ca, b, cb);
+        assert!(axis.is_finite() && cos.is_finite());
+        let theta = cos.clamp(-1.0, 1.0).acos();
+        if cos > -1.0 {
+            // Each input cone's far edge lies within the union.
+            for (x, cx) in [(a, ca), (b, cb)] {
+                let far = axis.dot(x).clamp(-1.0, 1.0).acos() + cx.acos();
+                // acos(x·x) of a unit f32 vector is already ~3e-4 off zero.
+                assert!(
+                    far <= theta + 1e-3,
+                    "{far} > {theta}: {a} {ca} {b} {cb} -> {axis}"
+                );
+            }
+            // Tight when the inputs are disjoint enough: half of the spanned angle.
+            let span = a.dot(b).clamp(-1.0, 1.0).acos() + ca.acos() + cb.acos();
+            assert!(theta <= 0.5 * span + 1e-4 || theta <= ca.acos().max(cb.acos()) + 1e-4);
+        }
+    }
+}
+
+#[test]
+fn lighttree_agglomerative_beats_topdown_on_clustered_set() {
+    let lights = random_lights(4000, 21, true);
+    let td = LightTrees::build(&lights, &opts(BuildMethod::TopDown, 1));
+    let ag = LightTrees::build(&lights, &opts(BuildMethod::Agglomerative, 1));
+    for (a, t) in ag.iter().zip(td.iter()) {
+        let (sa, st) = (a.total_size(10.0), t.total_size(10.0));
+        eprintln!(
+            "{:?}: agglomerative {sa:.1} top-down {st:.1} ratio {:.3}",
+            a.kind,
+            sa / st
+        );
+        if a.kind != LightType::Directional {
+            assert!(sa <= st, "{:?}: agglomerative {sa} > top-down {st}", a.kind);
+        }
+    }
+}
