@@ -1,1 +1,463 @@
-//! Geometric bounds of a light cluster seen from a receiver point. (Being written.)
+//! Geometric bounds of a light cluster seen from a receiver point (Lightcuts §3): upper
+//! bounds on G over every light a node may contain, and the cosine-over-a-box bound they
+//! (and the material bounds in `bsdfs::bounds`) are built on.
+//!
+//! Every function here returns an *upper* bound: a value ever smaller than the true one
+//! would break the cut's error guarantee, so rounding is absorbed by tiny margins.
+
+use crate::lighttree::{LightNode, LightType};
+use crate::math::{Bounds3, Frame, Vec3};
+
+/// Absolute margin added to cosine bounds to absorb f32 rounding (the frame rotation and the
+/// normalisations done by the exact evaluations).
+const COS_MARGIN: f32 = 1e-6;
+
+/// Upper bound on cos(angle) between unit `axis` and any non-zero vector in box `b` (vectors
+/// need not be unit). 1 if b contains the origin. Rotates the box into a frame whose z is
+/// `axis` (AABB of the 8 rotated corners), then z_max / sqrt(x²_min + y²_min + z²_max) with
+/// x²_min = 0 when the box straddles x = 0 (same for y); when z_max ≤ 0, the largest (least
+/// negative) value z_max / sqrt(x²_maxabs + y²_maxabs + z_max²). An empty box gives -1
+/// (there is no vector to bound).
+pub fn cos_bound(axis: Vec3, b: &Bounds3) -> f32 {
+    if b.is_empty() {
+        return -1.0;
+    }
+    if b.contains(Vec3::ZERO) {
+        return 1.0;
+    }
+    if axis == Vec3::Z {
+        return cos_bound_z(b);
+    }
+    let local = to_local_box(&Frame::from_normal(axis), b);
+    cos_bound_z(&local)
+}
+
+/// [`cos_bound`] about +z for a box already expressed in the axis' frame (no rotation).
+pub fn cos_bound_z(b: &Bounds3) -> f32 {
+    if b.is_empty() {
+        return -1.0;
+    }
+    let zmax = b.max.z;
+    let sq_min = |lo: f32, hi: f32| {
+        if lo <= 0.0 && hi >= 0.0 {
+            0.0
+        } else {
+            let m = lo.abs().min(hi.abs());
+            m * m
+        }
+    };
+    let sq_max = |lo: f32, hi: f32| {
+        let m = lo.abs().max(hi.abs());
+        m * m
+    };
+    let c = if zmax > 0.0 {
+        let r2 = sq_min(b.min.x, b.max.x) + sq_min(b.min.y, b.max.y);
+        zmax / (r2 + zmax * zmax).sqrt()
+    } else {
+        let r2 = sq_max(b.min.x, b.max.x) + sq_max(b.min.y, b.max.y);
+        let den = (r2 + zmax * zmax).sqrt();
+        if den > 0.0 {
+            zmax / den
+        } else {
+            // Only the zero vector: nothing to bound, any value is valid.
+            1.0
+        }
+    };
+    (c + COS_MARGIN).min(1.0)
+}
+
+/// The box of (unnormalised) directions from receiver x towards the node's lights:
+/// node.bounds − x for omni/oriented; node.bounds itself (unit directions) for directional.
+pub fn direction_box(kind: LightType, node: &LightNode, x: Vec3) -> Bounds3 {
+    match kind {
+        LightType::Omni | LightType::Oriented => {
+            if node.bounds.is_empty() {
+                Bounds3::EMPTY
+            } else {
+                Bounds3 {
+                    min: node.bounds.min - x,
+                    max: node.bounds.max - x,
+                }
+            }
+        }
+        LightType::Directional => node.bounds,
+    }
+}
+
+/// Upper bound on G over every light the node may contain, seen from x. Omni: 1/d²_min
+/// (d_min = distance from x to the box; +inf if x is inside; spot falloff ≤ 1). Oriented:
+/// cos-bound of φ / d²_min, where the angle between the cone axis and vectors x − y (y in
+/// box) is bounded by [`cos_bound`], then widened by the cone half-angle β
+/// (cos(max(0, θ_min − β)), 0 if ≥ π/2). Directional: 1.
+pub fn geometric_bound(kind: LightType, node: &LightNode, x: Vec3) -> f32 {
+    match kind {
+        LightType::Directional => 1.0,
+        LightType::Omni => {
+            if node.bounds.is_empty() {
+                return 0.0;
+            }
+            inv_dist2(node, x)
+        }
+        LightType::Oriented => {
+            if node.bounds.is_empty() {
+                return 0.0;
+            }
+            let c = oriented_cos_bound(node, x);
+            if c <= 0.0 {
+                return 0.0;
+            }
+            c * inv_dist2(node, x)
+        }
+    }
+}
+
+fn inv_dist2(node: &LightNode, x: Vec3) -> f32 {
+    let d2 = node.bounds.distance_squared(x);
+    if d2 > 0.0 {
+        // Relative margin: the exact evaluation rounds its own d² differently.
+        (1.0 + 1e-6) / d2
+    } else {
+        f32::INFINITY
+    }
+}
+
+/// Upper bound on max(0, cos φ) over the node's oriented lights, φ the angle between a
+/// light's normal and x − y.
+fn oriented_cos_bound(node: &LightNode, x: Vec3) -> f32 {
+    let cos_beta = node.cone_cos;
+    if cos_beta <= -1.0 || node.cone_axis == Vec3::ZERO {
+        return 1.0;
+    }
+    // Vectors from the lights to the receiver: x − y, y in the box.
+    let from_lights = Bounds3 {
+        min: x - node.bounds.max,
+        max: x - node.bounds.min,
+    };
+    let c = cos_bound(node.cone_axis, &from_lights).clamp(-1.0, 1.0);
+    let cb = cos_beta.min(1.0);
+    if c >= cb {
+        // θ_min ≤ β: some normal in the cone may point straight at x.
+        return 1.0;
+    }
+    // cos(θ − β) for θ ≥ β, both in [0, π]; the margin absorbs rounding.
+    let s = (1.0 - c * c).max(0.0).sqrt();
+    let sb = (1.0 - cb * cb).max(0.0).sqrt();
+    let v = c * cb + s * sb;
+    if v <= -COS_MARGIN {
+        0.0
+    } else {
+        (v + COS_MARGIN).min(1.0)
+    }
+}
+
+/// A world-space box of vectors expressed in a local frame (AABB of the 8 rotated corners).
+pub fn to_local_box(frame: &Frame, b: &Bounds3) -> Bounds3 {
+    if b.is_empty() {
+        return Bounds3::EMPTY;
+    }
+    // Per output axis, the extremes of a linear function over a box are found per input
+    // component (same as rotating the 8 corners, in 9 products instead of 24).
+    let rows = [frame.s, frame.t, frame.n];
+    let mut min = [0.0f32; 3];
+    let mut max = [0.0f32; 3];
+    for (k, r) in rows.iter().enumerate() {
+        let (mut lo, mut hi) = (0.0f32, 0.0f32);
+        for i in 0..3 {
+            let a = r[i] * b.min[i];
+            let c = r[i] * b.max[i];
+            lo += a.min(c);
+            hi += a.max(c);
+        }
+        // Pad by a relative epsilon so that rounding never shrinks the box.
+        let pad = 4.0 * f32::EPSILON * (lo.abs().max(hi.abs()));
+        min[k] = lo - pad;
+        max[k] = hi + pad;
+    }
+    Bounds3 {
+        min: Vec3::from(min),
+        max: Vec3::from(max),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Seeded-`Rng` property tests (no proptest): thousands of random cases each.
+    use super::*;
+    use crate::color::Rgb;
+    use crate::emitters::SpotProfile;
+    use crate::lights::{DirectionalLight, OmniLight, OrientedLight};
+    use crate::lighttree::LEAF;
+    use crate::math::sampling::Rng;
+
+    fn unit(rng: &mut Rng) -> Vec3 {
+        loop {
+            let v = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - Vec3::ONE;
+            let l = v.length_squared();
+            if l > 1e-4 && l <= 1.0 {
+                return v / l.sqrt();
+            }
+        }
+    }
+
+    /// Boxes of every kind: straddling axes, tiny, containing the origin, far behind.
+    fn random_box(rng: &mut Rng) -> Bounds3 {
+        let kind = rng.next_u32() % 5;
+        let scale = [0.01f32, 0.3, 1.0, 5.0, 50.0][(rng.next_u32() % 5) as usize];
+        let c = match kind {
+            0 => Vec3::ZERO,
+            _ => unit(rng) * scale * (0.2 + 3.0 * rng.next_f32()),
+        };
+        let half = match kind {
+            1 => Vec3::splat(1e-5 * scale),
+            2 => Vec3::new(rng.next_f32(), 0.0, rng.next_f32()) * scale,
+            _ => Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * scale,
+        };
+        Bounds3 {
+            min: c - half,
+            max: c + half,
+        }
+    }
+
+    fn point_in(rng: &mut Rng, b: &Bounds3) -> Vec3 {
+        let u = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
+        // Corners and faces matter most: snap some coordinates.
+        let u = u.to_array().map(|t| {
+            let r = rng.next_f32();
+            if r < 0.2 {
+                0.0
+            } else if r < 0.4 {
+                1.0
+            } else {
+                t
+            }
+        });
+        b.min + (b.max - b.min) * Vec3::from(u)
+    }
+
+    #[test]
+    fn cos_bound_holds_for_random_boxes_axes_and_points() {
+        let mut rng = Rng::new(7, 1);
+        let mut below = 0;
+        for _ in 0..20_000 {
+            let b = random_box(&mut rng);
+            let axis = match rng.next_u32() % 4 {
+                0 => Vec3::Z,
+                1 => -Vec3::X,
+                _ => unit(&mut rng),
+            };
+            let cb = cos_bound(axis, &b);
+            if cb < 0.0 {
+                below += 1;
+            }
+            for _ in 0..20 {
+                let v = point_in(&mut rng, &b);
+                if v.length_squared() < 1e-30 {
+                    continue;
+                }
+                let c = axis.dot(v.normalize());
+                assert!(c <= cb + 1e-5, "{axis:?} {b:?} {v:?}: {c} > {cb}");
+            }
+        }
+        // Boxes entirely behind the axis occur, so negative bounds were exercised.
+        assert!(below > 100, "{below}");
+    }
+
+    #[test]
+    fn cos_bound_is_exact_for_simple_cases() {
+        let b = Bounds3::from_point(Vec3::new(1.0, 0.0, 1.0));
+        assert!((cos_bound(Vec3::Z, &b) - 0.5f32.sqrt()).abs() < 1e-5);
+        // Contains the origin.
+        let b = Bounds3 {
+            min: Vec3::splat(-1.0),
+            max: Vec3::splat(1.0),
+        };
+        assert_eq!(cos_bound(Vec3::new(0.6, 0.0, 0.8), &b), 1.0);
+        // Entirely behind: a point at (0, 1, -1) makes 135° with +z.
+        let b = Bounds3::from_point(Vec3::new(0.0, 1.0, -1.0));
+        assert!((cos_bound(Vec3::Z, &b) + 0.5f32.sqrt()).abs() < 1e-5);
+        // A tiny box around a rotated direction: bound within 1e-4 of the true cosine.
+        let axis = Vec3::new(0.3, -0.4, 0.5).normalize();
+        let d = Vec3::new(-0.2, 0.9, 0.1).normalize();
+        let b = Bounds3 {
+            min: d * 3.0 - Vec3::splat(1e-5),
+            max: d * 3.0 + Vec3::splat(1e-5),
+        };
+        let cb = cos_bound(axis, &b);
+        assert!(cb >= axis.dot(d) && cb - axis.dot(d) < 1e-4, "{cb}");
+        // A box straddling the axis gives 1.
+        let b = Bounds3 {
+            min: Vec3::new(-0.1, -0.1, 1.0),
+            max: Vec3::new(0.1, 0.1, 2.0),
+        };
+        assert_eq!(cos_bound(Vec3::Z, &b), 1.0);
+    }
+
+    #[test]
+    fn to_local_box_contains_rotated_points() {
+        let mut rng = Rng::new(3, 9);
+        for _ in 0..5_000 {
+            let b = random_box(&mut rng);
+            let f = Frame::from_normal(unit(&mut rng));
+            let l = to_local_box(&f, &b);
+            for _ in 0..10 {
+                let p = f.to_local(point_in(&mut rng, &b));
+                assert!(
+                    p.cmpge(l.min - Vec3::splat(1e-6)).all()
+                        && p.cmple(l.max + Vec3::splat(1e-6)).all(),
+                    "{p:?} {l:?}"
+                );
+            }
+        }
+    }
+
+    fn node(bounds: Bounds3, axis: Vec3, cone_cos: f32) -> LightNode {
+        LightNode {
+            bounds,
+            intensity: Rgb::ONE,
+            cone_axis: axis,
+            cone_cos,
+            rep: 0,
+            children: LEAF,
+            count: 1,
+        }
+    }
+
+    /// A cone covering unit normals: axis = normalised mean (or any direction), half-angle =
+    /// the largest angle to it.
+    fn cover(normals: &[Vec3]) -> (Vec3, f32) {
+        let sum: Vec3 = normals.iter().copied().sum();
+        let axis = if sum.length() > 1e-3 {
+            sum.normalize()
+        } else {
+            normals[0]
+        };
+        let c = normals
+            .iter()
+            .map(|n| n.dot(axis))
+            .fold(1.0f32, f32::min)
+            .max(-1.0);
+        (axis, c)
+    }
+
+    #[test]
+    fn geometric_bound_holds_for_random_nodes_of_each_type() {
+        let mut rng = Rng::new(42, 2);
+        let mut nonzero_oriented = 0;
+        for case in 0..6_000 {
+            let n = 1 + (rng.next_u32() % 8) as usize;
+            let spread = [0.01f32, 0.5, 3.0][(rng.next_u32() % 3) as usize];
+            let centre = unit(&mut rng) * 4.0 * rng.next_f32();
+            let positions: Vec<Vec3> = (0..n)
+                .map(|_| centre + unit(&mut rng) * spread * rng.next_f32())
+                .collect();
+            let bounds = Bounds3::from_points(positions.iter().copied());
+            // Receivers near, far, and inside the box.
+            let x = match case % 3 {
+                0 => point_in(&mut rng, &bounds) + unit(&mut rng) * 1e-3,
+                _ => centre + unit(&mut rng) * (0.5 + 8.0 * rng.next_f32()),
+            };
+            // Omni (some spots).
+            let nd = node(bounds, Vec3::ZERO, 1.0);
+            let g = geometric_bound(LightType::Omni, &nd, x);
+            for &p in &positions {
+                let spot = (rng.next_u32() % 2 == 0)
+                    .then(|| (unit(&mut rng), SpotProfile::new(40.0, 30.0)));
+                let l = OmniLight {
+                    position: p,
+                    intensity: Rgb::splat(3.0),
+                    spot,
+                };
+                if let Some(i) = l.incident(x) {
+                    let exact = i.value.r() / 3.0;
+                    assert!(exact <= g, "omni {x:?} {bounds:?}: {exact} > {g}");
+                }
+            }
+            // Oriented: normals clustered around a random direction.
+            let base = unit(&mut rng);
+            let jitter = [0.0f32, 0.2, 1.0, 3.0][(rng.next_u32() % 4) as usize];
+            let normals: Vec<Vec3> = (0..n)
+                .map(|_| (base + unit(&mut rng) * jitter * rng.next_f32()).normalize())
+                .collect();
+            let (axis, cc) = cover(&normals);
+            let nd = node(bounds, axis, cc);
+            let g = geometric_bound(LightType::Oriented, &nd, x);
+            for (&p, &nrm) in positions.iter().zip(&normals) {
+                let l = OrientedLight {
+                    position: p,
+                    normal: nrm,
+                    intensity: Rgb::splat(2.0),
+                };
+                if let Some(i) = l.incident(x) {
+                    let exact = i.value.g() / 2.0;
+                    nonzero_oriented += 1;
+                    assert!(
+                        exact <= g,
+                        "oriented {x:?} {bounds:?} cone {axis:?} {cc}: {exact} > {g}"
+                    );
+                }
+            }
+            // Directional.
+            let dirs: Vec<Vec3> = (0..n).map(|_| unit(&mut rng)).collect();
+            let nd = node(Bounds3::from_points(dirs.iter().copied()), Vec3::ZERO, 1.0);
+            let g = geometric_bound(LightType::Directional, &nd, x);
+            for &d in &dirs {
+                let l = DirectionalLight {
+                    direction: -d,
+                    intensity: Rgb::splat(5.0),
+                };
+                let i = l.incident(x).unwrap();
+                assert!(i.value.b() / 5.0 <= g);
+                // The direction box holds the direction towards the light.
+                let db = direction_box(LightType::Directional, &nd, x);
+                assert!(db.contains(i.wi) || (db.distance_squared(i.wi) < 1e-12));
+            }
+        }
+        assert!(nonzero_oriented > 5_000, "{nonzero_oriented}");
+    }
+
+    #[test]
+    fn geometric_bound_easy_cases_are_tight() {
+        // One omni light at distance 2: exactly 1/4.
+        let p = Vec3::new(0.0, 0.0, 2.0);
+        let nd = node(Bounds3::from_point(p), Vec3::ZERO, 1.0);
+        assert!((geometric_bound(LightType::Omni, &nd, Vec3::ZERO) - 0.25).abs() < 1e-6);
+        // Receiver inside the box: unbounded.
+        let nd = node(
+            Bounds3 {
+                min: Vec3::splat(-1.0),
+                max: Vec3::splat(1.0),
+            },
+            Vec3::ZERO,
+            1.0,
+        );
+        assert_eq!(
+            geometric_bound(LightType::Omni, &nd, Vec3::ZERO),
+            f32::INFINITY
+        );
+        // One oriented light facing the receiver obliquely: cos/d² within 1e-4.
+        let nrm = Vec3::new(0.5, 0.0, -1.0).normalize();
+        let l = OrientedLight {
+            position: Vec3::new(0.0, 0.0, 1.0),
+            normal: nrm,
+            intensity: Rgb::ONE,
+        };
+        let x = Vec3::new(1.0, 0.0, 0.0);
+        let exact = l.incident(x).unwrap().value.r();
+        let nd = node(Bounds3::from_point(l.position), nrm, 1.0);
+        let g = geometric_bound(LightType::Oriented, &nd, x);
+        assert!(g >= exact && g - exact < 1e-4 * exact, "{g} {exact}");
+        // Facing away (cone of 30° around a normal pointing away): exactly 0.
+        let nd = node(
+            Bounds3::from_point(Vec3::new(0.0, 0.0, 1.0)),
+            Vec3::Z,
+            30f32.to_radians().cos(),
+        );
+        assert_eq!(geometric_bound(LightType::Oriented, &nd, Vec3::ZERO), 0.0);
+        // Unbounded cone: plain 1/d².
+        let nd = node(Bounds3::from_point(Vec3::new(0.0, 0.0, 1.0)), Vec3::Z, -1.0);
+        assert!((geometric_bound(LightType::Oriented, &nd, Vec3::ZERO) - 1.0).abs() < 1e-5);
+        // Omni direction box is the shifted position box.
+        let db = direction_box(LightType::Omni, &nd, Vec3::new(1.0, 0.0, 0.0));
+        assert_eq!(db.min, Vec3::new(-1.0, 0.0, 1.0));
+    }
+}
