@@ -1,6 +1,8 @@
 //! `lightcuts`: the command-line front end. Thin by design: argument parsing, progress,
 //! files. Everything else lives in the `lightcuts` library.
 
+mod generate;
+
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::AtomicBool;
@@ -34,6 +36,8 @@ enum Command {
     Compare(CompareArgs),
     /// Describe a scene: shapes, triangles, emitters, point lights by type.
     Info(InfoArgs),
+    /// Write a benchmark scene (Mitsuba 3 XML) lit by N generated lights.
+    Generate(generate::GenerateArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -141,6 +145,7 @@ fn main() -> ExitCode {
         Command::Render(a) => cmd_render(a),
         Command::Compare(a) => cmd_compare(a),
         Command::Info(a) => cmd_info(a),
+        Command::Generate(a) => generate::cmd_generate(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -16,6 +16,7 @@ pub mod color;
 pub mod emitters;
 pub mod error;
 pub mod film;
+pub mod generate;
 pub mod integrators;
 pub mod lights;
 pub mod math;
