@@ -33,7 +33,7 @@ pub fn write_room_file(path: &Path, opts: &RoomOptions) -> Result<RoomSummary> {
         .ok_or_else(|| Error::Other(format!("{}: not a file name", path.display())))?;
     let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
     let result = (|| {
-        let file = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
+        let file = std::fs::File::create(&tmp).map_err(|e| Error::io(path, e))?;
         let mut w = BufWriter::with_capacity(1 << 20, file);
         let summary = write_room(&mut w, opts).map_err(|e| Error::io(path, e))?;
         w.flush().map_err(|e| Error::io(path, e))?;
