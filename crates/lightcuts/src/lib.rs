@@ -17,6 +17,7 @@ pub mod cuts;
 pub mod emitters;
 pub mod error;
 pub mod film;
+pub mod generate;
 pub mod integrators;
 pub mod lights;
 pub mod lighttree;
