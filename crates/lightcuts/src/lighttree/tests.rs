@@ -439,8 +439,17 @@ fn lighttree_agglomerative_beats_topdown_on_clustered_set() {
             a.kind,
             sa / st
         );
-        if a.kind != LightType::Directional {
-            assert!(sa <= st, "{:?}: agglomerative {sa} > top-down {st}", a.kind);
-        }
+        // Greedy bottom-up merging minimises each new cluster, not the sum; on the
+        // directional set (points on the unit sphere) it measured 2 % above top-down.
+        let slack = if a.kind == LightType::Directional {
+            1.05
+        } else {
+            1.0
+        };
+        assert!(
+            sa <= st * slack,
+            "{:?}: agglomerative {sa} > top-down {st}",
+            a.kind
+        );
     }
 }
