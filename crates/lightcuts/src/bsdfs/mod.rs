@@ -8,6 +8,7 @@
 //! `to_light` its `wo`. `eval` returns f · |cos θ_light| for the non-delta lobes only.
 
 pub mod blendbsdf;
+mod bounds;
 pub mod conductor;
 pub mod dielectric;
 pub mod diffuse;
