@@ -84,7 +84,7 @@ fn flip_box(b: &Bounds3) -> Bounds3 {
 
 /// The part of the box with z ≥ 0 (`None` if it has none with z > 0).
 fn clip_upper(b: &Bounds3) -> Option<Bounds3> {
-    if b.is_empty() || !(b.max.z > 0.0) {
+    if b.is_empty() || b.max.z <= 0.0 || b.max.z.is_nan() {
         return None;
     }
     Some(Bounds3 {
@@ -167,7 +167,7 @@ fn half_vector_cos_bound(wi: Vec3, up: &Bounds3) -> f32 {
 
 /// Upper bound of D(m) over every microfacet normal with m.z ≤ `cos_max` (and > 0).
 fn d_bound(d: &MicrofacetDistribution, cos_max: f32) -> f32 {
-    if !(cos_max > 0.0) {
+    if cos_max <= 0.0 || cos_max.is_nan() {
         return 0.0;
     }
     let c = cos_max.min(1.0);
@@ -216,9 +216,9 @@ fn fresnel_dielectric_max(lo: f32, hi: f32, inside: bool, eta: f32) -> f32 {
 }
 
 /// Upper bound per channel of the conductor Fresnel term for cos in [lo, hi]: the largest of
-/// the end points and 7 interior samples (F is smooth and has one shallow minimum near
-/// grazing), plus a margin; never above max(1, F(lo)) is assumed, so it is capped only by
-/// the samples themselves.
+/// the end points and 7 interior samples, plus a margin, capped at 1 (a conductor never
+/// reflects more than everything). F is smooth with one shallow minimum (pseudo-Brewster),
+/// so the samples catch its maximum; not a proof, checked densely in the tests.
 fn fresnel_conductor_max(b: &RoughConductor, uv: Vec2, lo: f32, hi: f32) -> Rgb {
     let (lo, hi) = (lo.clamp(0.0, 1.0), hi.clamp(0.0, 1.0));
     let mut m = b.ior.fresnel(uv, lo);
@@ -540,8 +540,8 @@ mod tests {
         }
     }
 
-    /// Every variant with random parameters; `depth` limits nesting.
-    fn random_bsdf(rng: &mut Rng, which: u32, depth: u32) -> Bsdf {
+    /// Every variant with random parameters (nested ones pick non-nesting variants).
+    fn random_bsdf(rng: &mut Rng, which: u32) -> Bsdf {
         match which {
             0 => Bsdf::Diffuse(Diffuse {
                 reflectance: c(rgb(rng, 0.0, 1.0)),
@@ -572,21 +572,21 @@ mod tests {
             }),
             5 => {
                 let (wf, wb) = (rng.next_u32() % 4, rng.next_u32() % 4);
-                let f = random_bsdf(rng, wf, depth + 1);
-                let b = random_bsdf(rng, wb, depth + 1);
+                let f = random_bsdf(rng, wf);
+                let b = random_bsdf(rng, wb);
                 Bsdf::TwoSided(Box::new(TwoSided { front: f, back: b }))
             }
             6 => {
                 let (o, w) = (rng.next_f32(), rng.next_u32() % 5);
                 Bsdf::Mask(Box::new(Mask {
                     opacity: c(Rgb::splat(o)),
-                    nested: random_bsdf(rng, w, depth + 1),
+                    nested: random_bsdf(rng, w),
                 }))
             }
             7 => {
                 let (wt, w1, w2) = (rng.next_f32(), rng.next_u32() % 5, rng.next_u32() % 5);
-                let first = random_bsdf(rng, w1, depth + 1);
-                let second = random_bsdf(rng, w2, depth + 1);
+                let first = random_bsdf(rng, w1);
+                let second = random_bsdf(rng, w2);
                 Bsdf::Blend(Box::new(BlendBsdf {
                     weight: c(Rgb::splat(wt)),
                     first,
@@ -633,7 +633,7 @@ mod tests {
         let uv = Vec2::new(0.3, 0.7);
         let mut positive = 0usize;
         for case in 0..cases {
-            let b = random_bsdf(&mut rng, which, 0);
+            let b = random_bsdf(&mut rng, which);
             for _ in 0..4 {
                 let to_view = if rng.next_u32() % 4 == 0 {
                     -upper(&mut rng)
@@ -702,7 +702,7 @@ mod tests {
         check_variant(8, 200, 9);
         check_variant(9, 200, 10);
         let mut rng = Rng::new(1, 1);
-        let b = random_bsdf(&mut rng, 8, 0);
+        let b = random_bsdf(&mut rng, 8);
         let d = Bounds3 {
             min: Vec3::splat(-1.0),
             max: Vec3::splat(1.0),
@@ -782,7 +782,7 @@ mod tests {
         let mut rng = Rng::new(4, 4);
         for which in [0u32, 1, 2, 3] {
             for _ in 0..200 {
-                let b = random_bsdf(&mut rng, which, 0);
+                let b = random_bsdf(&mut rng, which);
                 let d = -upper(&mut rng);
                 let bx = Bounds3 {
                     min: d - Vec3::new(0.3, 0.3, 0.0),
@@ -850,6 +850,34 @@ mod tests {
                 let c = k as f32 / 2000.0;
                 run_max = run_max.max(g(c));
                 assert!(run_max <= g(c) * (1.0 + REL_MARGIN), "eta {eta} cos {c}");
+            }
+        }
+    }
+
+    #[test]
+    fn conductor_fresnel_max_bounds_every_cosine_in_the_range() {
+        let mut rng = Rng::new(9, 9);
+        for _ in 0..3_000 {
+            let Bsdf::RoughConductor(b) = rough_conductor(&mut rng) else {
+                unreachable!()
+            };
+            let (x, y) = (rng.next_f32(), rng.next_f32());
+            let (lo, hi) = if rng.next_u32() % 3 == 0 {
+                // Narrow ranges near grazing, where F varies fastest.
+                (0.05 * x.min(y), 0.05 * x.max(y))
+            } else {
+                (x.min(y), x.max(y))
+            };
+            let bound = fresnel_conductor_max(&b, Vec2::ZERO, lo, hi);
+            for k in 0..=400 {
+                let c = lo + (hi - lo) * k as f32 / 400.0;
+                let f = b.ior.fresnel(Vec2::ZERO, c);
+                for ch in 0..3 {
+                    assert!(
+                        f.0[ch] <= bound.0[ch],
+                        "[{lo}, {hi}] at {c}: {f:?} > {bound:?}"
+                    );
+                }
             }
         }
     }
