@@ -13,10 +13,10 @@
 pub mod accel;
 pub mod bsdfs;
 pub mod color;
-pub mod cuts;
 pub mod emitters;
 pub mod error;
 pub mod film;
+pub mod cuts;
 pub mod integrators;
 pub mod lights;
 pub mod lighttree;
