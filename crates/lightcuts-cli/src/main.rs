@@ -9,9 +9,11 @@ use std::sync::atomic::AtomicBool;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
+use lightcuts::cuts::CutOptions;
 use lightcuts::film::{self, RFilter};
-use lightcuts::integrators::{Brute, Integrator};
+use lightcuts::integrators::{Brute, Integrator, Lightcuts};
 use lightcuts::lights::{self, LightOptions, PointLights};
+use lightcuts::lighttree::{BuildMethod, BuildOptions, LightTrees};
 use lightcuts::render::{self, RenderOptions};
 use lightcuts::scene::{self, LoadOptions, Scene};
 use lightcuts::{Diagnostics, Error, Result};
@@ -44,6 +46,16 @@ enum Command {
 enum IntegratorKind {
     /// Exact sum over all point lights, one shadow ray each (the reference).
     Brute,
+    /// Lightcuts: clusters of lights with bounded error (--max-error, --max-cut).
+    Lightcuts,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum TreeKind {
+    /// Bottom-up, minimising the cluster metric (better trees).
+    Agglomerative,
+    /// Top-down binned splits under the same metric (faster build).
+    Topdown,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -107,6 +119,21 @@ struct RenderArgs {
     /// Film height override (with --width).
     #[arg(long)]
     height: Option<usize>,
+    /// Lightcuts: refine until every cluster's error bound is below this fraction of the total.
+    #[arg(long, default_value_t = 0.02)]
+    max_error: f32,
+    /// Lightcuts: most nodes in a cut.
+    #[arg(long, default_value_t = 1000)]
+    max_cut: usize,
+    /// Lightcuts: how the light trees are built.
+    #[arg(long, value_enum, default_value = "agglomerative")]
+    light_tree: TreeKind,
+    /// Write the false-colour cut-size picture (with a colour bar) as PNG.
+    #[arg(long, value_name = "CUT.png")]
+    cut_image: Option<PathBuf>,
+    /// Render only this window of the film: X,Y,W,H in pixels (e.g. to sample a slow reference).
+    #[arg(long, value_name = "X,Y,W,H", value_parser = parse_crop)]
+    crop: Option<(usize, usize, usize, usize)>,
     /// Override the scene's pixel filter (Mitsuba defaults: tent radius 1, gaussian stddev 0.5).
     #[arg(long, value_enum)]
     rfilter: Option<FilterKind>,
@@ -122,6 +149,12 @@ struct CompareArgs {
     /// Print the figures as JSON.
     #[arg(long)]
     json: bool,
+    /// Write a false-colour picture of the per-pixel relative error as PNG.
+    #[arg(long, value_name = "ERR.png")]
+    heatmap: Option<PathBuf>,
+    /// Relative error shown at the top of the heatmap's colour scale.
+    #[arg(long, default_value_t = 0.05)]
+    heatmap_scale: f32,
 }
 
 #[derive(Args)]
@@ -136,6 +169,18 @@ fn parse_define(s: &str) -> std::result::Result<(String, String), String> {
     match s.split_once('=') {
         Some((k, v)) if !k.is_empty() => Ok((k.to_string(), v.to_string())),
         _ => Err(format!("expected NAME=VALUE, got \"{s}\"")),
+    }
+}
+
+fn parse_crop(s: &str) -> std::result::Result<(usize, usize, usize, usize), String> {
+    let v: Vec<usize> = s
+        .split(',')
+        .map(|p| p.trim().parse::<usize>())
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|e| format!("\"{s}\": {e}"))?;
+    match v[..] {
+        [x, y, w, h] => Ok((x, y, w, h)),
+        _ => Err(format!("expected X,Y,W,H, got \"{s}\"")),
     }
 }
 
@@ -161,6 +206,7 @@ fn load(
     width: Option<usize>,
     height: Option<usize>,
     filter: Option<RFilter>,
+    crop: Option<(usize, usize, usize, usize)>,
 ) -> Result<(Scene, Diagnostics)> {
     let mut diag = Diagnostics::new(a.strict);
     diag.quiet = a.quiet;
@@ -169,6 +215,7 @@ fn load(
         width,
         height,
         filter,
+        crop,
     };
     let scene = scene::load(&a.scene, &opts, &diag)?;
     Ok((scene, diag))
@@ -189,11 +236,49 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
         a.width,
         a.height,
         a.rfilter.map(FilterKind::filter),
+        a.crop,
     )?;
     let lights = lights::from_scene(&scene, &light_options(&a.scene, a.seed));
     let load_seconds = load_start.elapsed().as_secs_f64();
+    let mut tree_info = serde_json::Value::Null;
+    let trees;
     let integrator: Box<dyn Integrator + '_> = match a.integrator {
         IntegratorKind::Brute => Box::new(Brute { lights: &lights }),
+        IntegratorKind::Lightcuts => {
+            if !(a.max_error > 0.0) || a.max_cut == 0 {
+                return Err(Error::Other(
+                    "--max-error must be > 0 and --max-cut at least 1".into(),
+                ));
+            }
+            let method = match a.light_tree {
+                TreeKind::Agglomerative => BuildMethod::Agglomerative,
+                TreeKind::Topdown => BuildMethod::TopDown,
+            };
+            let build_opts = BuildOptions {
+                method,
+                seed: a.seed,
+                scene_diagonal: scene.bounds.diagonal().length(),
+            };
+            let (c0, t0) = (lightcuts::stats::cpu_seconds(), std::time::Instant::now());
+            trees = LightTrees::build(&lights, &build_opts);
+            let nodes: usize = trees.iter().map(|t| t.nodes.len()).sum();
+            tree_info = json!({
+                "method": method,
+                "build_wall_seconds": t0.elapsed().as_secs_f64(),
+                "build_cpu_seconds": lightcuts::stats::cpu_seconds() - c0,
+                "nodes": nodes,
+                "bytes": trees.bytes(),
+                "bytes_per_node": std::mem::size_of::<lightcuts::lighttree::LightNode>(),
+            });
+            Box::new(Lightcuts {
+                lights: &lights,
+                trees: &trees,
+                options: CutOptions {
+                    max_error: a.max_error,
+                    max_cut: a.max_cut,
+                },
+            })
+        }
     };
     let opts = RenderOptions {
         spp: a.spp.unwrap_or(scene.spp),
@@ -215,6 +300,11 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
     let out = render::render(&scene, integrator.as_ref(), &opts, &progress, &cancel)?;
     bar.finish_and_clear();
     film::write_image(&a.output, &out.image, a.exposure)?;
+    if let Some(path) = &a.cut_image {
+        let cuts = out.image.channel("cut_size").unwrap_or(&[]);
+        let max = cuts.iter().fold(1.0f32, |m, &c| m.max(c));
+        film::write_false_color_png(path, cuts, out.image.width, out.image.height, max, true)?;
+    }
     let s = &out.stats;
     eprintln!(
         "{}: {}×{} px, {} spp, {} point lights, {:.2} s wall, {:.2} s CPU, {} shadow rays",
@@ -244,6 +334,10 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
             "samples": s.samples,
             "shadow_rays": s.shadow_rays,
             "point_lights": light_counts(&lights),
+            "light_tree": tree_info,
+            "avg_cut_size": s.avg_cut_size,
+            "max_cut_size": s.max_cut_size,
+            "frac_max_cut_hit": s.frac_max_cut_hit,
             "triangles": scene.triangle_count(),
             "peak_rss_bytes": lightcuts::stats::peak_rss_bytes(),
             "warnings": diag.warnings(),
@@ -286,6 +380,10 @@ fn cmd_compare(a: CompareArgs) -> Result<()> {
     let t = film::read_image(&a.test)?;
     let r = film::read_image(&a.reference)?;
     let s = film::compare_images(&t, &r)?;
+    if let Some(path) = &a.heatmap {
+        let (tr, rr) = (rgb_of(&t, &a.test)?, rgb_of(&r, &a.reference)?);
+        film::write_heatmap(path, &tr, &rr, t.width, t.height, a.heatmap_scale)?;
+    }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&s).unwrap_or_default());
     } else {
@@ -299,8 +397,13 @@ fn cmd_compare(a: CompareArgs) -> Result<()> {
     Ok(())
 }
 
+fn rgb_of(img: &film::Image, path: &Path) -> Result<Vec<lightcuts::Rgb>> {
+    img.rgb()
+        .ok_or_else(|| Error::Other(format!("{}: no R, G, B channels", path.display())))
+}
+
 fn cmd_info(a: InfoArgs) -> Result<()> {
-    let (scene, diag) = load(&a.scene, None, None, None)?;
+    let (scene, diag) = load(&a.scene, None, None, None, None)?;
     let lights = lights::from_scene(&scene, &light_options(&a.scene, 0));
     let mut kinds = std::collections::BTreeMap::<&str, usize>::new();
     for e in &scene.emitters {

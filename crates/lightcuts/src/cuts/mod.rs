@@ -5,3 +5,6 @@
 //! the roots while the largest cluster bound exceeds the error ratio times the total estimate.
 
 pub mod bounds;
+mod cut;
+
+pub use cut::{lightcut, CutOptions, CutResult};

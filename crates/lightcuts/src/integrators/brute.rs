@@ -2,7 +2,7 @@
 
 use super::{Integrator, SampleStats, ShadingPoint};
 use crate::color::Rgb;
-use crate::lights::{Incident, PointLights};
+use crate::lights::{Geometry, PointLights};
 use crate::math::sampling::Rng;
 use crate::math::{Ray, Vec3};
 use crate::scene::Scene;
@@ -15,35 +15,34 @@ pub struct Brute<'a> {
     pub lights: &'a PointLights,
 }
 
-/// M · G · V · I for one light, or `None` when it contributes nothing (counted shadow ray
-/// included when one was cast).
-pub fn contribution(
+/// M · G · V of one light at unit intensity (per channel, M is coloured), casting the shadow
+/// ray only when M·G is non-zero. `light_pos` is `None` for directional lights.
+pub fn response(
     scene: &Scene,
     sp: &ShadingPoint,
-    inc: Option<Incident>,
+    geom: Option<Geometry>,
     light_pos: Option<Vec3>,
     stats: &mut SampleStats,
 ) -> Rgb {
-    let Some(inc) = inc else { return Rgb::ZERO };
+    let Some(geom) = geom else { return Rgb::ZERO };
     let bsdf = &scene.bsdfs[sp.bsdf];
-    if !sp.same_side(inc.wi) && !bsdf.has_transmission() {
+    if !sp.same_side(geom.wi) && !bsdf.has_transmission() {
         return Rgb::ZERO;
     }
-    let f = bsdf.eval(sp.uv, sp.to_view, sp.frame.to_local(inc.wi));
-    let value = f * inc.value;
-    if value.is_black() {
+    let mg = bsdf.eval(sp.uv, sp.to_view, sp.frame.to_local(geom.wi)) * geom.g;
+    if mg.is_black() {
         return Rgb::ZERO;
     }
     stats.shadow_rays += 1;
-    let o = sp.ray_origin(inc.wi);
+    let o = sp.ray_origin(geom.wi);
     let (ray, t_max) = match light_pos {
         Some(y) => (Ray::new(o, y - o), 1.0 - SHADOW_EPSILON),
-        None => (Ray::new(o, inc.wi), scene.ray_far()),
+        None => (Ray::new(o, geom.wi), scene.ray_far()),
     };
     if scene.accel.occluded(&ray, t_max) {
         Rgb::ZERO
     } else {
-        value
+        mg
     }
 }
 
@@ -61,13 +60,13 @@ impl Integrator for Brute<'_> {
     ) -> Rgb {
         let mut sum = Rgb::ZERO;
         for l in &self.lights.omni {
-            sum += contribution(scene, sp, l.incident(sp.p), Some(l.position), stats);
+            sum += response(scene, sp, l.geometry(sp.p), Some(l.position), stats) * l.intensity;
         }
         for l in &self.lights.oriented {
-            sum += contribution(scene, sp, l.incident(sp.p), Some(l.position), stats);
+            sum += response(scene, sp, l.geometry(sp.p), Some(l.position), stats) * l.intensity;
         }
         for l in &self.lights.directional {
-            sum += contribution(scene, sp, l.incident(sp.p), None, stats);
+            sum += response(scene, sp, l.geometry(sp.p), None, stats) * l.intensity;
         }
         stats.cut_size += self.lights.len() as u64;
         sum

@@ -7,9 +7,11 @@
 
 pub mod brute;
 pub mod eye_path;
+pub mod lightcuts;
 
 pub use brute::Brute;
 pub use eye_path::{trace_eye, EyeVertex, ShadingPoint};
+pub use lightcuts::Lightcuts;
 
 use crate::color::Rgb;
 use crate::math::sampling::Rng;

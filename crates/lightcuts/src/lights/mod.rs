@@ -7,7 +7,7 @@ mod conversion;
 mod point_light;
 
 pub use conversion::{from_scene, LightOptions};
-pub use point_light::{DirectionalLight, Incident, OmniLight, OrientedLight};
+pub use point_light::{DirectionalLight, Geometry, Incident, OmniLight, OrientedLight};
 
 /// All point lights of a scene, one list per type (each type gets its own light tree).
 #[derive(Clone, Debug, Default)]

@@ -37,8 +37,28 @@ pub struct DirectionalLight {
     pub intensity: Rgb,
 }
 
+/// The geometric term of one light at a receiver: unit direction towards the light, distance
+/// (infinite for directional lights) and G. The lightcut estimate scales M·G·V by a
+/// cluster's intensity, so G is kept separate from the light's own intensity.
+#[derive(Clone, Copy, Debug)]
+pub struct Geometry {
+    pub wi: Vec3,
+    pub dist: f32,
+    pub g: f32,
+}
+
+impl Geometry {
+    fn with(self, intensity: Rgb) -> Incident {
+        Incident {
+            wi: self.wi,
+            dist: self.dist,
+            value: intensity * self.g,
+        }
+    }
+}
+
 impl OmniLight {
-    pub fn incident(&self, x: Vec3) -> Option<Incident> {
+    pub fn geometry(&self, x: Vec3) -> Option<Geometry> {
         let d = self.position - x;
         let d2 = d.length_squared();
         if !(d2 > 0.0) {
@@ -50,16 +70,15 @@ impl OmniLight {
         if let Some((axis, profile)) = &self.spot {
             g *= profile.falloff(-wi.dot(*axis));
         }
-        (g > 0.0).then(|| Incident {
-            wi,
-            dist,
-            value: self.intensity * g,
-        })
+        (g > 0.0 && g.is_finite()).then_some(Geometry { wi, dist, g })
+    }
+    pub fn incident(&self, x: Vec3) -> Option<Incident> {
+        self.geometry(x).map(|g| g.with(self.intensity))
     }
 }
 
 impl OrientedLight {
-    pub fn incident(&self, x: Vec3) -> Option<Incident> {
+    pub fn geometry(&self, x: Vec3) -> Option<Geometry> {
         let d = self.position - x;
         let d2 = d.length_squared();
         if !(d2 > 0.0) {
@@ -68,21 +87,24 @@ impl OrientedLight {
         let dist = d2.sqrt();
         let wi = d / dist;
         let cos_phi = -wi.dot(self.normal);
-        (cos_phi > 0.0).then(|| Incident {
-            wi,
-            dist,
-            value: self.intensity * (cos_phi / d2),
-        })
+        let g = cos_phi / d2;
+        (cos_phi > 0.0 && g.is_finite()).then_some(Geometry { wi, dist, g })
+    }
+    pub fn incident(&self, x: Vec3) -> Option<Incident> {
+        self.geometry(x).map(|g| g.with(self.intensity))
     }
 }
 
 impl DirectionalLight {
-    pub fn incident(&self, _x: Vec3) -> Option<Incident> {
-        Some(Incident {
+    pub fn geometry(&self, _x: Vec3) -> Option<Geometry> {
+        Some(Geometry {
             wi: -self.direction,
             dist: f32::INFINITY,
-            value: self.intensity,
+            g: 1.0,
         })
+    }
+    pub fn incident(&self, x: Vec3) -> Option<Incident> {
+        self.geometry(x).map(|g| g.with(self.intensity))
     }
 }
 

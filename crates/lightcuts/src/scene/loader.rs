@@ -26,6 +26,8 @@ pub struct LoadOptions {
     pub height: Option<usize>,
     /// Pixel filter override (`--rfilter`), e.g. a box filter to compare with a reference.
     pub filter: Option<RFilter>,
+    /// Crop window override (x, y, width, height) in pixels of the (possibly resized) film.
+    pub crop: Option<(usize, usize, usize, usize)>,
 }
 
 pub fn load(path: &Path, opts: &LoadOptions, diag: &Diagnostics) -> Result<Scene> {
@@ -314,6 +316,14 @@ impl<'a> Builder<'a> {
             crop = None;
         } else if opts.width.is_some() != opts.height.is_some() {
             return Err(Error::Other("give both --width and --height".into()));
+        }
+        if let Some((cx, cy, cw, ch)) = opts.crop {
+            if cw == 0 || ch == 0 || cx + cw > width || cy + ch > height {
+                return Err(Error::Other(format!(
+                    "--crop {cx},{cy},{cw},{ch} does not fit the {width}×{height} film"
+                )));
+            }
+            crop = Some((cx, cy, cw, ch));
         }
         if let Some(f) = opts.filter {
             filter = f;

@@ -46,6 +46,7 @@ pub fn load(
         width: size.map(|s| s.0),
         height: size.map(|s| s.1),
         filter: None,
+        crop: None,
     };
     scene::load(path, &opts, &diag).unwrap_or_else(|e| panic!("{e}"))
 }

@@ -1,0 +1,35 @@
+//! Lightcuts: the point lights summed through a cut of the light trees, with every cluster's
+//! error bounded by `max_error` of the total.
+
+use super::{Integrator, SampleStats, ShadingPoint};
+use crate::color::Rgb;
+use crate::cuts::{lightcut, CutOptions};
+use crate::lights::PointLights;
+use crate::lighttree::LightTrees;
+use crate::math::sampling::Rng;
+use crate::scene::Scene;
+
+pub struct Lightcuts<'a> {
+    pub lights: &'a PointLights,
+    pub trees: &'a LightTrees,
+    pub options: CutOptions,
+}
+
+impl Integrator for Lightcuts<'_> {
+    fn name(&self) -> &'static str {
+        "lightcuts"
+    }
+
+    fn shade(
+        &self,
+        scene: &Scene,
+        sp: &ShadingPoint,
+        _rng: &mut Rng,
+        stats: &mut SampleStats,
+    ) -> Rgb {
+        let r = lightcut(scene, self.lights, self.trees, sp, &self.options, stats);
+        stats.cut_size += r.size as u64;
+        stats.max_cut_hit |= r.max_cut_hit;
+        r.value
+    }
+}

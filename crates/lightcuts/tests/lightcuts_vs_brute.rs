@@ -1,0 +1,128 @@
+//! End to end: lightcuts against the exact sum over the same point lights, on a small scene
+//! with all three light types (point + spot → omni, area → oriented, directional) and glossy
+//! materials (rough conductor and rough plastic).
+
+mod common;
+
+use std::sync::atomic::AtomicBool;
+
+use lightcuts::cuts::CutOptions;
+use lightcuts::film;
+use lightcuts::integrators::{Brute, Lightcuts};
+use lightcuts::lights::{self, LightOptions};
+use lightcuts::lighttree::{BuildMethod, BuildOptions, LightTrees};
+use lightcuts::render::{self, RenderOptions};
+use lightcuts::scene::{self, LoadOptions};
+use lightcuts::Diagnostics;
+
+fn scene_xml() -> String {
+    let mut lights = String::new();
+    let mut rng = lightcuts::math::sampling::Rng::new(7, 1);
+    for _ in 0..300 {
+        let (x, y, z) = (
+            rng.next_f32() * 3.6 - 1.8,
+            1.2 + rng.next_f32() * 0.6,
+            rng.next_f32() * 3.6 - 1.8,
+        );
+        let (r, g, b) = (
+            0.5 + rng.next_f32(),
+            0.5 + rng.next_f32(),
+            0.5 + rng.next_f32(),
+        );
+        lights.push_str(&format!(
+            "<emitter type=\"point\"><point name=\"position\" x=\"{x}\" y=\"{y}\" z=\"{z}\"/><rgb name=\"intensity\" value=\"{:.3} {:.3} {:.3}\"/></emitter>\n",
+            r * 0.02, g * 0.02, b * 0.02
+        ));
+    }
+    format!(
+        r#"<scene version="3.0.0">
+  <sensor type="perspective">
+    <float name="fov" value="60"/>
+    <transform name="to_world"><lookat origin="0, 1, 4.5" target="0, 0.3, 0" up="0, 1, 0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="64"/><integer name="height" value="48"/><rfilter type="box"/></film>
+  </sensor>
+  <bsdf type="twosided" id="wall"><bsdf type="diffuse"><rgb name="reflectance" value="0.6 0.6 0.55"/></bsdf></bsdf>
+  <shape type="rectangle"><transform name="to_world"><scale value="2"/><rotate x="1" angle="-90"/></transform>
+    <bsdf type="roughplastic"><string name="distribution" value="ggx"/><float name="alpha" value="0.2"/><rgb name="diffuse_reflectance" value="0.4 0.3 0.2"/></bsdf></shape>
+  <shape type="rectangle"><transform name="to_world"><scale value="2"/><translate z="-2" y="1"/></transform><ref id="wall"/></shape>
+  <shape type="sphere"><point name="center" x="-0.6" y="0.5" z="0"/><float name="radius" value="0.5"/>
+    <bsdf type="roughconductor"><string name="material" value="Cu"/><float name="alpha" value="0.15"/></bsdf></shape>
+  <shape type="cube"><transform name="to_world"><scale value="0.35"/><rotate y="1" angle="30"/><translate x="0.8" y="0.35" z="0.3"/></transform><ref id="wall"/></shape>
+  <shape type="rectangle"><transform name="to_world"><scale x="0.4" y="0.4"/><rotate x="1" angle="90"/><translate y="1.9" z="0.5"/></transform>
+    <emitter type="area"><rgb name="radiance" value="3 3 2.5"/></emitter></shape>
+  <emitter type="spot"><transform name="to_world"><lookat origin="1.5, 1.8, 1.5" target="0, 0, 0"/></transform><rgb name="intensity" value="4"/><float name="cutoff_angle" value="25"/></emitter>
+  <emitter type="directional"><vector name="direction" x="0.3" y="-1" z="-0.4"/><rgb name="irradiance" value="0.5 0.45 0.4"/></emitter>
+  {lights}
+</scene>"#
+    )
+}
+
+#[test]
+fn lightcuts_match_brute_force_on_all_light_types_and_glossy_materials() {
+    let dir = std::env::temp_dir().join(format!("lightcuts-e2e-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("scene.xml");
+    std::fs::write(&path, scene_xml()).unwrap();
+    let diag = Diagnostics::new(true);
+    let scene =
+        scene::load(&path, &LoadOptions::default(), &diag).unwrap_or_else(|e| panic!("{e}"));
+    let lights = lights::from_scene(
+        &scene,
+        &LightOptions {
+            area_samples: 400,
+            seed: 0,
+        },
+    );
+    assert!(
+        lights.omni.len() == 301 && lights.oriented.len() == 400 && lights.directional.len() == 1
+    );
+    let opts = RenderOptions {
+        spp: 2,
+        seed: 3,
+        threads: 0,
+    };
+    let cancel = AtomicBool::new(false);
+    let brute = render::render(
+        &scene,
+        &Brute { lights: &lights },
+        &opts,
+        &|_, _| {},
+        &cancel,
+    )
+    .unwrap();
+    for method in [BuildMethod::Agglomerative, BuildMethod::TopDown] {
+        let trees = LightTrees::build(
+            &lights,
+            &BuildOptions {
+                method,
+                seed: 0,
+                scene_diagonal: scene.bounds.diagonal().length(),
+            },
+        );
+        let lc = Lightcuts {
+            lights: &lights,
+            trees: &trees,
+            options: CutOptions::default(),
+        };
+        let out = render::render(&scene, &lc, &opts, &|_, _| {}, &cancel).unwrap();
+        let s = film::compare_images(&out.image, &brute.image).unwrap();
+        eprintln!(
+            "{method:?}: {s:?}, avg cut {:.1}, shadow rays {} vs {}",
+            out.stats.avg_cut_size, out.stats.shadow_rays, brute.stats.shadow_rays
+        );
+        assert!(
+            s.mean_rel_error <= 0.01,
+            "{method:?}: mean relative error {}",
+            s.mean_rel_error
+        );
+        assert!(
+            s.frac_over_2pct <= 0.01,
+            "{method:?}: {} of pixels over 2%",
+            s.frac_over_2pct
+        );
+        assert!(
+            out.stats.shadow_rays * 3 < brute.stats.shadow_rays,
+            "{method:?}: lightcuts cast too many shadow rays"
+        );
+    }
+}
