@@ -70,7 +70,7 @@ fn total_point_luminance(xml: &str) -> (usize, f64) {
 }
 
 #[test]
-fn point_room_has_exactly_n_point_lights_and_the_room_shapes() {
+fn generate_point_room_has_exactly_n_point_lights_and_the_room_shapes() {
     let d = tmpdir("count");
     let p = generate(&d, "room.xml", &["--lights", "1000", "--seed", "3"]);
     let j = info(&p);
@@ -95,7 +95,7 @@ fn point_room_has_exactly_n_point_lights_and_the_room_shapes() {
 }
 
 #[test]
-fn res_and_spp_become_scene_defaults() {
+fn generate_res_and_spp_become_scene_defaults() {
     let d = tmpdir("defaults");
     let p = generate(&d, "r.xml", &["--lights", "5", "--res", "48", "--spp", "3"]);
     let j = info(&p);
@@ -105,7 +105,7 @@ fn res_and_spp_become_scene_defaults() {
 }
 
 #[test]
-fn same_seed_same_bytes_different_seed_different_bytes() {
+fn generate_same_seed_same_bytes_different_seed_different_bytes() {
     let d = tmpdir("seed");
     for kind in ["point", "mixed"] {
         let a = generate(
@@ -133,7 +133,7 @@ fn same_seed_same_bytes_different_seed_different_bytes() {
 }
 
 #[test]
-fn total_intensity_does_not_depend_on_n() {
+fn generate_total_intensity_does_not_depend_on_n() {
     let d = tmpdir("power");
     let mut sums = Vec::new();
     for n in [100, 1000] {
@@ -153,7 +153,7 @@ fn total_intensity_does_not_depend_on_n() {
 }
 
 #[test]
-fn area_room_has_n_area_emitters() {
+fn generate_area_room_has_n_area_emitters() {
     let d = tmpdir("area");
     let p = generate(&d, "a.xml", &["--lights", "1000", "--kind", "area"]);
     let j = info(&p);
@@ -169,7 +169,7 @@ fn area_room_has_n_area_emitters() {
 }
 
 #[test]
-fn spot_and_mixed_rooms_have_the_expected_emitters() {
+fn generate_spot_and_mixed_rooms_have_the_expected_emitters() {
     let d = tmpdir("mixed");
     let p = generate(&d, "s.xml", &["--lights", "250", "--kind", "spot"]);
     let j = info(&p);
@@ -189,7 +189,7 @@ fn spot_and_mixed_rooms_have_the_expected_emitters() {
 }
 
 #[test]
-fn generated_room_renders_and_is_not_black() {
+fn generate_room_renders_and_is_not_black() {
     let d = tmpdir("render");
     for kind in ["point", "mixed"] {
         let p = generate(
@@ -229,7 +229,7 @@ fn generated_room_renders_and_is_not_black() {
 }
 
 #[test]
-fn bad_arguments_and_unwritable_output_fail_cleanly() {
+fn generate_bad_arguments_and_unwritable_output_fail_cleanly() {
     let d = tmpdir("bad");
     let o = lightcuts(&["generate", "room", "--lights", "0", "-o", "x.xml"]);
     assert!(!o.status.success());

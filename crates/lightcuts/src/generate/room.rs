@@ -308,6 +308,9 @@ fn area_light(seed: u64, i: usize, n: usize) -> Panel {
     }
 }
 
+/// A furniture box: id, lower and upper corner, material, turn about y in degrees.
+type BoxSpec = (String, [f64; 3], [f64; 3], &'static str, f64);
+
 /// Writes the room as Mitsuba 3 XML.
 pub fn write_room<W: Write>(w: W, opts: &RoomOptions) -> io::Result<RoomSummary> {
     opts.validate()
@@ -528,7 +531,7 @@ pub fn write_room<W: Write>(w: W, opts: &RoomOptions) -> io::Result<RoomSummary>
     }
 
     w.write_all(b"\n    <!-- Furniture: cubes are [-1,1]^3. -->\n")?;
-    let mut boxes: Vec<(String, [f64; 3], [f64; 3], &str, f64)> = vec![
+    let mut boxes: Vec<BoxSpec> = vec![
         (
             "table_top".into(),
             [2.6, 0.72, 2.6],
