@@ -94,12 +94,22 @@ struct Source<'d, 'i> {
     dir: PathBuf,
     doc: &'d roxmltree::Document<'i>,
     upgrade: bool,
+    /// Byte offset of each line's start. `Document::text_pos_at` scans from the top of the
+    /// file on every call, which made loading quadratic (minutes for 100k emitters).
+    line_starts: Vec<usize>,
+}
+
+fn line_starts(text: &str) -> Vec<usize> {
+    std::iter::once(0).chain(text.match_indices('\n').map(|(i, _)| i + 1)).collect()
 }
 
 impl Source<'_, '_> {
     fn loc(&self, pos: usize) -> Location {
-        let p = self.doc.text_pos_at(pos);
-        Location::new(self.file.clone(), p.row, p.col)
+        let line = self.line_starts.partition_point(|&s| s <= pos).max(1);
+        let start = self.line_starts[line - 1];
+        let text = self.doc.input_text();
+        let col = text.get(start..pos.min(text.len())).map_or(1, |t| t.chars().count() + 1);
+        Location::new(self.file.clone(), line as u32, col as u32)
     }
 }
 
@@ -391,6 +401,7 @@ impl<'a> Parser<'a> {
             file,
             doc: &doc,
             upgrade: version.needs_upgrade(),
+            line_starts: line_starts(xml),
         };
         let e = self.read_elem(&src, root)?;
         e.check(&["version"], &[])?;
@@ -830,6 +841,7 @@ impl<'a> Parser<'a> {
             file,
             doc: &doc,
             upgrade: version.needs_upgrade(),
+            line_starts: line_starts(&text),
         };
         self.include_stack.push(canon);
         let r = if root.tag_name().name() == "scene" {
