@@ -121,6 +121,8 @@ fn cluster_bound(scene: &Scene, sp: &ShadingPoint, kind: LightType, node: &Light
 #[derive(Clone, Copy, Debug, Default)]
 pub struct CutResult {
     pub value: Rgb,
+    /// Sum of the final cut's cluster bounds: |value − exact| ≤ this (luminance), always.
+    pub bound_sum: f32,
     pub size: usize,
     pub max_cut_hit: bool,
 }
@@ -199,8 +201,10 @@ pub fn lightcut(
         .iter()
         .filter(|e| e.live)
         .fold(Rgb::ZERO, |acc, e| acc + e.estimate);
+    let bound_sum = cut.iter().filter(|e| e.live).map(|e| e.bound).sum();
     CutResult {
         value,
+        bound_sum,
         size,
         max_cut_hit,
     }

@@ -100,7 +100,9 @@ struct Source<'d, 'i> {
 }
 
 fn line_starts(text: &str) -> Vec<usize> {
-    std::iter::once(0).chain(text.match_indices('\n').map(|(i, _)| i + 1)).collect()
+    std::iter::once(0)
+        .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+        .collect()
 }
 
 impl Source<'_, '_> {
@@ -108,7 +110,9 @@ impl Source<'_, '_> {
         let line = self.line_starts.partition_point(|&s| s <= pos).max(1);
         let start = self.line_starts[line - 1];
         let text = self.doc.input_text();
-        let col = text.get(start..pos.min(text.len())).map_or(1, |t| t.chars().count() + 1);
+        let col = text
+            .get(start..pos.min(text.len()))
+            .map_or(1, |t| t.chars().count() + 1);
         Location::new(self.file.clone(), line as u32, col as u32)
     }
 }
