@@ -335,6 +335,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
             "shadow_rays": s.shadow_rays,
             "point_lights": light_counts(&lights),
             "light_tree": tree_info,
+            "light_bytes": lights.bytes(),
             "avg_cut_size": s.avg_cut_size,
             "max_cut_size": s.max_cut_size,
             "frac_max_cut_hit": s.frac_max_cut_hit,

@@ -24,4 +24,11 @@ impl PointLights {
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
+    /// Memory held by the light lists.
+    pub fn bytes(&self) -> usize {
+        use std::mem::size_of;
+        self.omni.capacity() * size_of::<OmniLight>()
+            + self.oriented.capacity() * size_of::<OrientedLight>()
+            + self.directional.capacity() * size_of::<DirectionalLight>()
+    }
 }
