@@ -368,12 +368,8 @@ fn check_output_extension(p: &Path) -> Result<()> {
 
 /// Writes next to the target and renames, so a failed write never leaves half a file.
 fn write_text_atomic(path: &Path, text: &str) -> Result<()> {
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::io(path, e)
+    film::write_atomic(path, |tmp| {
+        std::fs::write(tmp, text).map_err(|e| Error::io(path, e))
     })
 }
 

@@ -15,7 +15,7 @@ fn temp_path(path: &Path) -> Result<PathBuf> {
 
 /// Calls `write` with a temporary path, then renames the result over `path`. On error the
 /// temporary file is removed and an existing `path` stays untouched.
-pub(crate) fn write_atomic(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+pub fn write_atomic(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
     let tmp = temp_path(path)?;
     let result =
         write(&tmp).and_then(|()| std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e)));

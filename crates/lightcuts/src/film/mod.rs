@@ -13,6 +13,7 @@ mod png;
 mod rfilter;
 
 pub use self::accumulation::{Film, TileFilm};
+pub use self::atomic::write_atomic;
 pub use self::compare::{compare, compare_images, relative_errors, write_heatmap, CompareStats};
 pub use self::exr::{read_exr, write_exr};
 pub use self::false_color::{false_color, write_false_color_png};

@@ -27,27 +27,15 @@ use crate::error::{Error, Result};
 /// a failed write never leaves half a scene). Errors name the file.
 pub fn write_room_file(path: &Path, opts: &RoomOptions) -> Result<RoomSummary> {
     opts.validate()?;
-    let name = path
-        .file_name()
-        .and_then(|n| n.to_str())
-        .ok_or_else(|| Error::Other(format!("{}: not a file name", path.display())))?;
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| {
-        let file = std::fs::File::create(&tmp).map_err(|e| Error::io(path, e))?;
+    let mut summary = None;
+    crate::film::write_atomic(path, |tmp| {
+        let file = std::fs::File::create(tmp).map_err(|e| Error::io(path, e))?;
         let mut w = BufWriter::with_capacity(1 << 20, file);
-        let summary = write_room(&mut w, opts).map_err(|e| Error::io(path, e))?;
+        summary = Some(write_room(&mut w, opts).map_err(|e| Error::io(path, e))?);
         w.flush().map_err(|e| Error::io(path, e))?;
-        w.into_inner()
-            .map_err(|e| Error::io(path, e.into_error()))?
-            .sync_all()
-            .ok();
-        std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))?;
-        Ok(summary)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+        Ok(())
+    })?;
+    summary.ok_or_else(|| Error::Other(format!("{}: nothing written", path.display())))
 }
 
 /// SplitMix64 (Steele et al. 2014): tiny, fast, and good enough for placing lights.
