@@ -2,10 +2,10 @@
 //! files. Everything else lives in the `lightcuts` library.
 
 mod generate;
+mod interrupt;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::AtomicBool;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -296,9 +296,25 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     };
-    let cancel = AtomicBool::new(false);
-    let out = render::render(&scene, integrator.as_ref(), &opts, &progress, &cancel)?;
+    interrupt::install();
+    let out = render::render(
+        &scene,
+        integrator.as_ref(),
+        &opts,
+        &progress,
+        &interrupt::CANCEL,
+    )?;
     bar.finish_and_clear();
+    if interrupt::requested() {
+        // Never over the requested output: finished tiles go to OUT.partial.EXT.
+        let partial = partial_path(&a.output);
+        film::write_image(&partial, &out.image, a.exposure)?;
+        return Err(Error::Other(format!(
+            "interrupted: the finished tiles were written to {} ({} left untouched)",
+            partial.display(),
+            a.output.display()
+        )));
+    }
     film::write_image(&a.output, &out.image, a.exposure)?;
     if let Some(path) = &a.cut_image {
         let cuts = out.image.channel("cut_size").unwrap_or(&[]);
@@ -350,6 +366,13 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
 
 fn light_counts(l: &PointLights) -> serde_json::Value {
     json!({ "omni": l.omni.len(), "oriented": l.oriented.len(), "directional": l.directional.len(), "total": l.len() })
+}
+
+/// `out.exr` → `out.partial.exr`.
+fn partial_path(out: &Path) -> PathBuf {
+    let stem = out.file_stem().and_then(|s| s.to_str()).unwrap_or("out");
+    let ext = out.extension().and_then(|s| s.to_str()).unwrap_or("exr");
+    out.with_file_name(format!("{stem}.partial.{ext}"))
 }
 
 fn check_output_extension(p: &Path) -> Result<()> {

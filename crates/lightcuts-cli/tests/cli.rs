@@ -229,3 +229,60 @@ fn info_counts_point_lights_of_the_bundled_cornell_box() {
     assert_eq!(j["point_lights"]["oriented"], 100);
     assert!(j["triangles"].as_u64().unwrap() > 10);
 }
+
+#[test]
+fn sigint_writes_a_partial_file_and_leaves_the_output_alone() {
+    let d = tmpdir("sigint");
+    let scene = d.join("room.xml");
+    let g = lightcuts(&[
+        "generate",
+        "room",
+        "--lights",
+        "20000",
+        "--res",
+        "96",
+        "-o",
+        scene.to_str().unwrap(),
+    ]);
+    assert!(g.status.success(), "{}", String::from_utf8_lossy(&g.stderr));
+    let out = d.join("out.exr");
+    std::fs::write(&out, b"an earlier good render").unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_lightcuts"))
+        .args([
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--spp",
+            "1",
+            "--threads",
+            "1",
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(2500));
+    let k = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(k.success());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success(),
+        "an interrupted render must exit non-zero: {err}"
+    );
+    assert!(
+        err.contains("interrupted") && err.contains("out.partial.exr"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read(&out).unwrap(),
+        b"an earlier good render",
+        "the requested output was touched"
+    );
+    let partial =
+        lightcuts::film::read_image(&d.join("out.partial.exr")).expect("readable partial EXR");
+    assert_eq!((partial.width, partial.height), (96, 96));
+}
