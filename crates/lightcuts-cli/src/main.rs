@@ -245,7 +245,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
     let integrator: Box<dyn Integrator + '_> = match a.integrator {
         IntegratorKind::Brute => Box::new(Brute { lights: &lights }),
         IntegratorKind::Lightcuts => {
-            if !(a.max_error > 0.0) || a.max_cut == 0 {
+            if a.max_error.is_nan() || a.max_error <= 0.0 || a.max_cut == 0 {
                 return Err(Error::Other(
                     "--max-error must be > 0 and --max-cut at least 1".into(),
                 ));

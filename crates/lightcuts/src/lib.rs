@@ -10,6 +10,9 @@
 //!   → lights (omni / oriented / directional point lights) → integrators → film (EXR, PNG)
 //! ```
 
+// `!(x > 0.0)` is deliberate throughout: it is also true for NaN, which must be rejected too.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod accel;
 pub mod bsdfs;
 pub mod color;

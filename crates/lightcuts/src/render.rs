@@ -82,7 +82,7 @@ pub fn render(
             tiles.push((tx, ty, TILE.min(ww - tx), TILE.min(wh - ty)));
         }
     }
-    let film = Film::new(ww, wh, scene.film.filter.clone());
+    let film = Film::new(ww, wh, scene.film.filter);
     let done = AtomicUsize::new(0);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads)

@@ -92,13 +92,10 @@ fn allocate(powers: &[f64], total: usize) -> Vec<usize> {
         .collect();
     let mut order: Vec<usize> = (0..powers.len()).filter(|&i| powers[i] > 0.0).collect();
     order.sort_by(|&a, &b| (ideal[b] - ideal[b].floor()).total_cmp(&(ideal[a] - ideal[a].floor())));
-    let mut assigned: usize = counts.iter().sum();
-    for &i in order.iter().cycle().take(order.len() * 2) {
-        if assigned >= total {
-            break;
-        }
+    // Hand out the remainder by largest fractional part.
+    let assigned: usize = counts.iter().sum();
+    for &i in order.iter().cycle().take(total.saturating_sub(assigned)) {
         counts[i] += 1;
-        assigned += 1;
     }
     counts
 }
