@@ -230,6 +230,8 @@ fn light_options(a: &SceneArgs, seed: u64) -> LightOptions {
 
 fn cmd_render(a: RenderArgs) -> Result<()> {
     check_output_extension(&a.output)?;
+    // From the start, so that a signal during loading also ends in a partial file.
+    interrupt::install();
     let load_start = std::time::Instant::now();
     let (scene, diag) = load(
         &a.scene,
@@ -296,7 +298,6 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     };
-    interrupt::install();
     let out = render::render(
         &scene,
         integrator.as_ref(),
