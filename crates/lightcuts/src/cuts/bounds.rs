@@ -96,6 +96,17 @@ pub fn geometric_bound(kind: LightType, node: &LightNode, x: Vec3) -> f32 {
             if node.bounds.is_empty() {
                 return 0.0;
             }
+            // Spots: if every direction from the lights to x lies outside the cone that holds
+            // all their emission cones, none of them shines on x (falloff is 0 there).
+            if node.cone_cos > -1.0 && node.cone_axis != Vec3::ZERO {
+                let towards_x = Bounds3 {
+                    min: x - node.bounds.max,
+                    max: x - node.bounds.min,
+                };
+                if cos_bound(node.cone_axis, &towards_x) < node.cone_cos {
+                    return 0.0;
+                }
+            }
             inv_dist2(node, x)
         }
         LightType::Oriented => {
@@ -413,6 +424,88 @@ mod tests {
             }
         }
         assert!(nonzero_oriented > 5_000, "{nonzero_oriented}");
+    }
+
+    /// Spot clusters from the real tree builders: the emission-cone test must never zero a
+    /// node that holds a spot shining on the receiver, and it must actually cull some nodes.
+    #[test]
+    fn spot_cluster_bounds_hold_and_cull() {
+        use crate::lights::PointLights;
+        use crate::lighttree::{BuildMethod, BuildOptions, LightTrees};
+        let mut rng = Rng::new(77, 5);
+        let mut culled = 0;
+        let mut lit = 0;
+        for round in 0..40 {
+            let mut lights = PointLights::default();
+            let n = 2 + round % 30;
+            for _ in 0..n {
+                let p = Vec3::new(
+                    rng.next_f32() * 4.0 - 2.0,
+                    2.0 + rng.next_f32(),
+                    rng.next_f32() * 4.0 - 2.0,
+                );
+                // Mostly downward spots, some isotropic lights in a third of the rounds.
+                let spot = if round % 3 == 0 && rng.next_f32() < 0.2 {
+                    None
+                } else {
+                    let axis = (Vec3::new(0.0, -1.0, 0.0) + unit(&mut rng) * 0.6).normalize();
+                    let cutoff = 5.0 + rng.next_f32() * 60.0;
+                    Some((axis, SpotProfile::new(cutoff, cutoff * rng.next_f32())))
+                };
+                lights.omni.push(OmniLight {
+                    position: p,
+                    intensity: Rgb::ONE,
+                    spot,
+                });
+            }
+            for method in [BuildMethod::Agglomerative, BuildMethod::TopDown] {
+                let trees = LightTrees::build(
+                    &lights,
+                    &BuildOptions {
+                        method,
+                        seed: round as u64,
+                        scene_diagonal: 5.0,
+                    },
+                );
+                let nodes = &trees.omni.nodes;
+                for _ in 0..20 {
+                    let x = Vec3::new(
+                        rng.next_f32() * 8.0 - 4.0,
+                        rng.next_f32() * 4.0 - 1.0,
+                        rng.next_f32() * 8.0 - 4.0,
+                    );
+                    for (k, nd) in nodes.iter().enumerate() {
+                        let bound = geometric_bound(LightType::Omni, nd, x);
+                        // Every light below node k.
+                        let mut stack = vec![k];
+                        while let Some(j) = stack.pop() {
+                            let m = &nodes[j];
+                            if m.is_leaf() {
+                                let l = &lights.omni[m.rep as usize];
+                                let g = l.incident(x).map_or(0.0, |i| i.value.r());
+                                assert!(
+                                    g <= bound * (1.0 + 1e-5) + 1e-12,
+                                    "G {g} > bound {bound} (node {k})"
+                                );
+                                if g > 0.0 {
+                                    lit += 1;
+                                }
+                            } else {
+                                stack.push(m.children as usize);
+                                stack.push(m.children as usize + 1);
+                            }
+                        }
+                        if bound == 0.0 {
+                            culled += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            culled > 1000 && lit > 1000,
+            "culled {culled}, lit {lit}: the test proved little"
+        );
     }
 
     #[test]

@@ -14,6 +14,10 @@ use crate::math::{Bounds3, Vec3};
 pub(crate) struct Prim {
     pub p: Vec3,
     pub n: Vec3,
+    /// cos of the leaf cone's half-angle: 1 for an oriented light's normal; for omni lights the
+    /// emission cone (a spot's cutoff, or -1 = every direction), so that clusters of spots know
+    /// where they cannot shine.
+    pub cos: f32,
     pub intensity: Rgb,
     pub id: u32,
 }
@@ -30,7 +34,7 @@ impl Prim {
             bounds: Bounds3::from_point(self.p),
             intensity: self.intensity,
             cone_axis: self.n,
-            cone_cos: 1.0,
+            cone_cos: self.cos,
             rep: self.id,
             children: LEAF,
             count: 1,
@@ -56,11 +60,21 @@ pub(crate) fn prims(lights: &PointLights, kind: LightType) -> Vec<Prim> {
             .omni
             .iter()
             .enumerate()
-            .map(|(i, l)| Prim {
-                p: l.position,
-                n: Vec3::ZERO,
-                intensity: l.intensity,
-                id: i as u32,
+            .map(|(i, l)| {
+                let (n, cos) = match &l.spot {
+                    Some((axis, profile)) => match axis.try_normalize() {
+                        Some(a) => (a, profile.cos_cutoff),
+                        None => (Vec3::ZERO, -1.0),
+                    },
+                    None => (Vec3::ZERO, -1.0),
+                };
+                Prim {
+                    p: l.position,
+                    n,
+                    cos,
+                    intensity: l.intensity,
+                    id: i as u32,
+                }
             })
             .collect(),
         LightType::Oriented => lights
@@ -70,6 +84,7 @@ pub(crate) fn prims(lights: &PointLights, kind: LightType) -> Vec<Prim> {
             .map(|(i, l)| Prim {
                 p: l.position,
                 n: l.normal.try_normalize().unwrap_or(Vec3::Z),
+                cos: 1.0,
                 intensity: l.intensity,
                 id: i as u32,
             })
@@ -81,6 +96,7 @@ pub(crate) fn prims(lights: &PointLights, kind: LightType) -> Vec<Prim> {
             .map(|(i, l)| Prim {
                 p: (-l.direction).try_normalize().unwrap_or(Vec3::Z),
                 n: Vec3::ZERO,
+                cos: 1.0,
                 intensity: l.intensity,
                 id: i as u32,
             })
@@ -103,7 +119,10 @@ pub(crate) fn pick_rep(rep_a: u32, w_a: f32, rep_b: u32, w_b: f32, rng: &mut Rng
 
 /// The parent of `a` and `b` (its `children` field is left to the caller).
 pub(crate) fn combine(a: &LightNode, b: &LightNode, oriented: bool, rng: &mut Rng) -> LightNode {
-    let (cone_axis, cone_cos) = if oriented {
+    // Oriented lights: the normal cone. Omni lights: the emission cone (spots), which stays
+    // unbounded (-1) as soon as an isotropic light joins. Directional lights: none.
+    let has_cones = oriented || a.cone_cos < 1.0 || b.cone_cos < 1.0;
+    let (cone_axis, cone_cos) = if has_cones {
         cone_union(a.cone_axis, a.cone_cos, b.cone_axis, b.cone_cos)
     } else {
         (Vec3::ZERO, 1.0)

@@ -38,9 +38,11 @@ pub struct LightNode {
     pub bounds: Bounds3,
     /// Sum of the intensities below.
     pub intensity: Rgb,
-    /// Oriented lights: unit axis of the cone bounding the light normals; zero otherwise.
+    /// Oriented lights: unit axis of the cone bounding the light normals. Omni lights: axis of
+    /// the cone bounding the spots' emission cones (zero when unbounded). Directional: zero.
     pub cone_axis: Vec3,
-    /// cos of the cone's half-angle β (1 for one normal; -1 = unbounded).
+    /// cos of the cone's half-angle β (oriented: 1 for one normal; omni: a spot's cos cutoff;
+    /// -1 = unbounded, e.g. any isotropic light below; directional: 1).
     pub cone_cos: f32,
     /// Index of the representative light in this type's list in `PointLights`.
     pub rep: u32,

@@ -134,11 +134,20 @@ fn check_tree(tree: &LightTree, lights: &PointLights) {
             assert!((node.bounds.min - p).abs().max_element() < 1e-6);
             assert!((node.bounds.max - p).abs().max_element() < 1e-6);
             assert_eq!(node.intensity, intensity);
-            assert_eq!(node.cone_cos, 1.0);
-            if kind == LightType::Oriented {
-                assert!((node.cone_axis - normal.normalize()).length() < 1e-5);
-            } else {
-                assert_eq!(node.cone_axis, Vec3::ZERO);
+            match kind {
+                LightType::Oriented => {
+                    assert_eq!(node.cone_cos, 1.0);
+                    assert!((node.cone_axis - normal.normalize()).length() < 1e-5);
+                }
+                LightType::Omni => {
+                    // Isotropic lights (these tests' omni lights): unbounded emission cone.
+                    assert_eq!(node.cone_cos, -1.0);
+                    assert_eq!(node.cone_axis, Vec3::ZERO);
+                }
+                LightType::Directional => {
+                    assert_eq!(node.cone_cos, 1.0);
+                    assert_eq!(node.cone_axis, Vec3::ZERO);
+                }
             }
             below[i] = vec![node.rep];
             continue;
@@ -173,6 +182,9 @@ fn check_tree(tree: &LightTree, lights: &PointLights) {
                     "{kind:?} node {i}: normal outside cone"
                 );
             }
+        } else if kind == LightType::Omni {
+            // Isotropic lights below: the emission cone is unbounded.
+            assert_eq!(node.cone_cos, -1.0);
         } else {
             assert_eq!((node.cone_axis, node.cone_cos), (Vec3::ZERO, 1.0));
         }
