@@ -9,7 +9,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use lightcuts::cuts::CutOptions;
+use lightcuts::cuts::{CutOptions, Representatives};
 use lightcuts::film::{self, RFilter};
 use lightcuts::integrators::{Brute, Integrator, Lightcuts};
 use lightcuts::lights::{self, LightOptions, PointLights};
@@ -48,6 +48,12 @@ enum IntegratorKind {
     Brute,
     /// Lightcuts: clusters of lights with bounded error (--max-error, --max-cut).
     Lightcuts,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum RepKind {
+    Fixed,
+    PerSample,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -128,6 +134,10 @@ struct RenderArgs {
     /// Lightcuts: how the light trees are built.
     #[arg(long, value_enum, default_value = "agglomerative")]
     light_tree: TreeKind,
+    /// Lightcuts: representatives fixed at build time (Lightcuts 2005), or drawn per sample
+    /// (decorrelates the cluster errors into noise that averages out over spp).
+    #[arg(long, value_enum, default_value = "fixed")]
+    representatives: RepKind,
     /// Write the false-colour cut-size picture (with a colour bar) as PNG.
     #[arg(long, value_name = "CUT.png")]
     cut_image: Option<PathBuf>,
@@ -278,6 +288,10 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
                 options: CutOptions {
                     max_error: a.max_error,
                     max_cut: a.max_cut,
+                    representatives: match a.representatives {
+                        RepKind::Fixed => Representatives::Fixed,
+                        RepKind::PerSample => Representatives::PerSample,
+                    },
                 },
             })
         }

@@ -168,7 +168,7 @@ fn every_cut_error_is_within_its_bounds() {
         };
         let mut st = SampleStats::default();
         let exact = brute.shade(&scene, &sp, &mut rng, &mut st);
-        let cut = lightcut(&scene, &lights, &trees, &sp, &opts, &mut st);
+        let cut = lightcut(&scene, &lights, &trees, &sp, &opts, &mut rng, &mut st);
         let err = (cut.value.luminance() - exact.luminance()).abs();
         assert!(
             err <= cut.bound_sum * 1.0001 + 1e-6,
@@ -181,4 +181,74 @@ fn every_cut_error_is_within_its_bounds() {
         checked += 1;
     }
     assert!(checked > 1000, "too few shading points: {checked}");
+}
+
+/// A fixed representative per cluster (Lightcuts 2005) gives one tree's correlated error over
+/// the whole image; drawing representatives per sample keeps each estimate unbiased, so the
+/// image mean matches the exact sum for a single tree. A spot-light room shows it best
+/// (spots make responses all-or-nothing).
+#[test]
+fn per_sample_representatives_remove_the_single_tree_bias() {
+    use lightcuts::cuts::Representatives;
+    use lightcuts::generate::{write_room_file, LightKind, RoomOptions};
+    let dir = std::env::temp_dir().join(format!("lightcuts-reps-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("spots.xml");
+    write_room_file(
+        &path,
+        &RoomOptions {
+            lights: 2000,
+            kind: LightKind::Spot,
+            res: 48,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let scene = scene::load(&path, &LoadOptions::default(), &Diagnostics::new(true)).unwrap();
+    let lights = lights::from_scene(&scene, &LightOptions::default());
+    let trees = LightTrees::build(
+        &lights,
+        &BuildOptions {
+            method: BuildMethod::Agglomerative,
+            seed: 0,
+            scene_diagonal: scene.bounds.diagonal().length(),
+        },
+    );
+    let opts = RenderOptions {
+        spp: 4,
+        seed: 3,
+        threads: 0,
+    };
+    let cancel = AtomicBool::new(false);
+    let exact = render::render(
+        &scene,
+        &Brute { lights: &lights },
+        &opts,
+        &|_, _| {},
+        &cancel,
+    )
+    .unwrap();
+    let mut biases = Vec::new();
+    for representatives in [Representatives::Fixed, Representatives::PerSample] {
+        let lc = Lightcuts {
+            lights: &lights,
+            trees: &trees,
+            options: CutOptions {
+                representatives,
+                ..CutOptions::default()
+            },
+        };
+        let out = render::render(&scene, &lc, &opts, &|_, _| {}, &cancel).unwrap();
+        let s = film::compare_images(&out.image, &exact.image).unwrap();
+        eprintln!(
+            "{representatives:?}: bias {:+.4}, mean rel. error {:.4}",
+            s.brightness_bias, s.mean_rel_error
+        );
+        biases.push(s.brightness_bias);
+    }
+    assert!(
+        biases[1].abs() < 0.01,
+        "per-sample representatives: image bias {}",
+        biases[1]
+    );
 }

@@ -15,6 +15,7 @@ use crate::integrators::brute::response;
 use crate::integrators::{SampleStats, ShadingPoint};
 use crate::lights::PointLights;
 use crate::lighttree::{LightNode, LightTree, LightTrees, LightType};
+use crate::math::sampling::Rng;
 use crate::scene::Scene;
 
 #[derive(Clone, Copy, Debug)]
@@ -23,6 +24,19 @@ pub struct CutOptions {
     pub max_error: f32,
     /// Most nodes in a cut (default 1000).
     pub max_cut: usize,
+    pub representatives: Representatives,
+}
+
+/// How a cluster's representative light is chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Representatives {
+    /// The one chosen at build time (Lightcuts 2005): errors are smooth but correlated over
+    /// the image (a whole region shares a cluster's error).
+    Fixed,
+    /// Drawn again for every shading point, by descending the cluster's subtree choosing
+    /// children ∝ intensity: the same distribution, but errors decorrelate into noise that
+    /// averages out over samples. The child holding the parent's light still reuses its ray.
+    PerSample,
 }
 
 impl Default for CutOptions {
@@ -30,8 +44,57 @@ impl Default for CutOptions {
         CutOptions {
             max_error: 0.02,
             max_cut: 1000,
+            representatives: Representatives::Fixed,
         }
     }
+}
+
+/// Where a representative sits below its node: bit k says which child holds it at depth k.
+#[derive(Clone, Copy, Debug)]
+struct RepPath {
+    rep: u32,
+    bits: u64,
+    /// Known levels; 0 once the path is exhausted (deeper than 64 levels): no reuse then.
+    len: u8,
+}
+
+/// Draws a light below `node` ∝ intensity by descending the tree, recording the path.
+fn descend(t: &LightTree, node: u32, rng: &mut Rng) -> RepPath {
+    let (mut n, mut bits, mut len) = (node, 0u64, 0u8);
+    while !t.nodes[n as usize].is_leaf() {
+        if len == 64 {
+            // Too deep to record: finish without a path (its children will not reuse it).
+            return RepPath {
+                rep: descend_leaf(t, n, rng),
+                bits: 0,
+                len: 0,
+            };
+        }
+        let right = step(t, n, rng);
+        bits |= (right as u64) << len;
+        len += 1;
+        n = t.nodes[n as usize].children + right as u32;
+    }
+    RepPath {
+        rep: t.nodes[n as usize].rep,
+        bits,
+        len,
+    }
+}
+
+/// At interior node `n`, true to go right: children chosen ∝ intensity.
+fn step(t: &LightTree, n: u32, rng: &mut Rng) -> bool {
+    let c = t.nodes[n as usize].children as usize;
+    let (wa, wb) = (t.nodes[c].weight(), t.nodes[c + 1].weight());
+    let p_a = if wa + wb > 0.0 { wa / (wa + wb) } else { 0.5 };
+    rng.next_f32() >= p_a
+}
+
+fn descend_leaf(t: &LightTree, mut n: u32, rng: &mut Rng) -> u32 {
+    while !t.nodes[n as usize].is_leaf() {
+        n = t.nodes[n as usize].children + step(t, n, rng) as u32;
+    }
+    t.nodes[n as usize].rep
 }
 
 /// A node of the current cut.
@@ -41,6 +104,8 @@ struct Entry {
     node: u32,
     /// M·G·V of the representative at unit intensity.
     response: Rgb,
+    /// The representative used (per-sample mode: with its path below the node).
+    rep: RepPath,
     estimate: Rgb,
     /// Upper bound on |true − estimate| (luminance); 0 for leaves.
     bound: f32,
@@ -134,8 +199,10 @@ pub fn lightcut(
     trees: &LightTrees,
     sp: &ShadingPoint,
     opts: &CutOptions,
+    rng: &mut Rng,
     stats: &mut SampleStats,
 ) -> CutResult {
+    let per_sample = opts.representatives == Representatives::PerSample;
     let mut cut: Vec<Entry> = Vec::with_capacity(64);
     let mut heap: BinaryHeap<ByBound> = BinaryHeap::with_capacity(64);
     let mut total = Rgb::ZERO;
@@ -148,11 +215,21 @@ pub fn lightcut(
     for kind in [LightType::Omni, LightType::Oriented, LightType::Directional] {
         let t = tree(trees, kind);
         let Some(root) = t.root() else { continue };
-        let r = light_response(scene, lights, sp, kind, root.rep, stats);
+        let rep = if per_sample {
+            descend(t, 0, rng)
+        } else {
+            RepPath {
+                rep: root.rep,
+                bits: 0,
+                len: 0,
+            }
+        };
+        let r = light_response(scene, lights, sp, kind, rep.rep, stats);
         let e = Entry {
             kind,
             node: 0,
             response: r,
+            rep,
             estimate: r * root.intensity,
             bound: cluster_bound(scene, sp, kind, root),
             live: true,
@@ -174,18 +251,43 @@ pub fn lightcut(
         let t = tree(trees, parent.kind);
         let pnode = &t.nodes[parent.node as usize];
         total = total - parent.estimate;
-        for c in [pnode.children, pnode.children + 1] {
+        for (side, c) in [pnode.children, pnode.children + 1].into_iter().enumerate() {
             let cnode = &t.nodes[c as usize];
-            // The child that kept the parent's representative reuses its shadow ray.
-            let r = if cnode.rep == pnode.rep {
+            // The child that holds the parent's representative reuses its shadow ray.
+            let (rep, reuse) = if per_sample {
+                let p = parent.rep;
+                if p.len > 0 && (p.bits & 1) as usize == side {
+                    (
+                        RepPath {
+                            rep: p.rep,
+                            bits: p.bits >> 1,
+                            len: p.len - 1,
+                        },
+                        true,
+                    )
+                } else {
+                    (descend(t, c, rng), false)
+                }
+            } else {
+                (
+                    RepPath {
+                        rep: cnode.rep,
+                        bits: 0,
+                        len: 0,
+                    },
+                    cnode.rep == pnode.rep,
+                )
+            };
+            let r = if reuse {
                 parent.response
             } else {
-                light_response(scene, lights, sp, parent.kind, cnode.rep, stats)
+                light_response(scene, lights, sp, parent.kind, rep.rep, stats)
             };
             let e = Entry {
                 kind: parent.kind,
                 node: c,
                 response: r,
+                rep,
                 estimate: r * cnode.intensity,
                 bound: cluster_bound(scene, sp, parent.kind, cnode),
                 live: true,

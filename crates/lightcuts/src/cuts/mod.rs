@@ -7,4 +7,4 @@
 pub mod bounds;
 mod cut;
 
-pub use cut::{lightcut, CutOptions, CutResult};
+pub use cut::{lightcut, CutOptions, CutResult, Representatives};

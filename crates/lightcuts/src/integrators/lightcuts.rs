@@ -24,10 +24,18 @@ impl Integrator for Lightcuts<'_> {
         &self,
         scene: &Scene,
         sp: &ShadingPoint,
-        _rng: &mut Rng,
+        rng: &mut Rng,
         stats: &mut SampleStats,
     ) -> Rgb {
-        let r = lightcut(scene, self.lights, self.trees, sp, &self.options, stats);
+        let r = lightcut(
+            scene,
+            self.lights,
+            self.trees,
+            sp,
+            &self.options,
+            rng,
+            stats,
+        );
         stats.cut_size += r.size as u64;
         stats.max_cut_hit |= r.max_cut_hit;
         r.value
