@@ -99,6 +99,13 @@ struct Source<'d, 'i> {
     line_starts: Vec<usize>,
 }
 
+/// True when `p` or anything below it is a `<ref>` placeholder.
+fn contains_ref(p: &Plugin) -> bool {
+    p.children
+        .iter()
+        .any(|c| c.plugin.tag == REF_TAG || contains_ref(&c.plugin))
+}
+
 fn line_starts(text: &str) -> Vec<usize> {
     std::iter::once(0)
         .chain(text.match_indices('\n').map(|(i, _)| i + 1))
@@ -465,10 +472,20 @@ impl<'a> Parser<'a> {
                             format!("{}: reference cycle", target.describe()),
                         ));
                     }
-                    visiting.push(key);
-                    let r = Rc::new(self.resolve_refs(&target, memo, visiting)?);
-                    visiting.pop();
-                    memo.insert(key, r.clone());
+                    // Nothing to resolve below: share the draft instead of copying it (a
+                    // scene with a million emitters would otherwise hold two plugin trees).
+                    let r = if contains_ref(&target) {
+                        visiting.push(key);
+                        let r = Rc::new(self.resolve_refs(&target, memo, visiting)?);
+                        visiting.pop();
+                        r
+                    } else {
+                        target.clone()
+                    };
+                    // Only plugins with an id can be reached twice.
+                    if target.id.is_some() {
+                        memo.insert(key, r.clone());
+                    }
                     r
                 }
             };
