@@ -9,6 +9,9 @@ use super::atomic::write_atomic;
 use super::image::Image;
 use crate::error::{Error, Result};
 
+/// Most samples (pixels × channels, all layers) an EXR may claim before we refuse it.
+const MAX_SAMPLES: u128 = 1 << 30;
+
 /// Checks that every channel holds `width * height` samples and has a name EXR can store.
 pub(crate) fn validate(path: &Path, image: &Image) -> Result<()> {
     let n = image.width * image.height;
@@ -84,6 +87,23 @@ pub fn write_exr(path: &Path, image: &Image) -> Result<()> {
 /// layers (multi-part files) are called `<layer>.<channel>`; layers whose size differs from the
 /// first are skipped. The data window is taken as the image.
 pub fn read_exr(path: &Path) -> Result<Image> {
+    // A corrupt or hostile header can claim terabytes, which the exr crate would try to
+    // allocate up front (an abort, not an error): check the sizes it claims first.
+    let meta = exr::meta::MetaData::read_from_file(path, false)
+        .map_err(|e| Error::format(path, format!("reading EXR header: {e}")))?;
+    let samples: u128 = meta
+        .headers
+        .iter()
+        .map(|h| {
+            h.layer_size.area() as u128 * h.channels.list.len() as u128 * if h.deep { 0 } else { 1 }
+        })
+        .sum();
+    if samples > MAX_SAMPLES {
+        return Err(Error::format(
+            path,
+            format!("EXR header claims {samples} samples; refusing more than 2^30"),
+        ));
+    }
     let exr_image = x::read()
         .no_deep_data()
         .largest_resolution_level()

@@ -42,6 +42,15 @@ const REF_TAG: &str = "ref";
 
 /// Deepest `<include>` nesting accepted (Mitsuba's limit too).
 const MAX_INCLUDE_DEPTH: usize = 32;
+/// Most `<include>`s read in all: a file including the next one twice, 30 deep, would
+/// otherwise mean 2^30 parses.
+const MAX_INCLUDES: usize = 10_000;
+/// Most bytes `$name` substitution may add over a whole parse: `<default>` values are
+/// themselves substituted, so a few lines can otherwise ask for terabytes.
+const MAX_SUBSTITUTED_BYTES: usize = 1 << 28;
+/// Deepest element nesting accepted: parsing recurses per level, and 100k levels would
+/// overflow the stack (an abort). Real scenes nest fewer than ten.
+const MAX_NESTING: usize = 256;
 
 /// Parses the scene file at `path`.
 pub fn parse_file(path: &Path, opts: &ParseOptions, diag: &Diagnostics) -> Result<Plugin> {
@@ -86,6 +95,11 @@ struct Parser<'a> {
     /// `<path>` folders, most recent first.
     resource_dirs: Vec<PathBuf>,
     include_stack: Vec<PathBuf>,
+    /// `<include>`s read so far, and bytes added by `$name` substitution so far.
+    includes_read: usize,
+    substituted_bytes: usize,
+    /// Elements being parsed, outermost first (across includes).
+    depth: usize,
 }
 
 /// One XML file being read.
@@ -253,6 +267,9 @@ impl<'a> Parser<'a> {
             ids: HashMap::new(),
             resource_dirs: Vec::new(),
             include_stack: Vec::new(),
+            includes_read: 0,
+            substituted_bytes: 0,
+            depth: 0,
         };
         for (k, v) in &opts.defines {
             p.add_param(k, v, true);
@@ -298,6 +315,17 @@ impl<'a> Parser<'a> {
                 if at > 0 && s.as_bytes()[at - 1] == b'\\' {
                     pos = at + p.key.len();
                 } else {
+                    self.substituted_bytes += p.value.len();
+                    if self.substituted_bytes > MAX_SUBSTITUTED_BYTES {
+                        return Err(Error::scene(
+                            loc,
+                            format!(
+                                "<{tag}>: substituting parameters in attribute {attr} makes \
+                                 the scene larger than {} MiB",
+                                MAX_SUBSTITUTED_BYTES >> 20
+                            ),
+                        ));
+                    }
                     s.replace_range(at..at + p.key.len(), &p.value);
                     p.used = true;
                     pos = at + p.value.len();
@@ -541,6 +569,24 @@ impl<'a> Parser<'a> {
     }
 
     fn parse_element(
+        &mut self,
+        src: &Source,
+        node: roxmltree::Node,
+        parent: &mut Plugin,
+    ) -> Result<()> {
+        if self.depth >= MAX_NESTING {
+            return Err(Error::scene(
+                &src.loc(node.range().start),
+                format!("elements nested deeper than {MAX_NESTING} levels"),
+            ));
+        }
+        self.depth += 1;
+        let r = self.parse_element_nested(src, node, parent);
+        self.depth -= 1;
+        r
+    }
+
+    fn parse_element_nested(
         &mut self,
         src: &Source,
         node: roxmltree::Node,
@@ -817,6 +863,10 @@ impl<'a> Parser<'a> {
                 "includes nested deeper than {MAX_INCLUDE_DEPTH} levels"
             )));
         }
+        self.includes_read += 1;
+        if self.includes_read > MAX_INCLUDES {
+            return Err(e.err(format!("more than {MAX_INCLUDES} <include>s in all")));
+        }
         let canon = canonical(&path);
         if self.include_stack.contains(&canon) {
             let chain: Vec<String> = self
@@ -867,7 +917,66 @@ fn text_start(n: roxmltree::Node) -> usize {
     n.range().start + (t.len() - t.trim_start().len())
 }
 
+/// An upper bound on the element nesting of `xml`, from its tags alone (quoted attribute
+/// values, comments, CDATA and processing instructions skipped; tags inside DTD entity values
+/// counted too). roxmltree recurses once per level and has no limit of its own, so a file of
+/// 100k nested elements would overflow the stack.
+fn nesting_depth(xml: &str) -> usize {
+    let b = xml.as_bytes();
+    let skip_past = |from: usize, pat: &[u8]| {
+        b[from.min(b.len())..]
+            .windows(pat.len())
+            .position(|w| w == pat)
+            .map_or(b.len(), |p| from + p + pat.len())
+    };
+    let (mut i, mut depth, mut max) = (0, 0usize, 0usize);
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &b[i..];
+        if rest.starts_with(b"<!--") {
+            i = skip_past(i + 4, b"-->");
+        } else if rest.starts_with(b"<![CDATA[") {
+            i = skip_past(i + 9, b"]]>");
+        } else if rest.starts_with(b"<?") {
+            i = skip_past(i + 2, b"?>");
+        } else if rest.starts_with(b"</") {
+            depth = depth.saturating_sub(1);
+            i += 2;
+        } else if rest.starts_with(b"<!") {
+            i += 2;
+        } else {
+            // A start tag: find its end, skipping quoted attribute values.
+            i += 1;
+            let mut quote = None;
+            while i < b.len() {
+                match (quote, b[i]) {
+                    (Some(q), c) if c == q => quote = None,
+                    (None, c @ (b'"' | b'\'')) => quote = Some(c),
+                    (None, b'>') => break,
+                    _ => {}
+                }
+                i += 1;
+            }
+            if !(i < b.len() && b[i - 1] == b'/') {
+                depth += 1;
+                max = max.max(depth);
+            }
+            i += 1;
+        }
+    }
+    max
+}
+
 fn parse_xml<'i>(xml: &'i str, file: &Arc<PathBuf>) -> Result<roxmltree::Document<'i>> {
+    if nesting_depth(xml) > MAX_NESTING {
+        return Err(Error::format(
+            file,
+            format!("elements nested deeper than {MAX_NESTING} levels"),
+        ));
+    }
     let opts = roxmltree::ParsingOptions {
         allow_dtd: true,
         ..Default::default()
@@ -1618,5 +1727,21 @@ mod tests {
             files.len(),
             failures.join("\n")
         );
+    }
+}
+
+#[cfg(test)]
+mod nesting_tests {
+    use super::nesting_depth;
+
+    #[test]
+    fn nesting_depth_counts_only_open_elements() {
+        assert_eq!(nesting_depth("<a><b/><c x='>' y=\"/>\"><d></d></c></a>"), 3);
+        assert_eq!(
+            nesting_depth("<?xml version=\"1.0\"?><!-- <x><x><x> --><a><![CDATA[<y><y>]]></a>"),
+            1
+        );
+        assert_eq!(nesting_depth(&"<a>".repeat(1000)), 1000);
+        assert_eq!(nesting_depth(&"<a/>".repeat(1000)), 0);
     }
 }

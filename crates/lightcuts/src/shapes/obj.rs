@@ -14,7 +14,7 @@ use super::TriangleMesh;
 /// Reads an OBJ file into an object-space mesh (normals and uvs as in the file; a vertex
 /// lacking the `vn`/`vt` that others have gets zero, which the caller repairs).
 pub fn read_obj(path: &Path, flip_tex_coords: bool) -> Result<TriangleMesh> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = super::read_regular_file(path)?;
     parse(&String::from_utf8_lossy(&bytes), path, flip_tex_coords)
 }
 

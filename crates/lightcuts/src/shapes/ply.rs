@@ -13,7 +13,7 @@ use super::TriangleMesh;
 
 /// Reads a PLY file into an object-space mesh.
 pub fn read_ply(path: &Path) -> Result<TriangleMesh> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = super::read_regular_file(path)?;
     parse(&bytes, path)
 }
 

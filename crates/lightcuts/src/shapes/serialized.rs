@@ -36,13 +36,13 @@ pub struct SerializedMesh {
 
 /// Reads mesh number `shape_index` of a `.serialized` file.
 pub fn read_serialized(path: &Path, shape_index: u32) -> Result<SerializedMesh> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = super::read_regular_file(path)?;
     parse(&bytes, path, shape_index)
 }
 
 /// How many meshes a `.serialized` file holds (from its end-of-file table).
 pub fn serialized_shape_count(path: &Path) -> Result<u32> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = super::read_regular_file(path)?;
     header_version(&bytes, 0, path)?;
     shape_count(&bytes, path)
 }

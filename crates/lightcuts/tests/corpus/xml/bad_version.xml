@@ -1,0 +1,1 @@
+<scene version="banana"><shape type="sphere"/></scene>

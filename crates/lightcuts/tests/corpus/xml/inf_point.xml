@@ -1,0 +1,1 @@
+<scene version="3.0.0"><sensor type="perspective"><film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film></sensor><shape type="sphere"><point name="center" x="inf" y="0" z="0"/></shape></scene>

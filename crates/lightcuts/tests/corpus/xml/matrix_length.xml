@@ -1,0 +1,1 @@
+<scene version="3.0.0"><sensor type="perspective"><film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film></sensor><shape type="sphere"><transform name="to_world"><matrix value="1 0 0 0 1 0 0 0 1 0"/></transform></shape></scene>

@@ -1,0 +1,1 @@
+<scene version="3.0.0"><sensor type="perspective"><sampler type="independent"><integer name="sample_count" value="-5"/></sampler><film type="hdrfilm"/></sensor></scene>
