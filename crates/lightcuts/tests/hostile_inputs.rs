@@ -134,6 +134,14 @@ fn generated(dir: &Path) -> Vec<(&'static str, PathBuf)> {
         std::fs::write(&p, xml).unwrap();
         out.push(("xml", p));
     }
+    // 500k substitutions in one attribute (quadratic if each one shifts the string's tail).
+    let xml = format!(
+        "<scene version=\"3.0.0\"><default name=\"a\" value=\"1\"/>{cam}<string name=\"s\" value=\"{}\"/><shap/></scene>",
+        "$a ".repeat(500_000)
+    );
+    let p = dir.join("many_substitutions.xml");
+    std::fs::write(&p, xml).unwrap();
+    out.push(("xml", p));
     // A chain of 40 includes: deeper than the limit.
     for i in 0..40 {
         let body = if i < 39 {

@@ -309,28 +309,35 @@ impl<'a> Parser<'a> {
     fn substitute(&mut self, value: &str, loc: &Location, tag: &str, attr: &str) -> Result<String> {
         let mut s = value.to_string();
         for p in &mut self.params {
-            let mut pos = 0;
-            while let Some(found) = s[pos..].find(&p.key) {
-                let at = pos + found;
-                if at > 0 && s.as_bytes()[at - 1] == b'\\' {
-                    pos = at + p.key.len();
-                } else {
-                    self.substituted_bytes += p.value.len();
-                    if self.substituted_bytes > MAX_SUBSTITUTED_BYTES {
-                        return Err(Error::scene(
-                            loc,
-                            format!(
-                                "<{tag}>: substituting parameters in attribute {attr} makes \
-                                 the scene larger than {} MiB",
-                                MAX_SUBSTITUTED_BYTES >> 20
-                            ),
-                        ));
-                    }
-                    s.replace_range(at..at + p.key.len(), &p.value);
-                    p.used = true;
-                    pos = at + p.value.len();
-                }
+            if !s.contains(p.key.as_str()) {
+                continue;
             }
+            // One pass per parameter into a new string: replacing in place shifted the tail
+            // each time, quadratic for an attribute holding many references.
+            let mut out = String::with_capacity(s.len());
+            let mut last = 0;
+            for (at, _) in s.match_indices(p.key.as_str()) {
+                if at > 0 && s.as_bytes()[at - 1] == b'\\' {
+                    continue;
+                }
+                self.substituted_bytes += p.value.len();
+                if self.substituted_bytes > MAX_SUBSTITUTED_BYTES {
+                    return Err(Error::scene(
+                        loc,
+                        format!(
+                            "<{tag}>: substituting parameters in attribute {attr} makes \
+                             the scene larger than {} MiB",
+                            MAX_SUBSTITUTED_BYTES >> 20
+                        ),
+                    ));
+                }
+                out.push_str(&s[last..at]);
+                out.push_str(&p.value);
+                last = at + p.key.len();
+                p.used = true;
+            }
+            out.push_str(&s[last..]);
+            s = out;
         }
         let bytes = s.as_bytes();
         for (i, &b) in bytes.iter().enumerate() {
