@@ -39,10 +39,9 @@ fn load(kind: &str, path: &Path) -> Result<(), String> {
             errs.into_iter().next().map_or(Ok(()), Err)
         }
         "image" => {
-            // Both image readers: the texture loader and the film reader (references).
-            if lightcuts::film::read_image(path).is_ok() {
-                return Ok(());
-            }
+            // The texture loader must refuse it; the film reader (references) must not panic
+            // (some inputs, e.g. a tiny data window in a huge display window, it may accept).
+            let _ = lightcuts::film::read_image(path);
             e(Image::load(path, false, &diag).map(|_| ()))
         }
         other => panic!("no loader for corpus folder {other:?}"),
@@ -212,7 +211,8 @@ fn hostile_inputs_fail_cleanly() {
             .replace(&*corpus_dir().to_string_lossy(), "corpus");
         msg = msg
             .replace(&*dir.to_string_lossy(), "$TMP")
-            .replace('|', "\\|");
+            .replace('|', "\\|")
+            .replace('\n', " ");
         if msg.chars().count() > 220 {
             msg = msg.chars().take(220).collect::<String>() + "…";
         }
