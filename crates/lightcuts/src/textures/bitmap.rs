@@ -72,6 +72,10 @@ impl Image {
     /// become 0 with a warning. Errors name the file.
     pub fn load(path: &Path, raw: bool, diag: &Diagnostics) -> Result<Image> {
         let msg = |m: String| crate::error::Error::format(path, m);
+        // A FIFO or device file (a scene naming /dev/zero) would block or never end.
+        if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+            return Err(msg("not a regular file".into()));
+        }
         let open = || {
             ImageReader::open(path)
                 .map_err(|e| crate::error::Error::io(path, e))?
@@ -85,6 +89,15 @@ impl Image {
         if pixels == 0 || pixels > MAX_PIXELS {
             return Err(msg(format!(
                 "image claims {w}×{h} pixels; refusing sizes of 0 or more than 2^28 pixels"
+            )));
+        }
+        // No format packs more than about 8k pixels into a byte (1-bit PNG at deflate's best
+        // ratio), so a small file claiming a huge image is corrupt: refuse it rather than
+        // allocate gigabytes for it (a 400-byte EXR asked for 2.4 GB).
+        let file_len = std::fs::metadata(path).map_or(u64::MAX, |m| m.len());
+        if pixels > 1 << 24 && pixels / 16384 > file_len {
+            return Err(msg(format!(
+                "image claims {w}×{h} pixels, more than its {file_len} bytes can hold"
             )));
         }
         let mut reader = open()?;
