@@ -33,5 +33,8 @@ pub mod shapes;
 pub mod stats;
 pub mod textures;
 
+#[cfg(test)]
+mod test_util;
+
 pub use color::Rgb;
 pub use error::{Diagnostics, Error, Location, Result};

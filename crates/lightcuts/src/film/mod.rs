@@ -26,24 +26,7 @@ pub use self::rfilter::RFilter;
 pub(crate) mod test_util {
     use std::path::PathBuf;
 
-    /// The shared test scenes (`LIGHTCUTS_SCENES`, default `/work/shared/scenes` via the
-    /// manifest dir), or `None` with a message when absent.
-    pub fn scenes_dir() -> Option<PathBuf> {
-        let dir = std::env::var_os("LIGHTCUTS_SCENES")
-            .map(PathBuf::from)
-            .unwrap_or_else(|| {
-                PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/scenes")
-            });
-        if dir.is_dir() {
-            Some(dir)
-        } else {
-            eprintln!(
-                "skipping: scenes folder {} not found (set LIGHTCUTS_SCENES)",
-                dir.display()
-            );
-            None
-        }
-    }
+    pub use crate::test_util::scenes_dir;
 
     /// A fresh, empty scratch folder unique to this process and test.
     pub fn scratch_dir(name: &str) -> PathBuf {

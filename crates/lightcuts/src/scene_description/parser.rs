@@ -1692,14 +1692,7 @@ mod tests {
         assert!(parse_str("<scene/>", Path::new("/tmp/v.xml"), &strict, &diag()).is_err());
     }
 
-    fn scenes_dir() -> Option<PathBuf> {
-        let dir = std::env::var_os("LIGHTCUTS_SCENES")
-            .map(PathBuf::from)
-            .unwrap_or_else(|| {
-                Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/scenes")
-            });
-        dir.is_dir().then_some(dir)
-    }
+    use crate::test_util::scenes_dir;
 
     fn xml_files(dir: &Path, out: &mut Vec<PathBuf>) {
         let Ok(rd) = std::fs::read_dir(dir) else {

@@ -154,23 +154,7 @@ pub(crate) mod test_util {
         path
     }
 
-    /// The shared scenes folder, or None (after saying so) when it is absent.
-    pub fn scenes_dir() -> Option<PathBuf> {
-        let dir = std::env::var_os("LIGHTCUTS_SCENES")
-            .map(PathBuf::from)
-            .unwrap_or_else(|| {
-                Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/scenes")
-            });
-        if dir.is_dir() {
-            Some(dir)
-        } else {
-            println!(
-                "skipping: scenes folder {} not found (set LIGHTCUTS_SCENES)",
-                dir.display()
-            );
-            None
-        }
-    }
+    pub use crate::test_util::scenes_dir;
 }
 
 #[cfg(test)]
