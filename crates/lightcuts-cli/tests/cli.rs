@@ -85,6 +85,24 @@ fn missing_scene_file_is_reported() {
 }
 
 #[test]
+fn scene_and_reference_paths_must_be_regular_files() {
+    // A directory or a device as the scene, or as an image to compare, would otherwise hang
+    // (a FIFO, /dev/zero) or fail with a confusing message.
+    let d = tmpdir("irregular");
+    expect_failure(&d, &[], &["not a regular file"]);
+    let img = d.join("a.exr");
+    let out = lightcuts(&["compare", d.to_str().unwrap(), img.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("not a regular file"), "{err}");
+    if Path::new("/dev/zero").exists() {
+        let out = lightcuts(&["compare", "/dev/zero", "/dev/zero"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("/dev/zero: not a regular file"), "{err}");
+    }
+}
+
+#[test]
 fn missing_mesh_names_the_element() {
     let d = tmpdir("mesh");
     let p = write(

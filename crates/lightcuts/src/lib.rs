@@ -19,6 +19,7 @@ pub mod color;
 pub mod cuts;
 pub mod emitters;
 pub mod error;
+pub mod files;
 pub mod film;
 pub mod generate;
 pub mod integrators;

@@ -34,6 +34,7 @@ pub fn write_image(path: &Path, image: &Image, exposure: f32) -> Result<()> {
 /// Reads EXR (every channel) or PNG/JPEG/BMP/TGA (sRGB decoded to linear) or Radiance HDR, as
 /// an image with at least `R`, `G`, `B` for the non-EXR formats.
 pub fn read_image(path: &Path) -> Result<Image> {
+    crate::files::ensure_regular(path)?;
     match extension(path).as_str() {
         "exr" => read_exr(path),
         "png" | "jpg" | "jpeg" | "bmp" | "tga" | "hdr" => read_ldr_or_hdr(path),

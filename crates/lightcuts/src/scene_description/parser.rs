@@ -54,7 +54,7 @@ const MAX_NESTING: usize = 256;
 
 /// Parses the scene file at `path`.
 pub fn parse_file(path: &Path, opts: &ParseOptions, diag: &Diagnostics) -> Result<Plugin> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::files::read_to_string(path)?;
     let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
     parse_str(&text, &abs, opts, diag)
 }
@@ -901,8 +901,7 @@ impl<'a> Parser<'a> {
                 .collect();
             return Err(e.err(format!("include cycle: {}", chain.join(" → "))));
         }
-        let text = std::fs::read_to_string(&path)
-            .map_err(|err| e.err(format!("cannot read \"{}\": {err}", path.display())))?;
+        let text = crate::files::read_to_string(&path).map_err(|err| e.err(err))?;
         let file = Arc::new(path.clone());
         let doc = parse_xml(&text, &file)?;
         let root = doc.root_element();

@@ -244,10 +244,7 @@ pub fn srgb_to_linear(c: f64) -> f64 {
 
 /// Reads a `.spd` file: one `wavelength value` pair per line, `#` starts a comment.
 pub fn read_spd(path: &Path) -> Result<(Vec<f64>, Vec<f64>)> {
-    if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
-        return Err(Error::format(path, "not a regular file"));
-    }
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::files::read_to_string(path)?;
     parse_spd(&text, path)
 }
 

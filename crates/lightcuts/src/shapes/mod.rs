@@ -61,14 +61,9 @@ fn filename(plugin: &Plugin) -> Result<PathBuf> {
     }
 }
 
-/// Reads a whole mesh file. Only regular files: a scene naming `/dev/zero` or a FIFO would
-/// otherwise read forever (or until memory runs out).
+/// Reads a whole mesh file (regular files only, see [`crate::files`]).
 pub(crate) fn read_regular_file(path: &Path) -> Result<Vec<u8>> {
-    let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
-    if !meta.is_file() {
-        return Err(Error::format(path, "not a regular file"));
-    }
-    std::fs::read(path).map_err(|e| Error::io(path, e))
+    crate::files::read(path)
 }
 
 /// Wraps an error from reading a mesh file so that it also names the scene element.

@@ -72,10 +72,7 @@ impl Image {
     /// become 0 with a warning. Errors name the file.
     pub fn load(path: &Path, raw: bool, diag: &Diagnostics) -> Result<Image> {
         let msg = |m: String| crate::error::Error::format(path, m);
-        // A FIFO or device file (a scene naming /dev/zero) would block or never end.
-        if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
-            return Err(msg("not a regular file".into()));
-        }
+        crate::files::ensure_regular(path)?;
         let open = || {
             ImageReader::open(path)
                 .map_err(|e| crate::error::Error::io(path, e))?
