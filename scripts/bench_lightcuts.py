@@ -8,7 +8,7 @@ seconds of the render phase from `--stats`; brute-force time per pixel is scaled
 image when only a crop was rendered. Prints a table and writes JSON.
 
     python3 scripts/bench_lightcuts.py [--lightcuts target/release/lightcuts] [--out bench.json]
-        [--sizes 10000,100000,1000000] [--max-error 0.02] [--res 128] [--skip-real]
+        [--sizes 10000,100000,1000000] [--max-error 0.02] [--res 128] [--skip-real] [--brute-frac F]
 """
 import argparse, json, os, subprocess, sys, tempfile, time
 
@@ -72,6 +72,8 @@ def main():
     ap.add_argument("--light-tree", default="agglomerative")
     ap.add_argument("--res", type=int, default=128)
     ap.add_argument("--skip-real", action="store_true")
+    ap.add_argument("--brute-frac", type=int, default=0,
+                    help="brute force on a centred 1/F × 1/F window (default: 1, 2, 4 for 10k, 100k, 1M; 1 = whole image)")
     a = ap.parse_args()
     lc = a.lightcuts
     rows = []
@@ -82,7 +84,7 @@ def main():
             scene = f"{tmp}/room{n}.xml"
             run([lc, "generate", "room", "--lights", str(n), "--res", str(w), "-o", scene])
             # Brute force costs N shadow rays per pixel: sample a centred window for large N.
-            frac = 1 if n <= 10000 else (2 if n <= 100000 else 4)
+            frac = a.brute_frac or (1 if n <= 10000 else (2 if n <= 100000 else 4))
             cw, ch = w // frac, h // frac
             crop = ((w - cw) // 2, (h - ch) // 2, cw, ch)
             common = ["--spp", "1", "--width", str(w), "--height", str(h)]

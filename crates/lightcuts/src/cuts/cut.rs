@@ -202,6 +202,19 @@ pub fn lightcut(
     rng: &mut Rng,
     stats: &mut SampleStats,
 ) -> CutResult {
+    lightcut_nodes(scene, lights, trees, sp, opts, rng, stats).0
+}
+
+/// [`lightcut`], also returning every node it evaluated (`live` marks the final cut).
+fn lightcut_nodes(
+    scene: &Scene,
+    lights: &PointLights,
+    trees: &LightTrees,
+    sp: &ShadingPoint,
+    opts: &CutOptions,
+    rng: &mut Rng,
+    stats: &mut SampleStats,
+) -> (CutResult, Vec<Entry>) {
     let per_sample = opts.representatives == Representatives::PerSample;
     let mut cut: Vec<Entry> = Vec::with_capacity(64);
     let mut heap: BinaryHeap<ByBound> = BinaryHeap::with_capacity(64);
@@ -304,10 +317,162 @@ pub fn lightcut(
         .filter(|e| e.live)
         .fold(Rgb::ZERO, |acc, e| acc + e.estimate);
     let bound_sum = cut.iter().filter(|e| e.live).map(|e| e.bound).sum();
-    CutResult {
-        value,
-        bound_sum,
-        size,
-        max_cut_hit,
+    (
+        CutResult {
+            value,
+            bound_sum,
+            size,
+            max_cut_hit,
+        },
+        cut,
+    )
+}
+
+#[cfg(test)]
+mod diagnostics {
+    //! Where a cut's error comes from (run by hand: `cargo test --release -p lightcuts
+    //! cut_error_sources -- --ignored --nocapture`).
+    use super::*;
+    use crate::generate::{write_room_file, RoomOptions};
+    use crate::integrators::trace_eye;
+    use crate::lighttree::{BuildMethod, BuildOptions};
+    use crate::math::Vec2;
+
+    fn exact(
+        scene: &Scene,
+        lights: &PointLights,
+        t: &LightTree,
+        kind: LightType,
+        node: u32,
+        sp: &ShadingPoint,
+        vis: &mut (u32, u32),
+    ) -> Rgb {
+        let n = &t.nodes[node as usize];
+        if n.is_leaf() {
+            let mut st = SampleStats::default();
+            let r = light_response(scene, lights, sp, kind, n.rep, &mut st);
+            if r.luminance() > 0.0 {
+                vis.0 += 1;
+            } else {
+                vis.1 += 1;
+            }
+            return r * n.intensity;
+        }
+        exact(scene, lights, t, kind, n.children, sp, vis)
+            + exact(scene, lights, t, kind, n.children + 1, sp, vis)
+    }
+
+    #[test]
+    #[ignore]
+    fn cut_error_sources() {
+        let n: usize = std::env::var("DIAG_LIGHTS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(10000);
+        let eps: f32 = std::env::var("DIAG_EPS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0.02);
+        let dir = std::env::temp_dir().join(format!("lc-diag-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("room.xml");
+        write_room_file(
+            &path,
+            &RoomOptions {
+                lights: n,
+                res: 128,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let diag = crate::Diagnostics::new(false);
+        let scene = crate::scene::load(&path, &Default::default(), &diag).unwrap();
+        let lights = crate::lights::from_scene(&scene, &Default::default());
+        let trees = LightTrees::build(
+            &lights,
+            &BuildOptions {
+                method: BuildMethod::Agglomerative,
+                seed: 0,
+                scene_diagonal: scene.bounds.diagonal().length(),
+            },
+        );
+        let opts = CutOptions {
+            max_error: eps,
+            ..Default::default()
+        };
+        let mut rng = Rng::new(1, 2);
+        // Error budget: squared error per category, summed over shading points (relative to total).
+        let (mut e_clean, mut e_mixed, mut e_total, mut pts, mut over) = (0f64, 0f64, 0f64, 0, 0);
+        let mut ratio_hist = [0u32; 10];
+        // Squared error by looseness: bound / exact contribution, in octaves.
+        let mut by_loose = [0f64; 12];
+        let mut by_size = [0f64; 12];
+        for k in 0..400u32 {
+            let px = Vec2::new(((k * 37) % 128) as f32 + 0.5, ((k * 53) % 96) as f32 + 0.5);
+            let (ray, tmax) = scene.camera.generate_ray(px, Vec2::splat(0.5));
+            let eye = trace_eye(&scene, ray, tmax, &mut rng);
+            let Some(sp) = eye.shading else { continue };
+            let mut st = SampleStats::default();
+            let (res, cut) = lightcut_nodes(&scene, &lights, &trees, &sp, &opts, &mut rng, &mut st);
+            let mut truth = 0f64;
+            let mut errs = Vec::new();
+            for e in cut.iter().filter(|e| e.live) {
+                let mut vis = (0, 0);
+                let ex = exact(
+                    &scene,
+                    &lights,
+                    tree(&trees, e.kind),
+                    e.kind,
+                    e.node,
+                    &sp,
+                    &mut vis,
+                );
+                truth += ex.luminance() as f64;
+                errs.push((
+                    (e.estimate.luminance() - ex.luminance()) as f64,
+                    e.bound as f64,
+                    vis.0 > 0 && vis.1 > 0,
+                    ex.luminance() as f64,
+                ));
+            }
+            if !(truth > 0.0) || res.max_cut_hit {
+                continue;
+            }
+            pts += 1;
+            let err: f64 = errs.iter().map(|x| x.0).sum();
+            if (err / truth).abs() > 0.02 {
+                over += 1;
+            }
+            e_total += (err / truth).powi(2);
+            for (d, b, mixed, ex) in &errs {
+                let r = (d / truth).powi(2);
+                if *b > 0.0 {
+                    let l = (b / ex.max(1e-30)).log2().clamp(0.0, 11.0) as usize;
+                    by_loose[l] += r;
+                    let sz = (-(b / truth).log2()).clamp(0.0, 11.0) as usize;
+                    by_size[sz] += r;
+                }
+                if *mixed {
+                    e_mixed += r
+                } else {
+                    e_clean += r
+                }
+                if *b > 0.0 {
+                    ratio_hist[((d.abs() / b) * 10.0).min(9.0) as usize] += 1;
+                }
+            }
+        }
+        println!("lights {n} eps {eps}: {pts} points (max-cut ones left out), {over} over 2%");
+        println!("rms rel error {:.4}; sum of per-node squared errors: clean {:.3e}, mixed-visibility {:.3e} (total {:.3e}; cross terms = rest)",
+            (e_total / pts as f64).sqrt(), e_clean, e_mixed, e_total);
+        println!("|error|/bound histogram (tenths): {ratio_hist:?}");
+        println!(
+            "squared error by log2(bound/exact): {:?}",
+            by_loose.map(|x| (x * 1e3).round() / 1e3)
+        );
+        println!(
+            "squared error by -log2(bound/total): {:?}",
+            by_size.map(|x| (x * 1e3).round() / 1e3)
+        );
     }
 }
