@@ -22,6 +22,8 @@ pub enum Kind {
     Area,
     /// 60% point, 20% spot, 20% area, plus a directional sun through a window.
     Mixed,
+    /// No lights: an environment map (--envmap) through windows in two walls.
+    Sky,
 }
 
 #[derive(Args)]
@@ -29,9 +31,12 @@ pub struct GenerateArgs {
     /// What to generate.
     #[arg(value_enum)]
     preset: Preset,
-    /// Number of lights (total power stays the same: each light's ∝ 1/N).
+    /// Number of lights (total power stays the same: each light's ∝ 1/N); not for --kind sky.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=generate::room_max_lights()))]
-    lights: u64,
+    lights: Option<u64>,
+    /// The lat-long environment map (EXR or HDR) of --kind sky; written as an absolute path.
+    #[arg(long, value_name = "FILE")]
+    envmap: Option<PathBuf>,
     #[arg(long, value_enum, default_value = "point")]
     kind: Kind,
     /// Seed: the same options always give the same file, byte for byte.
@@ -52,17 +57,35 @@ pub fn cmd_generate(a: GenerateArgs) -> Result<()> {
     let start = std::time::Instant::now();
     match a.preset {
         Preset::Room => {
+            let sky = matches!(a.kind, Kind::Sky);
+            if a.lights.is_none() && !sky {
+                return Err(lightcuts::Error::Other("--lights N is required".into()));
+            }
+            let envmap = match &a.envmap {
+                Some(p) if !p.is_file() => {
+                    return Err(lightcuts::Error::format(p, "no such environment map file"));
+                }
+                Some(p) => Some(
+                    std::path::absolute(p)
+                        .map_err(|e| lightcuts::Error::io(p, e))?
+                        .display()
+                        .to_string(),
+                ),
+                None => None,
+            };
             let opts = RoomOptions {
-                lights: a.lights as usize,
+                lights: a.lights.unwrap_or(0) as usize,
                 kind: match a.kind {
                     Kind::Point => LightKind::Point,
                     Kind::Spot => LightKind::Spot,
                     Kind::Area => LightKind::Area,
                     Kind::Mixed => LightKind::Mixed,
+                    Kind::Sky => LightKind::Sky,
                 },
                 seed: a.seed,
                 res: a.res,
                 spp: a.spp,
+                envmap,
             };
             let s = generate::write_room_file(&a.output, &opts)?;
             eprintln!(

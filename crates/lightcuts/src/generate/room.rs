@@ -13,7 +13,7 @@
 use std::f64::consts::PI;
 use std::io::{self, Write};
 
-use super::xml::{F, F3, S, S3};
+use super::xml::{escape as xml_escape, F, F3, S, S3};
 use super::Rng;
 use crate::error::{Error, Result};
 
@@ -40,6 +40,9 @@ pub enum LightKind {
     Area,
     /// 60% point, 20% spot, 20% area, plus one `directional` sun through a window.
     Mixed,
+    /// No lights: an `envmap` (`RoomOptions::envmap`) seen through windows in the left and
+    /// right walls is all the light there is.
+    Sky,
 }
 
 impl LightKind {
@@ -49,6 +52,7 @@ impl LightKind {
             LightKind::Spot => "spot",
             LightKind::Area => "area",
             LightKind::Mixed => "mixed",
+            LightKind::Sky => "sky",
         }
     }
 }
@@ -62,6 +66,8 @@ pub struct RoomOptions {
     pub res: u32,
     /// Samples per pixel (the `spp` default of the scene).
     pub spp: u32,
+    /// The lat-long map of the `sky` kind (written as the `envmap` default, `-D envmap=..`).
+    pub envmap: Option<String>,
 }
 
 impl Default for RoomOptions {
@@ -72,13 +78,25 @@ impl Default for RoomOptions {
             seed: 0,
             res: 256,
             spp: 64,
+            envmap: None,
         }
     }
 }
 
 impl RoomOptions {
     pub fn validate(&self) -> Result<()> {
-        if self.lights == 0 || self.lights > MAX_LIGHTS {
+        if self.kind == LightKind::Sky {
+            if self.lights != 0 {
+                return Err(Error::Other(
+                    "the sky room has no lights of its own: leave out --lights".into(),
+                ));
+            }
+            if self.envmap.is_none() {
+                return Err(Error::Other(
+                    "the sky room needs --envmap FILE (a lat-long EXR or HDR)".into(),
+                ));
+            }
+        } else if self.lights == 0 || self.lights > MAX_LIGHTS {
             return Err(Error::Other(format!(
                 "--lights must be in 1..={MAX_LIGHTS}, got {}",
                 self.lights
@@ -107,6 +125,7 @@ impl RoomOptions {
                 let (s, a) = (n / 5, n / 5);
                 (n - s - a, s, a)
             }
+            LightKind::Sky => (0, 0, 0),
         }
     }
 }
@@ -319,7 +338,8 @@ pub fn write_room<W: Write>(w: W, opts: &RoomOptions) -> io::Result<RoomSummary>
     let (np, ns, na) = opts.counts();
     let n = opts.lights as f64;
     let seed = opts.seed;
-    let window = opts.kind == LightKind::Mixed;
+    let window = matches!(opts.kind, LightKind::Mixed | LightKind::Sky);
+    let sky = opts.kind == LightKind::Sky;
 
     // Pass 1: the normalisation of each kind's share of the power.
     let sum_p: f64 = (0..np).map(|i| point_light(seed, i, np).s).sum();
@@ -351,7 +371,7 @@ pub fn write_room<W: Write>(w: W, opts: &RoomOptions) -> io::Result<RoomSummary>
         point: np,
         spot: ns,
         area: na,
-        directional: usize::from(window),
+        directional: usize::from(opts.kind == LightKind::Mixed),
         ..Default::default()
     };
     let mut lights_desc = Vec::new();
@@ -360,8 +380,11 @@ pub fn write_room<W: Write>(w: W, opts: &RoomOptions) -> io::Result<RoomSummary>
             lights_desc.push(format!("{k} {name}"));
         }
     }
-    if window {
+    if opts.kind == LightKind::Mixed {
         lights_desc.push("1 directional (through a window in the right wall)".into());
+    }
+    if sky {
+        lights_desc.push("an environment map (through windows in the left and right walls)".into());
     }
     write!(
         w,
@@ -493,41 +516,36 @@ pub fn write_room<W: Write>(w: W, opts: &RoomOptions) -> io::Result<RoomSummary>
         "back_wall",
     )?;
     rect(&mut w, "front", [hx, hy], "", [hx, hy, 0.0], "wall")?;
-    rect(
-        &mut w,
-        "left",
-        [hz, hy],
-        &rot("y", 90.0),
-        [0.0, hy, hz],
-        "wall",
-    )?;
-    if window {
-        // Right wall (normal −x) in four panels around the window opening.
-        let panels = [
-            ("right_below", [0.0, rz], [0.0, WINDOW_Y[0]]),
-            ("right_above", [0.0, rz], [WINDOW_Y[1], ry]),
-            ("right_front", [0.0, WINDOW_Z[0]], WINDOW_Y),
-            ("right_back", [WINDOW_Z[1], rz], WINDOW_Y),
-        ];
-        for (id, z, y) in panels {
+    // Side walls: the right one (x = rx, normal −x) has a window for `mixed` and `sky`, the
+    // left one (x = 0, normal +x) for `sky`; a wall with a window is four panels around it.
+    for (side, x, angle, open) in [("left", 0.0, 90.0, sky), ("right", rx, -90.0, window)] {
+        if !open {
             rect(
                 &mut w,
-                id,
+                side,
+                [hz, hy],
+                &rot("y", angle),
+                [x, hy, hz],
+                "wall",
+            )?;
+            continue;
+        }
+        let panels = [
+            ("below", [0.0, rz], [0.0, WINDOW_Y[0]]),
+            ("above", [0.0, rz], [WINDOW_Y[1], ry]),
+            ("front", [0.0, WINDOW_Z[0]], WINDOW_Y),
+            ("back", [WINDOW_Z[1], rz], WINDOW_Y),
+        ];
+        for (part, z, y) in panels {
+            rect(
+                &mut w,
+                &format!("{side}_{part}"),
                 [(z[1] - z[0]) / 2.0, (y[1] - y[0]) / 2.0],
-                &rot("y", -90.0),
-                [rx, (y[0] + y[1]) / 2.0, (z[0] + z[1]) / 2.0],
+                &rot("y", angle),
+                [x, (y[0] + y[1]) / 2.0, (z[0] + z[1]) / 2.0],
                 "wall",
             )?;
         }
-    } else {
-        rect(
-            &mut w,
-            "right",
-            [hz, hy],
-            &rot("y", -90.0),
-            [rx, hy, hz],
-            "wall",
-        )?;
     }
 
     w.write_all(b"\n    <!-- Furniture: cubes are [-1,1]^3. -->\n")?;
@@ -709,7 +727,19 @@ pub fn write_room<W: Write>(w: W, opts: &RoomOptions) -> io::Result<RoomSummary>
             )?;
         }
     }
-    if window {
+    if let (true, Some(map)) = (sky, &opts.envmap) {
+        writeln!(
+            w,
+            r#"
+    <!-- The only light: this map, through the windows in the left and right walls. -->
+    <default name="envmap" value="{}"/>
+    <emitter type="envmap">
+        <string name="filename" value="$envmap"/>
+    </emitter>"#,
+            xml_escape(map)
+        )?;
+    }
+    if opts.kind == LightKind::Mixed {
         writeln!(
             w,
             r#"
@@ -763,6 +793,40 @@ mod tests {
                 assert_eq!(s.point + s.spot + s.area, n);
             }
         }
+    }
+
+    #[test]
+    fn sky_room_has_two_windows_and_only_the_environment() {
+        let opts = RoomOptions {
+            lights: 0,
+            kind: LightKind::Sky,
+            envmap: Some("/maps/a&b.exr".into()),
+            ..Default::default()
+        };
+        let (xml, s) = gen(&opts);
+        assert_eq!((s.point, s.spot, s.area, s.directional), (0, 0, 0, 0));
+        assert!(xml.contains(r#"<default name="envmap" value="/maps/a&amp;b.exr"/>"#));
+        assert_eq!(xml.matches(r#"<emitter type="envmap">"#).count(), 1);
+        assert_eq!(xml.matches("<emitter").count(), 1);
+        for side in ["left", "right"] {
+            assert!(xml.contains(&format!(r#"id="{side}_below""#)), "{side}");
+            assert!(!xml.contains(&format!(r#"id="{side}""#)), "{side}");
+        }
+        let no_map = RoomOptions {
+            envmap: None,
+            ..opts.clone()
+        };
+        assert!(no_map
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("--envmap"));
+        let with_lights = RoomOptions { lights: 5, ..opts };
+        assert!(with_lights
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("--lights"));
     }
 
     #[test]

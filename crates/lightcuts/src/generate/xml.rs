@@ -126,3 +126,11 @@ mod tests {
         }
     }
 }
+
+/// `s` as XML attribute text (a file path may hold `&`, `<` or quotes).
+pub(super) fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
