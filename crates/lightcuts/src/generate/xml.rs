@@ -98,6 +98,14 @@ impl Display for F3 {
     }
 }
 
+/// `s` as XML attribute text (a file path may hold `&`, `<` or quotes).
+pub(super) fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -125,12 +133,4 @@ mod tests {
             assert!((back / x - 1.0).abs() < 5e-4, "{x} -> {back}");
         }
     }
-}
-
-/// `s` as XML attribute text (a file path may hold `&`, `<` or quotes).
-pub(super) fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
