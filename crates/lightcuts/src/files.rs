@@ -36,7 +36,8 @@ mod tests {
     fn refuses_devices_and_directories() {
         for p in ["/dev/zero", "/dev/null", "/"] {
             let p = Path::new(p);
-            if p.exists() {
+            // Only what really is not a regular file here (a sandbox may replace /dev/null).
+            if std::fs::metadata(p).is_ok_and(|m| !m.is_file()) {
                 let e = read(p).unwrap_err().to_string();
                 assert!(e.contains("not a regular file"), "{e}");
                 assert!(e.contains(&p.display().to_string()), "{e}");
