@@ -91,6 +91,18 @@ struct SceneArgs {
     /// Oriented point lights that area emitters are split into (shared ∝ power).
     #[arg(long, default_value_t = 4096)]
     area_samples: usize,
+    /// Particle paths traced from the emitters for indirect light; each path leaves one
+    /// virtual point light per diffuse bounce (used when max_depth > 2 or -1).
+    #[arg(long, default_value_t = 10_000)]
+    vpls: usize,
+    /// Longest path in segments, as Mitsuba's integrator max_depth (2 = direct light only,
+    /// -1 = unlimited); overrides the scene's, even when written as a literal.
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::value_parser!(i64).range(-1..))]
+    max_depth: Option<i64>,
+    /// Virtual point lights' minimum distance in G (clamp against the 1/d² singularity), as a
+    /// fraction of the scene's bounding-box diagonal.
+    #[arg(long, default_value_t = lights::DEFAULT_VPL_MIN_DISTANCE)]
+    vpl_min_distance: f32,
     /// Treat every warning (unknown plugin, unused property, ...) as an error.
     #[arg(long)]
     strict: bool,
@@ -227,14 +239,20 @@ fn load(
         filter,
         crop,
     };
-    let scene = scene::load(&a.scene, &opts, &diag)?;
+    let mut scene = scene::load(&a.scene, &opts, &diag)?;
+    if let Some(d) = a.max_depth {
+        scene.integrator.max_depth = d;
+    }
     Ok((scene, diag))
 }
 
-fn light_options(a: &SceneArgs, seed: u64) -> LightOptions {
+fn light_options(a: &SceneArgs, seed: u64, scene: &Scene) -> LightOptions {
     LightOptions {
         area_samples: a.area_samples,
         seed,
+        vpl_paths: a.vpls,
+        max_depth: scene.integrator.max_depth,
+        vpl_min_distance: a.vpl_min_distance,
     }
 }
 
@@ -250,7 +268,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
         a.rfilter.map(FilterKind::filter),
         a.crop,
     )?;
-    let lights = lights::from_scene(&scene, &light_options(&a.scene, a.seed));
+    let lights = lights::from_scene(&scene, &light_options(&a.scene, a.seed, &scene));
     let load_seconds = load_start.elapsed().as_secs_f64();
     let mut tree_info = serde_json::Value::Null;
     let trees;
@@ -370,6 +388,15 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
             "avg_cut_size": s.avg_cut_size,
             "max_cut_size": s.max_cut_size,
             "frac_max_cut_hit": s.frac_max_cut_hit,
+            "indirect": {
+                "max_depth": scene.integrator.max_depth,
+                "vpl_paths": a.scene.vpls,
+                "vpls": lights.indirect.len(),
+                "min_distance": lights.indirect_min_dist2.sqrt(),
+                "luminance": s.indirect_luminance,
+                "clamped_luminance": s.clamped_luminance,
+                "clamped_fraction": s.clamped_fraction,
+            },
             "triangles": scene.triangle_count(),
             "peak_rss_bytes": lightcuts::stats::peak_rss_bytes(),
             "warnings": diag.warnings(),
@@ -380,7 +407,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
 }
 
 fn light_counts(l: &PointLights) -> serde_json::Value {
-    json!({ "omni": l.omni.len(), "oriented": l.oriented.len(), "directional": l.directional.len(), "total": l.len() })
+    json!({ "omni": l.omni.len(), "oriented": l.oriented.len(), "directional": l.directional.len(), "indirect": l.indirect.len(), "total": l.len() })
 }
 
 /// `out.exr` → `out.partial.exr`.
@@ -439,7 +466,7 @@ fn rgb_of(img: &film::Image, path: &Path) -> Result<Vec<lightcuts::Rgb>> {
 
 fn cmd_info(a: InfoArgs) -> Result<()> {
     let (scene, diag) = load(&a.scene, None, None, None, None)?;
-    let lights = lights::from_scene(&scene, &light_options(&a.scene, 0));
+    let lights = lights::from_scene(&scene, &light_options(&a.scene, 0, &scene));
     let mut kinds = std::collections::BTreeMap::<&str, usize>::new();
     for e in &scene.emitters {
         let k = match e {
@@ -482,10 +509,11 @@ fn cmd_info(a: InfoArgs) -> Result<()> {
                 .join(", ")
         );
         println!(
-            "point lights {} omni, {} oriented, {} directional ({} total)",
+            "point lights {} omni, {} oriented, {} directional, {} indirect ({} total)",
             lights.omni.len(),
             lights.oriented.len(),
             lights.directional.len(),
+            lights.indirect.len(),
             lights.len()
         );
         println!(

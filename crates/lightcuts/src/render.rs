@@ -40,6 +40,12 @@ pub struct RenderStats {
     pub threads: usize,
     /// Non-finite sample values replaced by 0 (should stay 0).
     pub nonfinite_samples: u64,
+    /// Indirect light (VPLs), summed luminance over shading points, and the part the VPL
+    /// distance clamp removed (unclamped − clamped; lightcuts: over the cut's representatives).
+    pub indirect_luminance: f64,
+    pub clamped_luminance: f64,
+    /// clamped / (indirect + clamped): the share of the unclamped indirect light removed.
+    pub clamped_fraction: f64,
 }
 
 pub struct RenderOutput {
@@ -138,12 +144,18 @@ pub fn render(
         total.shading_points += r.stats.shading_points;
         total.max_cut_size = total.max_cut_size.max(r.stats.max_cut_size);
         total.nonfinite_samples += r.stats.nonfinite_samples;
+        total.indirect_luminance += r.stats.indirect_luminance;
+        total.clamped_luminance += r.stats.clamped_luminance;
         cut_sum += r.cut_sum;
         max_hits += r.max_hits;
     }
     if total.shading_points > 0 {
         total.avg_cut_size = cut_sum as f64 / total.shading_points as f64;
         total.frac_max_cut_hit = max_hits as f64 / total.shading_points as f64;
+    }
+    let unclamped = total.indirect_luminance + total.clamped_luminance;
+    if unclamped > 0.0 {
+        total.clamped_fraction = total.clamped_luminance / unclamped;
     }
     let rgb = film.develop();
     let mut image = Image::from_rgb(ww, wh, &rgb);
@@ -197,6 +209,8 @@ fn render_tile(
                     let mut ss = SampleStats::default();
                     value += sp.weight * integrator.shade(scene, sp, &mut rng, &mut ss);
                     st.shading_points += 1;
+                    st.indirect_luminance += ss.indirect as f64;
+                    st.clamped_luminance += ss.clamped as f64;
                     cut_sum += ss.cut_size;
                     max_hits += ss.max_cut_hit as u64;
                     pixel_max = pixel_max.max(ss.cut_size);

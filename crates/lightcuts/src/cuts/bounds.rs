@@ -70,7 +70,7 @@ pub fn cos_bound_z(b: &Bounds3) -> f32 {
 /// node.bounds − x for omni/oriented; node.bounds itself (unit directions) for directional.
 pub fn direction_box(kind: LightType, node: &LightNode, x: Vec3) -> Bounds3 {
     match kind {
-        LightType::Omni | LightType::Oriented => {
+        LightType::Omni | LightType::Oriented | LightType::Indirect => {
             if node.bounds.is_empty() {
                 Bounds3::EMPTY
             } else {
@@ -109,16 +109,30 @@ pub fn geometric_bound(kind: LightType, node: &LightNode, x: Vec3) -> f32 {
             }
             inv_dist2(node, x)
         }
-        LightType::Oriented => {
-            if node.bounds.is_empty() {
-                return 0.0;
-            }
-            let c = oriented_cos_bound(node, x);
-            if c <= 0.0 {
-                return 0.0;
-            }
-            c * inv_dist2(node, x)
-        }
+        // Without the clamp: also an upper bound on clamped VPLs (clamping only lowers G).
+        LightType::Oriented | LightType::Indirect => clamped_oriented_bound(node, x, 0.0),
+    }
+}
+
+/// Upper bound on the clamped G = max(0, cos φ) / max(d², min_dist2) of every oriented light
+/// in the node (min_dist2 = 0: the exact G): the cosine bound over 1 / max(d²_min, min_dist2),
+/// since every light's d² ≥ d²_min (distance from x to the box). Finite whenever min_dist2 > 0,
+/// even with x inside the box: a VPL cluster next to the receiver need not be refined to its
+/// leaves.
+pub fn clamped_oriented_bound(node: &LightNode, x: Vec3, min_dist2: f32) -> f32 {
+    if node.bounds.is_empty() {
+        return 0.0;
+    }
+    let c = oriented_cos_bound(node, x);
+    if c <= 0.0 {
+        return 0.0;
+    }
+    let d2 = node.bounds.distance_squared(x).max(min_dist2);
+    if d2 > 0.0 {
+        // Relative margin: the exact evaluation rounds its own d² differently.
+        c * (1.0 + 1e-6) / d2
+    } else {
+        f32::INFINITY
     }
 }
 

@@ -11,7 +11,7 @@ use std::collections::BinaryHeap;
 
 use super::bounds;
 use crate::color::Rgb;
-use crate::integrators::brute::response;
+use crate::integrators::brute::{count_indirect, indirect_response, response};
 use crate::integrators::{SampleStats, ShadingPoint};
 use crate::lights::PointLights;
 use crate::lighttree::{LightNode, LightTree, LightTrees, LightType};
@@ -104,6 +104,8 @@ struct Entry {
     node: u32,
     /// M·G·V of the representative at unit intensity.
     response: Rgb,
+    /// Indirect lights: unclamped / clamped G of the representative (1 otherwise).
+    clamp_ratio: f32,
     /// The representative used (per-sample mode: with its path below the node).
     rep: RepPath,
     estimate: Rgb,
@@ -128,14 +130,11 @@ impl Ord for ByBound {
 }
 
 fn tree(trees: &LightTrees, kind: LightType) -> &LightTree {
-    match kind {
-        LightType::Omni => &trees.omni,
-        LightType::Oriented => &trees.oriented,
-        LightType::Directional => &trees.directional,
-    }
+    trees.get(kind)
 }
 
-/// M·G·V at unit intensity of light `index` of type `kind`.
+/// M·G·V at unit intensity of light `index` of type `kind`, and the clamp ratio of
+/// [`indirect_response`] (1 for exact lights).
 fn light_response(
     scene: &Scene,
     lights: &PointLights,
@@ -143,9 +142,9 @@ fn light_response(
     kind: LightType,
     index: u32,
     stats: &mut SampleStats,
-) -> Rgb {
+) -> (Rgb, f32) {
     let i = index as usize;
-    match kind {
+    let exact = match kind {
         LightType::Omni => {
             let l = &lights.omni[i];
             response(scene, sp, l.geometry(sp.p), Some(l.position), stats)
@@ -158,16 +157,29 @@ fn light_response(
             let l = &lights.directional[i];
             response(scene, sp, l.geometry(sp.p), None, stats)
         }
-    }
+        LightType::Indirect => {
+            return indirect_response(scene, sp, &lights.indirect[i], lights.indirect_min_dist2, stats);
+        }
+    };
+    (exact, 1.0)
 }
 
 /// Error bound of a cluster: luminance of M_ub ⊙ I_C times G_ub (visibility bounded by 1).
 /// Leaves are exact.
-fn cluster_bound(scene: &Scene, sp: &ShadingPoint, kind: LightType, node: &LightNode) -> f32 {
+fn cluster_bound(
+    scene: &Scene,
+    lights: &PointLights,
+    sp: &ShadingPoint,
+    kind: LightType,
+    node: &LightNode,
+) -> f32 {
     if node.is_leaf() {
         return 0.0;
     }
-    let g = bounds::geometric_bound(kind, node, sp.p);
+    let g = match kind {
+        LightType::Indirect => bounds::clamped_oriented_bound(node, sp.p, lights.indirect_min_dist2),
+        _ => bounds::geometric_bound(kind, node, sp.p),
+    };
     if !(g > 0.0) {
         return 0.0;
     }
@@ -212,7 +224,7 @@ pub fn lightcut(
         }
         cut.push(e);
     };
-    for kind in [LightType::Omni, LightType::Oriented, LightType::Directional] {
+    for kind in LightType::ALL {
         let t = tree(trees, kind);
         let Some(root) = t.root() else { continue };
         let rep = if per_sample {
@@ -224,14 +236,15 @@ pub fn lightcut(
                 len: 0,
             }
         };
-        let r = light_response(scene, lights, sp, kind, rep.rep, stats);
+        let (r, clamp_ratio) = light_response(scene, lights, sp, kind, rep.rep, stats);
         let e = Entry {
             kind,
             node: 0,
             response: r,
+            clamp_ratio,
             rep,
             estimate: r * root.intensity,
-            bound: cluster_bound(scene, sp, kind, root),
+            bound: cluster_bound(scene, lights, sp, kind, root),
             live: true,
         };
         total += e.estimate;
@@ -278,8 +291,8 @@ pub fn lightcut(
                     cnode.rep == pnode.rep,
                 )
             };
-            let r = if reuse {
-                parent.response
+            let (r, clamp_ratio) = if reuse {
+                (parent.response, parent.clamp_ratio)
             } else {
                 light_response(scene, lights, sp, parent.kind, rep.rep, stats)
             };
@@ -287,9 +300,10 @@ pub fn lightcut(
                 kind: parent.kind,
                 node: c,
                 response: r,
+                clamp_ratio,
                 rep,
                 estimate: r * cnode.intensity,
-                bound: cluster_bound(scene, sp, parent.kind, cnode),
+                bound: cluster_bound(scene, lights, sp, parent.kind, cnode),
                 live: true,
             };
             total += e.estimate;
@@ -304,6 +318,9 @@ pub fn lightcut(
         .filter(|e| e.live)
         .fold(Rgb::ZERO, |acc, e| acc + e.estimate);
     let bound_sum = cut.iter().filter(|e| e.live).map(|e| e.bound).sum();
+    for e in cut.iter().filter(|e| e.live && e.kind == LightType::Indirect) {
+        count_indirect(stats, e.estimate, e.clamp_ratio);
+    }
     CutResult {
         value,
         bound_sum,

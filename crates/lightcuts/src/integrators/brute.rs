@@ -2,7 +2,7 @@
 
 use super::{Integrator, SampleStats, ShadingPoint};
 use crate::color::Rgb;
-use crate::lights::{Geometry, PointLights};
+use crate::lights::{clamped_geometry, Geometry, OrientedLight, PointLights};
 use crate::math::sampling::Rng;
 use crate::math::{Ray, Vec3};
 use crate::scene::Scene;
@@ -46,6 +46,29 @@ pub fn response(
     }
 }
 
+/// [`response`] of a VPL with its G clamped at `min_dist2`, and the ratio unclamped / clamped
+/// G (≥ 1; 1 where the clamp did nothing), from which the energy the clamp removed follows.
+pub fn indirect_response(
+    scene: &Scene,
+    sp: &ShadingPoint,
+    l: &OrientedLight,
+    min_dist2: f32,
+    stats: &mut SampleStats,
+) -> (Rgb, f32) {
+    let Some((geom, unclamped)) = clamped_geometry(l, sp.p, min_dist2) else {
+        return (Rgb::ZERO, 1.0);
+    };
+    let r = response(scene, sp, Some(geom), Some(l.position), stats);
+    (r, unclamped / geom.g)
+}
+
+/// Adds an indirect estimate and what its clamp removed to the sample's counters.
+pub fn count_indirect(stats: &mut SampleStats, estimate: Rgb, clamp_ratio: f32) {
+    let lum = estimate.luminance();
+    stats.indirect += lum;
+    stats.clamped += lum * (clamp_ratio - 1.0);
+}
+
 impl Integrator for Brute<'_> {
     fn name(&self) -> &'static str {
         "brute"
@@ -67,6 +90,13 @@ impl Integrator for Brute<'_> {
         }
         for l in &self.lights.directional {
             sum += response(scene, sp, l.geometry(sp.p), None, stats) * l.intensity;
+        }
+        let min_d2 = self.lights.indirect_min_dist2;
+        for l in &self.lights.indirect {
+            let (r, ratio) = indirect_response(scene, sp, l, min_d2, stats);
+            let v = r * l.intensity;
+            count_indirect(stats, v, ratio);
+            sum += v;
         }
         stats.cut_size += self.lights.len() as u64;
         sum

@@ -45,15 +45,16 @@ pub struct EyeVertex {
     pub shading: Option<ShadingPoint>,
 }
 
-struct SurfaceHit {
-    p: Vec3,
-    ng: Vec3,
-    ns: Vec3,
-    uv: Vec2,
-    shape: usize,
+/// A ray's first surface: position, unit geometric and shading normals, uv, shape index.
+pub(crate) struct SurfaceHit {
+    pub p: Vec3,
+    pub ng: Vec3,
+    pub ns: Vec3,
+    pub uv: Vec2,
+    pub shape: usize,
 }
 
-fn surface(scene: &Scene, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
+pub(crate) fn surface(scene: &Scene, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
     let hit = scene.accel.intersect(ray, t_max)?;
     let mesh = &scene.meshes[hit.mesh as usize];
     let tri = hit.tri as usize;

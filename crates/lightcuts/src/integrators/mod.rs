@@ -24,6 +24,10 @@ pub struct SampleStats {
     /// Nodes in the cut (lightcuts); lights evaluated (brute).
     pub cut_size: u64,
     pub max_cut_hit: bool,
+    /// Luminance of the indirect (VPL) part of the estimate, clamped.
+    pub indirect: f32,
+    /// Luminance the VPL distance clamp removed from it (unclamped − clamped).
+    pub clamped: f32,
 }
 
 pub trait Integrator: Sync {

@@ -17,6 +17,12 @@ pub struct LightOptions {
     /// Oriented lights shared by all area emitters (each emitter gets at least one).
     pub area_samples: usize,
     pub seed: u64,
+    /// Particle paths traced for indirect light (`--vpls`); each leaves a VPL per diffuse vertex.
+    pub vpl_paths: usize,
+    /// Mitsuba's `max_depth` (the scene's, or `--max-depth`): 2 = direct only, −1 = unlimited.
+    pub max_depth: i64,
+    /// The VPLs' minimum distance in G, as a fraction of the scene's bounding-box diagonal.
+    pub vpl_min_distance: f32,
 }
 
 impl Default for LightOptions {
@@ -24,9 +30,16 @@ impl Default for LightOptions {
         LightOptions {
             area_samples: 4096,
             seed: 0,
+            vpl_paths: 10_000,
+            max_depth: 2,
+            vpl_min_distance: DEFAULT_VPL_MIN_DISTANCE,
         }
     }
 }
+
+/// Default VPL clamp distance relative to the scene diagonal: small enough that the energy
+/// removed stays ~1% in a Cornell box, large enough to remove the splotches next to VPLs.
+pub const DEFAULT_VPL_MIN_DISTANCE: f32 = 0.01;
 
 pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
     let mut lights = PointLights::default();
@@ -67,6 +80,17 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
             &mut lights.oriented,
         );
     }
+    lights.indirect = super::vpl::trace(
+        scene,
+        &super::vpl::VplOptions {
+            paths: opts.vpl_paths,
+            max_depth: opts.max_depth,
+            seed: opts.seed,
+        },
+    );
+    let diag = scene.bounds.diagonal().length();
+    let d_min = if diag.is_finite() { opts.vpl_min_distance.max(0.0) * diag } else { 0.0 };
+    lights.indirect_min_dist2 = d_min * d_min;
     lights
 }
 

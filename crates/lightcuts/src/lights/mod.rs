@@ -4,10 +4,12 @@
 //! integrators and light trees read them.
 
 mod conversion;
+pub mod emission;
 mod point_light;
+pub mod vpl;
 
-pub use conversion::{from_scene, LightOptions};
-pub use point_light::{DirectionalLight, Geometry, Incident, OmniLight, OrientedLight};
+pub use conversion::{from_scene, LightOptions, DEFAULT_VPL_MIN_DISTANCE};
+pub use point_light::{clamped_geometry, DirectionalLight, Geometry, Incident, OmniLight, OrientedLight};
 
 /// All point lights of a scene, one list per type (each type gets its own light tree).
 #[derive(Clone, Debug, Default)]
@@ -15,11 +17,15 @@ pub struct PointLights {
     pub omni: Vec<OmniLight>,
     pub oriented: Vec<OrientedLight>,
     pub directional: Vec<DirectionalLight>,
+    /// Indirect light: VPLs (oriented lights from particle tracing, [`vpl`]), their own tree.
+    pub indirect: Vec<OrientedLight>,
+    /// d² below which the VPLs' G is clamped (0: exact), see [`clamped_geometry`].
+    pub indirect_min_dist2: f32,
 }
 
 impl PointLights {
     pub fn len(&self) -> usize {
-        self.omni.len() + self.oriented.len() + self.directional.len()
+        self.omni.len() + self.oriented.len() + self.directional.len() + self.indirect.len()
     }
     pub fn is_empty(&self) -> bool {
         self.len() == 0
@@ -30,5 +36,6 @@ impl PointLights {
         self.omni.capacity() * size_of::<OmniLight>()
             + self.oriented.capacity() * size_of::<OrientedLight>()
             + self.directional.capacity() * size_of::<DirectionalLight>()
+            + self.indirect.capacity() * size_of::<OrientedLight>()
     }
 }

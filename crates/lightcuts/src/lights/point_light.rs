@@ -95,6 +95,19 @@ impl OrientedLight {
     }
 }
 
+/// An oriented light's geometry with d² clamped from below at `min_dist2` (indirect VPLs: the
+/// 1/d² singularity next to a VPL would otherwise give bright splotches), G = cos φ / max(d²,
+/// min_dist2), and the unclamped G beside it so that the energy removed can be reported.
+pub fn clamped_geometry(l: &OrientedLight, x: Vec3, min_dist2: f32) -> Option<(Geometry, f32)> {
+    let geom = l.geometry(x)?;
+    let d2 = geom.dist * geom.dist;
+    if d2 >= min_dist2 {
+        return Some((geom, geom.g));
+    }
+    let g = geom.g * (d2 / min_dist2);
+    Some((Geometry { g, ..geom }, geom.g))
+}
+
 impl DirectionalLight {
     pub fn geometry(&self, _x: Vec3) -> Option<Geometry> {
         Some(Geometry {

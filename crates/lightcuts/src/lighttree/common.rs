@@ -77,8 +77,11 @@ pub(crate) fn prims(lights: &PointLights, kind: LightType) -> Vec<Prim> {
                 }
             })
             .collect(),
-        LightType::Oriented => lights
-            .oriented
+        LightType::Oriented | LightType::Indirect => if kind == LightType::Oriented {
+                &lights.oriented
+            } else {
+                &lights.indirect
+            }
             .iter()
             .enumerate()
             .map(|(i, l)| Prim {

@@ -17,12 +17,28 @@ use crate::lights::PointLights;
 use crate::math::sampling::Rng;
 use crate::math::{Bounds3, Vec3};
 
-/// The three point-light types; each gets its own tree.
+/// The point-light types; each gets its own tree. `Indirect` holds the VPLs: oriented lights
+/// like `Oriented`, in a tree of their own so that every node knows its lights' G is clamped
+/// (`PointLights::indirect_min_dist2`) and its bound may use the clamp.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
 pub enum LightType {
     Omni,
     Oriented,
     Directional,
+    Indirect,
+}
+
+impl LightType {
+    pub const ALL: [LightType; 4] = [
+        LightType::Omni,
+        LightType::Oriented,
+        LightType::Directional,
+        LightType::Indirect,
+    ];
+    /// Lights with a normal and cosine falloff (their tree bounds a cone of normals).
+    pub fn is_oriented(self) -> bool {
+        matches!(self, LightType::Oriented | LightType::Indirect)
+    }
 }
 
 /// `children` value of a leaf.
@@ -87,7 +103,7 @@ impl LightTree {
     /// Sum of [`LightNode::size`] over all nodes (the quality measure the builders minimise),
     /// with c = `scene_diagonal` for the oriented tree and 0 for the others.
     pub fn total_size(&self, scene_diagonal: f32) -> f64 {
-        let c = if self.kind == LightType::Oriented {
+        let c = if self.kind.is_oriented() {
             scene_diagonal
         } else {
             0.0
@@ -111,12 +127,13 @@ pub struct BuildOptions {
     pub scene_diagonal: f32,
 }
 
-/// The trees of all three types.
+/// The trees of all types.
 #[derive(Clone, Debug)]
 pub struct LightTrees {
     pub omni: LightTree,
     pub oriented: LightTree,
     pub directional: LightTree,
+    pub indirect: LightTree,
 }
 
 impl LightTrees {
@@ -126,7 +143,7 @@ impl LightTrees {
     /// one child picked with probability ∝ that child's `Rgb::sum()` intensity.
     pub fn build(lights: &PointLights, opts: &BuildOptions) -> LightTrees {
         let tree = |kind: LightType, stream: u64| {
-            let oriented = kind == LightType::Oriented;
+            let oriented = kind.is_oriented();
             let c = if oriented && opts.scene_diagonal.is_finite() {
                 opts.scene_diagonal
             } else {
@@ -144,12 +161,21 @@ impl LightTrees {
             omni: tree(LightType::Omni, 0x11),
             oriented: tree(LightType::Oriented, 0x22),
             directional: tree(LightType::Directional, 0x33),
+            indirect: tree(LightType::Indirect, 0x44),
         }
     }
     pub fn bytes(&self) -> usize {
-        self.omni.bytes() + self.oriented.bytes() + self.directional.bytes()
+        self.iter().map(|t| t.bytes()).sum()
     }
     pub fn iter(&self) -> impl Iterator<Item = &LightTree> {
-        [&self.omni, &self.oriented, &self.directional].into_iter()
+        [&self.omni, &self.oriented, &self.directional, &self.indirect].into_iter()
+    }
+    pub fn get(&self, kind: LightType) -> &LightTree {
+        match kind {
+            LightType::Omni => &self.omni,
+            LightType::Oriented => &self.oriented,
+            LightType::Directional => &self.directional,
+            LightType::Indirect => &self.indirect,
+        }
     }
 }

@@ -1,0 +1,252 @@
+//! Emission sampling: where particle paths (for indirect-light VPLs, [`super::vpl`]) start.
+//!
+//! Every emitter that can start particles implements [`EmissionSampler`]: a power, to choose
+//! between emitters, and a sampled ray carrying its flux. Environment and sun/sky emitters
+//! plug in by implementing the trait (their rays start from [`distant_origin`], the disk
+//! covering the scene that directional sources shoot from) and adding an arm to [`sources`].
+
+use std::f32::consts::PI;
+
+use crate::color::Rgb;
+use crate::emitters::{AreaEmitter, DirectionalEmitter, Emitter, PointEmitter, SpotEmitter};
+use crate::math::sampling::{square_to_cosine_hemisphere, square_to_disk, square_to_triangle};
+use crate::math::{offset_origin, Bounds3, Frame, Vec2, Vec3};
+use crate::scene::Scene;
+
+/// One emitted particle: a ray (unit direction) and the flux it carries, radiance · cos over
+/// the pdf of (position, direction), so that its expectation is the emitter's power.
+#[derive(Clone, Copy, Debug)]
+pub struct EmissionRay {
+    pub origin: Vec3,
+    pub dir: Vec3,
+    pub flux: Rgb,
+}
+
+/// An emitter that can start particle paths.
+pub trait EmissionSampler: Sync {
+    /// Total emitted power (RGB, watts): emitters are chosen ∝ its luminance.
+    fn power(&self) -> Rgb;
+    /// A particle from two uniform 2-D samples; `None` where the sample carries nothing.
+    fn sample(&self, u_pos: Vec2, u_dir: Vec2) -> Option<EmissionRay>;
+}
+
+/// The particle sources of a scene, one per emitter that emits.
+pub fn sources(scene: &Scene) -> Vec<Box<dyn EmissionSampler + '_>> {
+    let mut out: Vec<Box<dyn EmissionSampler>> = Vec::new();
+    for e in &scene.emitters {
+        match e {
+            Emitter::Area(a) => {
+                if let Some(s) = AreaSource::new(scene, a) {
+                    out.push(Box::new(s));
+                }
+            }
+            Emitter::Point(p) => out.push(Box::new(PointSource(p))),
+            Emitter::Spot(s) => out.push(Box::new(SpotSource(s))),
+            Emitter::Directional(d) => out.push(Box::new(DistantSource {
+                emitter: d,
+                bounds: scene.bounds,
+            })),
+        }
+    }
+    out.retain(|s| s.power().luminance() > 0.0 && s.power().is_finite());
+    out
+}
+
+/// A uniform point on the disk, perpendicular to `dir`, that covers the scene's bounding
+/// sphere, placed upstream of it: rays from it along `dir` reach every point of the scene
+/// from that direction. Returns the point and the disk's area (the pdf's inverse).
+pub fn distant_origin(bounds: &Bounds3, dir: Vec3, u: Vec2) -> (Vec3, f32) {
+    let center = bounds.center();
+    let radius = (0.5 * bounds.diagonal().length()).max(1e-3);
+    let frame = Frame::from_normal(dir);
+    let d = square_to_disk(u) * radius;
+    // A little beyond the sphere so that the disk never cuts geometry.
+    let origin = center - dir * (1.01 * radius) + frame.s * d.x + frame.t * d.y;
+    (origin, PI * radius * radius)
+}
+
+/// Uniform direction on the unit sphere.
+fn square_to_sphere(u: Vec2) -> Vec3 {
+    let z = 1.0 - 2.0 * u.x;
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let phi = 2.0 * PI * u.y;
+    Vec3::new(r * phi.cos(), r * phi.sin(), z)
+}
+
+/// An area emitter: position uniform by area, direction cosine-weighted about the front
+/// normal (Mitsuba's area lights emit from the front only): flux = L_e(uv) · π · A.
+struct AreaSource<'a> {
+    scene: &'a Scene,
+    emitter: &'a AreaEmitter,
+    /// Cumulative triangle areas.
+    cdf: Vec<f64>,
+    area: f32,
+}
+
+impl<'a> AreaSource<'a> {
+    fn new(scene: &'a Scene, emitter: &'a AreaEmitter) -> Option<Self> {
+        let mesh = &scene.meshes[emitter.shape];
+        let mut acc = 0.0f64;
+        let cdf: Vec<f64> = (0..mesh.triangle_count())
+            .map(|t| {
+                acc += mesh.area(t) as f64;
+                acc
+            })
+            .collect();
+        (acc > 0.0 && acc.is_finite()).then_some(AreaSource {
+            scene,
+            emitter,
+            cdf,
+            area: acc as f32,
+        })
+    }
+}
+
+impl EmissionSampler for AreaSource<'_> {
+    fn power(&self) -> Rgb {
+        self.emitter.radiance.mean() * (PI * self.area)
+    }
+    fn sample(&self, u_pos: Vec2, u_dir: Vec2) -> Option<EmissionRay> {
+        let mesh = &self.scene.meshes[self.emitter.shape];
+        let total = *self.cdf.last()?;
+        let x = u_pos.x as f64 * total;
+        let t = self.cdf.partition_point(|&c| c <= x).min(self.cdf.len() - 1);
+        let lo = if t == 0 { 0.0 } else { self.cdf[t - 1] };
+        let width = self.cdf[t] - lo;
+        // Reuse the part of u_pos.x within the chosen triangle.
+        let ux = if width > 0.0 {
+            ((x - lo) / width).clamp(0.0, 0.999_999) as f32
+        } else {
+            0.5
+        };
+        let (b1, b2) = square_to_triangle(Vec2::new(ux, u_pos.y));
+        let [p0, p1, p2] = mesh.vertices(t);
+        let p = p0 * (1.0 - b1 - b2) + p1 * b1 + p2 * b2;
+        let n = mesh.face_normal(t).try_normalize()?;
+        let radiance = self.emitter.radiance.eval(mesh.uv(t, b1, b2));
+        if radiance.is_black() {
+            return None;
+        }
+        let dir = Frame::from_normal(n)
+            .to_world(square_to_cosine_hemisphere(u_dir))
+            .try_normalize()?;
+        Some(EmissionRay {
+            origin: offset_origin(p, n, dir),
+            dir,
+            flux: radiance * (PI * self.area),
+        })
+    }
+}
+
+/// An isotropic point light: uniform directions, flux = 4π I.
+struct PointSource<'a>(&'a PointEmitter);
+
+impl EmissionSampler for PointSource<'_> {
+    fn power(&self) -> Rgb {
+        self.0.intensity * (4.0 * PI)
+    }
+    fn sample(&self, _u_pos: Vec2, u_dir: Vec2) -> Option<EmissionRay> {
+        Some(EmissionRay {
+            origin: self.0.position,
+            dir: square_to_sphere(u_dir),
+            flux: self.power(),
+        })
+    }
+}
+
+/// A spot light: directions uniform in its cutoff cone (solid angle Ω = 2π(1 − cos θ_c)),
+/// flux = I · falloff · Ω; `power` is the bound I · Ω, which is only used to choose.
+struct SpotSource<'a>(&'a SpotEmitter);
+
+impl SpotSource<'_> {
+    fn solid_angle(&self) -> f32 {
+        2.0 * PI * (1.0 - self.0.profile.cos_cutoff)
+    }
+}
+
+impl EmissionSampler for SpotSource<'_> {
+    fn power(&self) -> Rgb {
+        self.0.intensity * self.solid_angle()
+    }
+    fn sample(&self, _u_pos: Vec2, u_dir: Vec2) -> Option<EmissionRay> {
+        let cos = 1.0 - u_dir.x * (1.0 - self.0.profile.cos_cutoff);
+        let sin = (1.0 - cos * cos).max(0.0).sqrt();
+        let phi = 2.0 * PI * u_dir.y;
+        let axis = self.0.axis().try_normalize()?;
+        let local = Vec3::new(sin * phi.cos(), sin * phi.sin(), cos);
+        let falloff = self.0.profile.falloff(cos);
+        if !(falloff > 0.0) {
+            return None;
+        }
+        Some(EmissionRay {
+            origin: self.0.position(),
+            dir: Frame::from_normal(axis).to_world(local).try_normalize()?,
+            flux: self.0.intensity * (falloff * self.solid_angle()),
+        })
+    }
+}
+
+/// A directional light: parallel rays from [`distant_origin`], flux = E · disk area.
+struct DistantSource<'a> {
+    emitter: &'a DirectionalEmitter,
+    bounds: Bounds3,
+}
+
+impl DistantSource<'_> {
+    fn dir(&self) -> Option<Vec3> {
+        self.emitter.direction.try_normalize()
+    }
+}
+
+impl EmissionSampler for DistantSource<'_> {
+    fn power(&self) -> Rgb {
+        let (_, area) = distant_origin(&self.bounds, Vec3::Z, Vec2::ZERO);
+        self.emitter.irradiance * area
+    }
+    fn sample(&self, u_pos: Vec2, _u_dir: Vec2) -> Option<EmissionRay> {
+        let dir = self.dir()?;
+        let (origin, area) = distant_origin(&self.bounds, dir, u_pos);
+        Some(EmissionRay {
+            origin,
+            dir,
+            flux: self.emitter.irradiance * area,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::sampling::Rng;
+
+    #[test]
+    fn distant_disk_covers_the_scene_and_starts_outside_it() {
+        let b = Bounds3 {
+            min: Vec3::new(-1.0, 0.0, 2.0),
+            max: Vec3::new(3.0, 1.0, 4.0),
+        };
+        let dir = Vec3::new(0.3, -1.0, 0.2).normalize();
+        let radius = 0.5 * b.diagonal().length();
+        let mut rng = Rng::new(3, 0);
+        for _ in 0..1000 {
+            let (o, area) = distant_origin(&b, dir, rng.next_2d());
+            assert!((area - PI * radius * radius).abs() < 1e-3 * area);
+            // Upstream of the bounding sphere, within the disk's radius of the axis.
+            let rel = o - b.center();
+            assert!(rel.dot(dir) < -radius);
+            assert!((rel - dir * rel.dot(dir)).length() <= radius * 1.0001);
+        }
+    }
+
+    #[test]
+    fn sphere_directions_are_unit_and_balanced() {
+        let mut rng = Rng::new(5, 0);
+        let mut mean = Vec3::ZERO;
+        for _ in 0..20_000 {
+            let v = square_to_sphere(rng.next_2d());
+            assert!((v.length() - 1.0).abs() < 1e-5);
+            mean += v;
+        }
+        assert!((mean / 20_000.0).length() < 0.02);
+    }
+}

@@ -1,0 +1,224 @@
+//! Virtual point lights (VPLs) for indirect light (instant radiosity; Lightcuts §1): particles
+//! traced from the emitters through diffuse, glossy and delta bounces leave an oriented light
+//! at every surface with a diffuse part.
+//!
+//! **What a VPL carries.** A particle is a flux sample: emitter chosen ∝ power, ray sampled by
+//! its [`EmissionSampler`], flux Φ = (ray flux) / (p_emitter · paths), so that summed over the
+//! paths its expectation is the light reaching each vertex. A particle arriving at x with flux
+//! Φ from direction ω_i makes, by the rendering equation, reflected radiance whose contribution
+//! to a receiver y (BSDF f_y, cosine cos θ_y there, distance d) is
+//!
+//!   Φ · f_x(ω_i, x→y) · cos φ · f_y · cos θ_y · V / d²,   φ = angle between n_x and y − x.
+//!
+//! With the diffuse part f_x = ρ/π this is an oriented light at x, normal n_x on the side the
+//! particle came from, with G = cos φ / d², M = f_y cos θ_y and **I = Φ · ρ / π**. The diffuse
+//! albedo is [`Bsdf::diffuse_reflectance`]; BSDFs without a diffuse part (or dark on the side hit)
+//! leave no VPL, and glossy reflection *at* the VPL is not represented (that light is lost;
+//! paths still continue through glossy lobes to later vertices).
+//!
+//! **Depth.** Mitsuba's `max_depth` counts path segments (2 = direct light only, −1 =
+//! unlimited). A VPL at the k-th particle vertex closes a path of k (light → vertex k) + 1
+//! (VPL → shading point) + 1 (shading point → eye) = k + 2 segments, so VPLs are kept for
+//! k ≤ max_depth − 2. Delta bounces on the eye side (before the shading point) are not counted.
+//!
+//! **Continuation.** The next direction is chosen by the delta lobe ([`Bsdf::sample_delta`],
+//! probability 1/2 for BSDFs with both kinds, 1 for delta-only ones) or cosine-sampled on the
+//! side of the incident particle (either side, 1/2 each, for transmissive BSDFs) and weighted
+//! by eval · π / |cos θ_o| (reciprocity: eval(ω_i, ω_o) = f · |cos θ_o|). Russian roulette
+//! from the third vertex keeps the throughput's expectation.
+//!
+//! Deterministic for a seed: path i draws from its own stream, whatever the thread count.
+
+use std::f32::consts::{FRAC_1_PI, PI};
+
+use rayon::prelude::*;
+
+use super::emission::{sources, EmissionSampler};
+use super::OrientedLight;
+use crate::color::Rgb;
+use crate::integrators::eye_path::surface;
+use crate::math::sampling::{hash64, square_to_cosine_hemisphere, Rng};
+use crate::math::{offset_origin, Frame, Ray, Vec3};
+use crate::scene::Scene;
+
+/// Mask pass-throughs followed along one particle segment before giving up.
+const MAX_PASS_THROUGH: usize = 32;
+/// Russian roulette starts at this vertex (as Mitsuba's rr_depth, counted from the light).
+const RR_VERTEX: usize = 3;
+
+#[derive(Clone, Copy, Debug)]
+pub struct VplOptions {
+    /// Particle paths traced (each leaves one VPL per diffuse vertex).
+    pub paths: usize,
+    /// Mitsuba's convention: 2 = direct only (no VPLs), k + 2 = k indirect bounces, −1 = all.
+    pub max_depth: i64,
+    pub seed: u64,
+}
+
+/// The particle vertex deepest a VPL may sit at (0: none), from `max_depth`.
+pub fn max_vertex(max_depth: i64) -> usize {
+    if max_depth < 0 {
+        usize::MAX
+    } else {
+        (max_depth - 2).max(0) as usize
+    }
+}
+
+/// Traces `opts.paths` particle paths and returns their VPLs.
+pub fn trace(scene: &Scene, opts: &VplOptions) -> Vec<OrientedLight> {
+    let last = max_vertex(opts.max_depth);
+    let srcs = sources(scene);
+    if last == 0 || opts.paths == 0 || srcs.is_empty() {
+        return Vec::new();
+    }
+    let mut cdf = Vec::with_capacity(srcs.len());
+    let mut acc = 0.0f64;
+    for s in &srcs {
+        acc += s.power().luminance().max(0.0) as f64;
+        cdf.push(acc);
+    }
+    let total = acc;
+    let key = hash64(opts.seed ^ 0x7e1_u64);
+    const CHUNK: usize = 1024;
+    let chunks: Vec<Vec<OrientedLight>> = (0..opts.paths.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let mut out = Vec::new();
+            for i in c * CHUNK..((c + 1) * CHUNK).min(opts.paths) {
+                let mut rng = Rng::new(key, i as u64);
+                let u = rng.next_f32() as f64 * total;
+                let e = cdf.partition_point(|&x| x <= u).min(srcs.len() - 1);
+                let lo = if e == 0 { 0.0 } else { cdf[e - 1] };
+                let p_e = ((cdf[e] - lo) / total) as f32;
+                trace_path(scene, srcs[e].as_ref(), p_e * opts.paths as f32, last, &mut rng, &mut out);
+            }
+            out
+        })
+        .collect();
+    chunks.concat()
+}
+
+/// One particle path from `src`, its flux divided by `norm` (= p_emitter · paths).
+fn trace_path(
+    scene: &Scene,
+    src: &dyn EmissionSampler,
+    norm: f32,
+    last: usize,
+    rng: &mut Rng,
+    out: &mut Vec<OrientedLight>,
+) {
+    let (u_pos, u_dir) = (rng.next_2d(), rng.next_2d());
+    let Some(er) = src.sample(u_pos, u_dir) else {
+        return;
+    };
+    let start = er.flux * (1.0 / norm);
+    let mut flux = start;
+    let mut ray = Ray::new(er.origin, er.dir);
+    let mut vertex = 1;
+    let mut passes = 0;
+    while vertex <= last {
+        let Some(hit) = surface(scene, &ray, f32::INFINITY) else {
+            return;
+        };
+        let bsdf = &scene.bsdfs[scene.shapes[hit.shape].bsdf];
+        let opacity = bsdf.opacity(hit.uv);
+        if opacity < 1.0 {
+            // As on the eye path: through with probability 1 − α; eval already carries α.
+            if rng.next_f32() >= opacity {
+                passes += 1;
+                if passes > MAX_PASS_THROUGH {
+                    return;
+                }
+                ray = Ray::new(offset_origin(hit.p, hit.ng, ray.d), ray.d);
+                continue;
+            }
+            flux = flux * (1.0 / opacity);
+        }
+        passes = 0;
+        let frame = Frame::from_normal(hit.ns);
+        let wi_world = -ray.d;
+        let wi = frame.to_local(wi_world);
+        if !bsdf.is_delta_only() {
+            // Reflects diffusely on the side it was hit from (one-sided BSDFs are black behind).
+            let side = if wi.z >= 0.0 { 1.0 } else { -1.0 };
+            let probe = bsdf.eval(hit.uv, wi, Vec3::new(0.0, 0.0, side));
+            let rho = bsdf.diffuse_reflectance(hit.uv);
+            if !probe.is_black() && !rho.is_black() {
+                let normal = if hit.ng.dot(wi_world) > 0.0 { hit.ng } else { -hit.ng };
+                let intensity = flux * rho * FRAC_1_PI;
+                if intensity.is_finite() {
+                    out.push(OrientedLight {
+                        position: hit.p,
+                        normal,
+                        intensity,
+                    });
+                }
+            }
+        }
+        if vertex == last {
+            return;
+        }
+        let Some((wo, weight)) = continue_path(bsdf, hit.uv, wi, rng) else {
+            return;
+        };
+        flux = flux * weight;
+        vertex += 1;
+        if vertex >= RR_VERTEX {
+            let q = (flux.max_component() / start.max_component().max(1e-30)).min(0.95);
+            if !(q > 0.0) || rng.next_f32() >= q {
+                return;
+            }
+            flux = flux * (1.0 / q);
+        }
+        if flux.is_black() || !flux.is_finite() {
+            return;
+        }
+        let d = frame.to_world(wo).normalize();
+        ray = Ray::new(offset_origin(hit.p, hit.ng, d), d);
+    }
+}
+
+/// The next direction (local) and the flux weight f · |cos θ_o| / pdf.
+fn continue_path(
+    bsdf: &crate::bsdfs::Bsdf,
+    uv: crate::math::Vec2,
+    wi: Vec3,
+    rng: &mut Rng,
+) -> Option<(Vec3, Rgb)> {
+    let p_delta = if bsdf.is_delta_only() {
+        1.0
+    } else if bsdf.has_delta() {
+        0.5
+    } else {
+        0.0
+    };
+    let (u_lobe, u) = (rng.next_f32(), rng.next_2d());
+    if u_lobe < p_delta {
+        let (wo, w) = bsdf.sample_delta(uv, wi, u)?;
+        return Some((wo, w * (1.0 / p_delta)));
+    }
+    let mut side = if wi.z >= 0.0 { 1.0 } else { -1.0 };
+    let mut p_side = 1.0;
+    if bsdf.has_transmission() {
+        p_side = 0.5;
+        if rng.next_f32() < 0.5 {
+            side = -side;
+        }
+    }
+    let h = square_to_cosine_hemisphere(u);
+    let wo = Vec3::new(h.x, h.y, h.z * side);
+    if !(h.z > 0.0) {
+        return None;
+    }
+    let w = bsdf.eval(uv, wi, wo) * (PI / (h.z * p_side * (1.0 - p_delta)));
+    (!w.is_black()).then_some((wo, w))
+}
+
+/// Sum of the VPLs' emitted power, π · I over all of them (what the light they represent
+/// carries, ∫ I cos φ dω), for energy checks.
+pub fn total_power(vpls: &[OrientedLight]) -> Rgb {
+    vpls.iter().fold(Rgb::ZERO, |acc, v| acc + v.intensity * PI)
+}
+
+#[cfg(test)]
+mod tests;
