@@ -93,7 +93,7 @@ struct SceneArgs {
     area_samples: usize,
     /// Particle paths traced from the emitters for indirect light; each path leaves one
     /// virtual point light per diffuse bounce (used when max_depth > 2 or -1).
-    #[arg(long, default_value_t = 10_000)]
+    #[arg(long, default_value_t = 100_000)]
     vpls: usize,
     /// Longest path in segments, as Mitsuba's integrator max_depth (2 = direct light only,
     /// -1 = unlimited); overrides the scene's, even when written as a literal.

@@ -567,4 +567,58 @@ mod tests {
         let db = direction_box(LightType::Omni, &nd, Vec3::new(1.0, 0.0, 0.0));
         assert_eq!(db.min, Vec3::new(-1.0, 0.0, 1.0));
     }
+
+    /// VPL clusters: the clamped bound is never below any light's clamped G, also for
+    /// receivers inside or right next to the box, where it stays finite (the point of the
+    /// clamp) and at most cos/min_dist2.
+    #[test]
+    fn clamped_oriented_bound_holds_and_stays_finite() {
+        use crate::lights::clamped_geometry;
+        let mut rng = Rng::new(17, 4);
+        let mut clamped_cases = 0;
+        for case in 0..6_000 {
+            let n = 1 + (rng.next_u32() % 8) as usize;
+            let spread = [0.01f32, 0.5, 3.0][(rng.next_u32() % 3) as usize];
+            let centre = unit(&mut rng) * 4.0 * rng.next_f32();
+            let positions: Vec<Vec3> = (0..n)
+                .map(|_| centre + unit(&mut rng) * spread * rng.next_f32())
+                .collect();
+            let bounds = Bounds3::from_points(positions.iter().copied());
+            let x = match case % 3 {
+                0 => point_in(&mut rng, &bounds) + unit(&mut rng) * 1e-3,
+                1 => positions[0] + unit(&mut rng) * 0.05 * rng.next_f32(),
+                _ => centre + unit(&mut rng) * (0.5 + 8.0 * rng.next_f32()),
+            };
+            let min_d = [0.0f32, 1e-3, 0.05, 0.5][(rng.next_u32() % 4) as usize];
+            let min_d2 = min_d * min_d;
+            let base = unit(&mut rng);
+            let jitter = [0.0f32, 0.2, 1.0, 3.0][(rng.next_u32() % 4) as usize];
+            let normals: Vec<Vec3> = (0..n)
+                .map(|_| (base + unit(&mut rng) * jitter * rng.next_f32()).normalize())
+                .collect();
+            let (axis, cc) = cover(&normals);
+            let nd = node(bounds, axis, cc);
+            let g = clamped_oriented_bound(&nd, x, min_d2);
+            if min_d2 > 0.0 {
+                assert!(g.is_finite() && g <= (1.0 + 1e-5) / min_d2, "{g} {min_d2}");
+            }
+            for (&p, &nrm) in positions.iter().zip(&normals) {
+                let l = OrientedLight {
+                    position: p,
+                    normal: nrm,
+                    intensity: Rgb::ONE,
+                };
+                if let Some((geom, unclamped)) = clamped_geometry(&l, x, min_d2) {
+                    assert!(geom.g <= unclamped);
+                    clamped_cases += (geom.g < unclamped) as usize;
+                    assert!(
+                        geom.g <= g,
+                        "{x:?} {bounds:?} cone {axis:?} {cc} min_d {min_d}: {} > {g}",
+                        geom.g
+                    );
+                }
+            }
+        }
+        assert!(clamped_cases > 1_000, "{clamped_cases}");
+    }
 }

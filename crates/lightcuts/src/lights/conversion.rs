@@ -30,7 +30,7 @@ impl Default for LightOptions {
         LightOptions {
             area_samples: 4096,
             seed: 0,
-            vpl_paths: 10_000,
+            vpl_paths: 100_000,
             max_depth: 2,
             vpl_min_distance: DEFAULT_VPL_MIN_DISTANCE,
         }

@@ -69,6 +69,8 @@ fn random_lights(n: usize, seed: u64, clustered: bool) -> PointLights {
             intensity: rand_rgb(&mut rng),
         });
     }
+    // VPLs: the same oriented lights in reverse order (their own tree).
+    lights.indirect = lights.oriented.iter().rev().copied().collect();
     lights
 }
 
@@ -84,6 +86,10 @@ fn light_data(lights: &PointLights, kind: LightType, i: usize) -> (Vec3, Vec3, R
             let l = &lights.oriented[i];
             (l.position, l.normal, l.intensity)
         }
+        LightType::Indirect => {
+            let l = &lights.indirect[i];
+            (l.position, l.normal, l.intensity)
+        }
         LightType::Directional => {
             let l = &lights.directional[i];
             (-l.direction, Vec3::ZERO, l.intensity)
@@ -96,6 +102,7 @@ fn type_len(lights: &PointLights, kind: LightType) -> usize {
         LightType::Omni => lights.omni.len(),
         LightType::Oriented => lights.oriented.len(),
         LightType::Directional => lights.directional.len(),
+        LightType::Indirect => lights.indirect.len(),
     }
 }
 
@@ -135,7 +142,7 @@ fn check_tree(tree: &LightTree, lights: &PointLights) {
             assert!((node.bounds.max - p).abs().max_element() < 1e-6);
             assert_eq!(node.intensity, intensity);
             match kind {
-                LightType::Oriented => {
+                LightType::Oriented | LightType::Indirect => {
                     assert_eq!(node.cone_cos, 1.0);
                     assert!((node.cone_axis - normal.normalize()).length() < 1e-5);
                 }
@@ -172,7 +179,7 @@ fn check_tree(tree: &LightTree, lights: &PointLights) {
         ids.extend(std::mem::take(&mut below[c + 1]));
         assert_eq!(ids.len(), node.count as usize);
         assert!(ids.contains(&node.rep), "{kind:?} node {i}: rep not below");
-        if kind == LightType::Oriented {
+        if kind.is_oriented() {
             assert!((node.cone_axis.length() - 1.0).abs() < 1e-4);
             assert!(node.cone_cos >= -1.0 && node.cone_cos <= 1.0);
             for &id in &ids {
@@ -283,9 +290,10 @@ fn check_rep_frequencies(intensities: &[f32], method: BuildMethod) {
             intensity: Rgb::splat(i),
         });
     }
+    lights.indirect = lights.oriented.clone();
     let trials = 6000;
     let total: f32 = intensities.iter().sum();
-    let mut counts = [[0usize; 3]; 3];
+    let mut counts = [[0usize; 3]; 4];
     for seed in 0..trials {
         let trees = LightTrees::build(&lights, &opts(method, seed));
         for (t, tree) in trees.iter().enumerate() {
@@ -380,6 +388,7 @@ fn lighttree_coincident_lights() {
             intensity: Rgb::ONE,
         });
     }
+    lights.indirect = lights.oriented.clone();
     for method in METHODS {
         let trees = LightTrees::build(&lights, &opts(method, 3));
         for tree in trees.iter() {

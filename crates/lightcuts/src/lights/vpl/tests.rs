@@ -1,0 +1,106 @@
+//! The tracer against closed-form energy: inside a closed box of albedo ρ every particle is
+//! absorbed eventually, so the VPLs' total power π Σ I is Φ Σ_{k=1..K} ρ^k (K = max_depth − 2).
+
+use super::*;
+use crate::error::Diagnostics;
+use crate::scene::{load_str, LoadOptions};
+
+fn closed_box(rho: f32, emitter: &str) -> Scene {
+    let xml = format!(
+        r#"<scene version="3.0.0">
+            <integrator type="path"><integer name="max_depth" value="-1"/></integrator>
+            <sensor type="perspective">
+                <transform name="to_world"><lookat origin="0,0,0.5" target="0,0,0" up="0,1,0"/></transform>
+                <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
+            </sensor>
+            <shape type="cube">
+                <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="{rho}"/></bsdf></bsdf>
+            </shape>
+            {emitter}
+        </scene>"#
+    );
+    load_str(&xml, std::path::Path::new("."), &LoadOptions::default(), &Diagnostics::new(true))
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+const POINT: &str = r#"<emitter type="point"><point name="position" x="0.1" y="-0.2" z="0.3"/>
+    <rgb name="intensity" value="2"/></emitter>"#;
+
+fn power(scene: &Scene, paths: usize, max_depth: i64, seed: u64) -> (usize, f64) {
+    let v = trace(scene, &VplOptions { paths, max_depth, seed });
+    (v.len(), total_power(&v).luminance() as f64)
+}
+
+#[test]
+fn closed_box_power_is_the_geometric_series() {
+    let phi = 4.0 * std::f64::consts::PI * 2.0;
+    for (rho, max_depth) in [(0.5f64, -1i64), (0.5, 4), (0.8, 3), (0.8, -1)] {
+        let scene = closed_box(rho as f32, POINT);
+        let k = if max_depth < 0 { 400 } else { max_depth - 2 };
+        let expect: f64 = (1..=k).map(|i| phi * rho.powi(i as i32)).sum();
+        let (_, got) = power(&scene, 40_000, max_depth, 3);
+        let rel = (got - expect) / expect;
+        assert!(rel.abs() < 0.02, "rho {rho} max_depth {max_depth}: {got} vs {expect} ({rel:+.4})");
+    }
+}
+
+#[test]
+fn area_and_spot_emitters_deliver_their_power() {
+    // A small area light facing +y inside the box: Φ = π L A (one-sided), A = 0.2².
+    let area = r#"<shape type="rectangle">
+        <transform name="to_world"><scale x="0.1" y="0.1"/><rotate x="1" angle="-90"/></transform>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0"/></bsdf>
+        <emitter type="area"><rgb name="radiance" value="3"/></emitter></shape>"#;
+    let scene = closed_box(0.5, area);
+    let phi = std::f64::consts::PI * 3.0 * 0.04;
+    let (_, got) = power(&scene, 40_000, 3, 1);
+    // One bounce: ρ Φ (the black light absorbs what comes back, but max_depth 3 stops first).
+    assert!((got / (0.5 * phi) - 1.0).abs() < 0.02, "{got} vs {}", 0.5 * phi);
+    // A spot with no transition (beam = cutoff): Φ = I · 2π (1 − cos θ_c).
+    let spot = r#"<emitter type="spot"><float name="cutoff_angle" value="30"/>
+        <float name="beam_width" value="30"/><rgb name="intensity" value="2"/>
+        <transform name="to_world"><lookat origin="0,0,0" target="0,-1,0" up="0,0,1"/></transform></emitter>"#;
+    let scene = closed_box(0.5, spot);
+    let phi = 2.0 * 2.0 * std::f64::consts::PI * (1.0 - 30f64.to_radians().cos());
+    let (_, got) = power(&scene, 40_000, 3, 1);
+    assert!((got / (0.5 * phi) - 1.0).abs() < 0.02, "{got} vs {}", 0.5 * phi);
+}
+
+#[test]
+fn max_depth_two_leaves_no_vpls_and_depth_limits_the_count() {
+    let scene = closed_box(0.5, POINT);
+    assert_eq!(power(&scene, 1000, 2, 0).0, 0);
+    assert_eq!(power(&scene, 1000, 0, 0).0, 0);
+    // max_depth 3: one VPL per path (every particle hits the closed box once).
+    assert_eq!(power(&scene, 1000, 3, 0).0, 1000);
+    let (n4, _) = power(&scene, 1000, 4, 0);
+    assert!(n4 > 1000 && n4 <= 2000, "{n4}");
+    assert!(power(&scene, 1000, -1, 0).0 > n4);
+}
+
+#[test]
+fn deterministic_per_seed() {
+    let scene = closed_box(0.5, POINT);
+    let a = trace(&scene, &VplOptions { paths: 3000, max_depth: -1, seed: 9 });
+    let b = trace(&scene, &VplOptions { paths: 3000, max_depth: -1, seed: 9 });
+    let c = trace(&scene, &VplOptions { paths: 3000, max_depth: -1, seed: 10 });
+    let key = |v: &[OrientedLight]| v.iter().map(|l| (l.position.to_array(), l.intensity.sum())).collect::<Vec<_>>();
+    assert_eq!(key(&a), key(&b));
+    assert_ne!(key(&a), key(&c));
+}
+
+#[test]
+fn vpls_face_the_side_the_particle_came_from() {
+    // Light inside the cube: every VPL's normal points inwards (towards the centre).
+    let scene = closed_box(0.5, POINT);
+    for l in trace(&scene, &VplOptions { paths: 2000, max_depth: -1, seed: 1 }) {
+        assert!(l.normal.dot(-l.position) > 0.0, "{l:?}");
+    }
+    // A one-sided diffuse box lit from inside reflects nothing (its front faces outwards).
+    let xml_one_sided = closed_box(0.5, POINT);
+    let mut s = xml_one_sided;
+    s.bsdfs[0] = crate::bsdfs::Bsdf::Diffuse(crate::bsdfs::Diffuse {
+        reflectance: crate::textures::Texture::Constant(crate::color::Rgb::splat(0.5)),
+    });
+    assert_eq!(power(&s, 1000, -1, 0).0, 0);
+}
