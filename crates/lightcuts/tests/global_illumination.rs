@@ -1,0 +1,150 @@
+//! Global illumination: direct light from the emitters' point lights plus indirect light from
+//! VPLs, rendered through the light trees, against Mitsuba 3 `path` references of the same
+//! scenes at their own max_depth (scripts/render_gi_references.sh, 128×128, box filter,
+//! 16384 spp; Mitsuba's own noise ≈ 0.8% relative RMSE), and lightcuts against brute force
+//! over the same VPLs.
+
+mod common;
+
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+use lightcuts::cuts::CutOptions;
+use lightcuts::film::{self, CompareStats, Image, RFilter};
+use lightcuts::integrators::{Brute, Integrator, Lightcuts};
+use lightcuts::lights::{self, LightOptions, PointLights};
+use lightcuts::lighttree::{BuildMethod, BuildOptions, LightTrees};
+use lightcuts::render::{self, RenderOptions, RenderStats};
+use lightcuts::scene::{self, LoadOptions, Scene};
+use lightcuts::Diagnostics;
+
+fn load(path: &Path, defines: &[(&str, &str)], size: usize, crop: Option<(usize, usize, usize, usize)>) -> Scene {
+    let opts = LoadOptions {
+        defines: defines.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect(),
+        width: Some(size),
+        height: Some(size),
+        filter: Some(RFilter::Box),
+        crop,
+    };
+    scene::load(path, &opts, &Diagnostics::new(false)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn point_lights(scene: &Scene, vpl_paths: usize) -> PointLights {
+    lights::from_scene(
+        scene,
+        &LightOptions {
+            area_samples: 1024,
+            vpl_paths,
+            max_depth: scene.integrator.max_depth,
+            ..Default::default()
+        },
+    )
+}
+
+fn trees(scene: &Scene, lights: &PointLights) -> LightTrees {
+    LightTrees::build(
+        lights,
+        &BuildOptions {
+            method: BuildMethod::Agglomerative,
+            seed: 0,
+            scene_diagonal: scene.bounds.diagonal().length(),
+        },
+    )
+}
+
+fn render_with(scene: &Scene, integrator: &dyn Integrator, spp: u32) -> (Image, RenderStats) {
+    let opts = RenderOptions { spp, seed: 1, threads: 0 };
+    let out = render::render(scene, integrator, &opts, &|_, _| {}, &AtomicBool::new(false))
+        .unwrap_or_else(|e| panic!("{e}"));
+    (out.image, out.stats)
+}
+
+/// Lightcuts GI of `scene_path` against `reference_rel`; prints and returns the comparison.
+fn lightcuts_against_reference(scene_path: &Path, defines: &[(&str, &str)], reference_rel: &str) -> CompareStats {
+    let reference = film::read_image(&common::repo_root().join(reference_rel)).unwrap_or_else(|e| panic!("{e}"));
+    let scene = load(scene_path, defines, reference.width, None);
+    let lights = point_lights(&scene, 100_000);
+    assert!(lights.indirect.len() > 100_000, "{} VPLs", lights.indirect.len());
+    let trees = trees(&scene, &lights);
+    let lc = Lightcuts { lights: &lights, trees: &trees, options: CutOptions::default() };
+    let (img, st) = render_with(&scene, &lc, 8);
+    let s = film::compare_images(&img, &reference).unwrap_or_else(|e| panic!("{e}"));
+    eprintln!(
+        "{}: max_depth {}, {} VPLs, mean rel. error {:.4}, bias {:+.4}, clamped {:.4} of indirect, avg cut {:.1}",
+        scene_path.display(),
+        scene.integrator.max_depth,
+        lights.indirect.len(),
+        s.mean_rel_error,
+        s.brightness_bias,
+        st.clamped_fraction,
+        st.avg_cut_size
+    );
+    // The clamp must remove something, but little.
+    assert!(st.clamped_fraction > 0.0 && st.clamped_fraction < 0.02, "{}", st.clamped_fraction);
+    s
+}
+
+#[test]
+fn bundled_cornell_box_full_gi_matches_mitsuba() {
+    // The scene's own max_depth is 2 (direct only); full GI is max_depth -1, as the reference.
+    let path = common::repo_root().join("scenes/cornell-box/scene.xml");
+    let s = lightcuts_against_reference(&path, &[("max_depth", "-1")], "scenes/references/cornell-box-gi.exr");
+    assert!(s.mean_rel_error <= 0.05, "mean relative error {} > 5%", s.mean_rel_error);
+    assert!(s.brightness_bias.abs() <= 0.02, "brightness bias {}", s.brightness_bias);
+}
+
+#[test]
+fn bitterli_cornell_box_gi_at_its_max_depth_matches_mitsuba() {
+    let Some(dir) = common::shared_scenes() else { return };
+    let path = dir.join("bitterli-cornell-box/scenes/cornell-box/scene.xml");
+    if !path.is_file() {
+        eprintln!("skipping: {} not found", path.display());
+        return;
+    }
+    let s = lightcuts_against_reference(&path, &[], "scenes/references/bitterli-cornell-box-gi.exr");
+    assert!(s.mean_rel_error <= 0.05, "mean relative error {} > 5%", s.mean_rel_error);
+    assert!(s.brightness_bias.abs() <= 0.02, "brightness bias {}", s.brightness_bias);
+}
+
+#[test]
+fn max_depth_two_is_direct_light_only_and_three_adds_light() {
+    let path = common::repo_root().join("scenes/cornell-box/scene.xml");
+    let crop = Some((24, 40, 16, 16));
+    let direct = load(&path, &[], 64, crop);
+    assert_eq!(direct.integrator.max_depth, 2);
+    assert!(point_lights(&direct, 1000).indirect.is_empty());
+    let one = load(&path, &[("max_depth", "3")], 64, crop);
+    let all = load(&path, &[("max_depth", "-1")], 64, crop);
+    let mean = |s: &Scene| {
+        let l = point_lights(s, 2000);
+        let (img, _) = render_with(s, &Brute { lights: &l }, 1);
+        img.rgb().unwrap().iter().map(|c| c.luminance() as f64).sum::<f64>()
+    };
+    let (d, o, a) = (mean(&direct), mean(&one), mean(&all));
+    assert!(d < o && o < a, "{d} {o} {a}");
+}
+
+#[test]
+fn lightcuts_matches_brute_force_over_the_same_vpls() {
+    let path = common::repo_root().join("scenes/cornell-box/scene.xml");
+    let scene = load(&path, &[("max_depth", "-1")], 128, Some((40, 72, 48, 40)));
+    let lights = point_lights(&scene, 3000);
+    let trees = trees(&scene, &lights);
+    let (exact, bst) = render_with(&scene, &Brute { lights: &lights }, 1);
+    let lc = Lightcuts { lights: &lights, trees: &trees, options: CutOptions::default() };
+    let (cut, lst) = render_with(&scene, &lc, 1);
+    let s = film::compare_images(&cut, &exact).unwrap_or_else(|e| panic!("{e}"));
+    eprintln!(
+        "{} VPLs: lightcuts vs brute mean rel. error {:.4}, bias {:+.4}, avg cut {:.1} of {}; clamped {:.4} / {:.4}",
+        lights.indirect.len(),
+        s.mean_rel_error,
+        s.brightness_bias,
+        lst.avg_cut_size,
+        lights.len(),
+        lst.clamped_fraction,
+        bst.clamped_fraction
+    );
+    assert!(s.mean_rel_error <= 0.02, "{}", s.mean_rel_error);
+    assert!(lst.avg_cut_size < 0.2 * lights.len() as f64, "{}", lst.avg_cut_size);
+    assert!(bst.clamped_fraction > 0.0);
+}
