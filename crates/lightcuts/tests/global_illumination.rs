@@ -18,9 +18,17 @@ use lightcuts::render::{self, RenderOptions, RenderStats};
 use lightcuts::scene::{self, LoadOptions, Scene};
 use lightcuts::Diagnostics;
 
-fn load(path: &Path, defines: &[(&str, &str)], size: usize, crop: Option<(usize, usize, usize, usize)>) -> Scene {
+fn load(
+    path: &Path,
+    defines: &[(&str, &str)],
+    size: usize,
+    crop: Option<(usize, usize, usize, usize)>,
+) -> Scene {
     let opts = LoadOptions {
-        defines: defines.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect(),
+        defines: defines
+            .iter()
+            .map(|(a, b)| (a.to_string(), b.to_string()))
+            .collect(),
         width: Some(size),
         height: Some(size),
         filter: Some(RFilter::Box),
@@ -53,20 +61,43 @@ fn trees(scene: &Scene, lights: &PointLights) -> LightTrees {
 }
 
 fn render_with(scene: &Scene, integrator: &dyn Integrator, spp: u32) -> (Image, RenderStats) {
-    let opts = RenderOptions { spp, seed: 1, threads: 0 };
-    let out = render::render(scene, integrator, &opts, &|_, _| {}, &AtomicBool::new(false))
-        .unwrap_or_else(|e| panic!("{e}"));
+    let opts = RenderOptions {
+        spp,
+        seed: 1,
+        threads: 0,
+    };
+    let out = render::render(
+        scene,
+        integrator,
+        &opts,
+        &|_, _| {},
+        &AtomicBool::new(false),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
     (out.image, out.stats)
 }
 
 /// Lightcuts GI of `scene_path` against `reference_rel`; prints and returns the comparison.
-fn lightcuts_against_reference(scene_path: &Path, defines: &[(&str, &str)], reference_rel: &str) -> CompareStats {
-    let reference = film::read_image(&common::repo_root().join(reference_rel)).unwrap_or_else(|e| panic!("{e}"));
+fn lightcuts_against_reference(
+    scene_path: &Path,
+    defines: &[(&str, &str)],
+    reference_rel: &str,
+) -> CompareStats {
+    let reference = film::read_image(&common::repo_root().join(reference_rel))
+        .unwrap_or_else(|e| panic!("{e}"));
     let scene = load(scene_path, defines, reference.width, None);
     let lights = point_lights(&scene, 100_000);
-    assert!(lights.indirect.len() > 100_000, "{} VPLs", lights.indirect.len());
+    assert!(
+        lights.indirect.len() > 100_000,
+        "{} VPLs",
+        lights.indirect.len()
+    );
     let trees = trees(&scene, &lights);
-    let lc = Lightcuts { lights: &lights, trees: &trees, options: CutOptions::default() };
+    let lc = Lightcuts {
+        lights: &lights,
+        trees: &trees,
+        options: CutOptions::default(),
+    };
     let (img, st) = render_with(&scene, &lc, 8);
     let s = film::compare_images(&img, &reference).unwrap_or_else(|e| panic!("{e}"));
     eprintln!(
@@ -80,7 +111,11 @@ fn lightcuts_against_reference(scene_path: &Path, defines: &[(&str, &str)], refe
         st.avg_cut_size
     );
     // The clamp must remove something, but little.
-    assert!(st.clamped_fraction > 0.0 && st.clamped_fraction < 0.02, "{}", st.clamped_fraction);
+    assert!(
+        st.clamped_fraction > 0.0 && st.clamped_fraction < 0.02,
+        "{}",
+        st.clamped_fraction
+    );
     s
 }
 
@@ -88,22 +123,45 @@ fn lightcuts_against_reference(scene_path: &Path, defines: &[(&str, &str)], refe
 fn bundled_cornell_box_full_gi_matches_mitsuba() {
     // The scene's own max_depth is 2 (direct only); full GI is max_depth -1, as the reference.
     let path = common::repo_root().join("scenes/cornell-box/scene.xml");
-    let s = lightcuts_against_reference(&path, &[("max_depth", "-1")], "scenes/references/cornell-box-gi.exr");
-    assert!(s.mean_rel_error <= 0.05, "mean relative error {} > 5%", s.mean_rel_error);
-    assert!(s.brightness_bias.abs() <= 0.02, "brightness bias {}", s.brightness_bias);
+    let s = lightcuts_against_reference(
+        &path,
+        &[("max_depth", "-1")],
+        "scenes/references/cornell-box-gi.exr",
+    );
+    assert!(
+        s.mean_rel_error <= 0.05,
+        "mean relative error {} > 5%",
+        s.mean_rel_error
+    );
+    assert!(
+        s.brightness_bias.abs() <= 0.02,
+        "brightness bias {}",
+        s.brightness_bias
+    );
 }
 
 #[test]
 fn bitterli_cornell_box_gi_at_its_max_depth_matches_mitsuba() {
-    let Some(dir) = common::shared_scenes() else { return };
+    let Some(dir) = common::shared_scenes() else {
+        return;
+    };
     let path = dir.join("bitterli-cornell-box/scenes/cornell-box/scene.xml");
     if !path.is_file() {
         eprintln!("skipping: {} not found", path.display());
         return;
     }
-    let s = lightcuts_against_reference(&path, &[], "scenes/references/bitterli-cornell-box-gi.exr");
-    assert!(s.mean_rel_error <= 0.05, "mean relative error {} > 5%", s.mean_rel_error);
-    assert!(s.brightness_bias.abs() <= 0.02, "brightness bias {}", s.brightness_bias);
+    let s =
+        lightcuts_against_reference(&path, &[], "scenes/references/bitterli-cornell-box-gi.exr");
+    assert!(
+        s.mean_rel_error <= 0.05,
+        "mean relative error {} > 5%",
+        s.mean_rel_error
+    );
+    assert!(
+        s.brightness_bias.abs() <= 0.02,
+        "brightness bias {}",
+        s.brightness_bias
+    );
 }
 
 #[test]
@@ -118,7 +176,11 @@ fn max_depth_two_is_direct_light_only_and_three_adds_light() {
     let mean = |s: &Scene| {
         let l = point_lights(s, 2000);
         let (img, _) = render_with(s, &Brute { lights: &l }, 1);
-        img.rgb().unwrap().iter().map(|c| c.luminance() as f64).sum::<f64>()
+        img.rgb()
+            .unwrap()
+            .iter()
+            .map(|c| c.luminance() as f64)
+            .sum::<f64>()
     };
     let (d, o, a) = (mean(&direct), mean(&one), mean(&all));
     assert!(d < o && o < a, "{d} {o} {a}");
@@ -131,7 +193,11 @@ fn lightcuts_matches_brute_force_over_the_same_vpls() {
     let lights = point_lights(&scene, 3000);
     let trees = trees(&scene, &lights);
     let (exact, bst) = render_with(&scene, &Brute { lights: &lights }, 1);
-    let lc = Lightcuts { lights: &lights, trees: &trees, options: CutOptions::default() };
+    let lc = Lightcuts {
+        lights: &lights,
+        trees: &trees,
+        options: CutOptions::default(),
+    };
     let (cut, lst) = render_with(&scene, &lc, 1);
     let s = film::compare_images(&cut, &exact).unwrap_or_else(|e| panic!("{e}"));
     eprintln!(
@@ -145,6 +211,10 @@ fn lightcuts_matches_brute_force_over_the_same_vpls() {
         bst.clamped_fraction
     );
     assert!(s.mean_rel_error <= 0.02, "{}", s.mean_rel_error);
-    assert!(lst.avg_cut_size < 0.2 * lights.len() as f64, "{}", lst.avg_cut_size);
+    assert!(
+        lst.avg_cut_size < 0.2 * lights.len() as f64,
+        "{}",
+        lst.avg_cut_size
+    );
     assert!(bst.clamped_fraction > 0.0);
 }

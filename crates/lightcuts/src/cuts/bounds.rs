@@ -364,23 +364,40 @@ mod tests {
         (axis, c)
     }
 
+    /// 1 to 8 light positions around a random centre, their box, and a receiver: inside the
+    /// box, next to a light, or well away (by `case`).
+    fn random_cluster(rng: &mut Rng, case: usize) -> (Vec<Vec3>, Bounds3, Vec3) {
+        let n = 1 + (rng.next_u32() % 8) as usize;
+        let spread = [0.01f32, 0.5, 3.0][(rng.next_u32() % 3) as usize];
+        let centre = unit(rng) * 4.0 * rng.next_f32();
+        let positions: Vec<Vec3> = (0..n)
+            .map(|_| centre + unit(rng) * spread * rng.next_f32())
+            .collect();
+        let bounds = Bounds3::from_points(positions.iter().copied());
+        let x = match case % 3 {
+            0 => point_in(rng, &bounds) + unit(rng) * 1e-3,
+            1 => positions[0] + unit(rng) * 0.05 * rng.next_f32(),
+            _ => centre + unit(rng) * (0.5 + 8.0 * rng.next_f32()),
+        };
+        (positions, bounds, x)
+    }
+
+    /// `n` unit normals clustered around a random direction (tight to nearly arbitrary).
+    fn random_normals(rng: &mut Rng, n: usize) -> Vec<Vec3> {
+        let base = unit(rng);
+        let jitter = [0.0f32, 0.2, 1.0, 3.0][(rng.next_u32() % 4) as usize];
+        (0..n)
+            .map(|_| (base + unit(rng) * jitter * rng.next_f32()).normalize())
+            .collect()
+    }
+
     #[test]
     fn geometric_bound_holds_for_random_nodes_of_each_type() {
         let mut rng = Rng::new(42, 2);
         let mut nonzero_oriented = 0;
         for case in 0..6_000 {
-            let n = 1 + (rng.next_u32() % 8) as usize;
-            let spread = [0.01f32, 0.5, 3.0][(rng.next_u32() % 3) as usize];
-            let centre = unit(&mut rng) * 4.0 * rng.next_f32();
-            let positions: Vec<Vec3> = (0..n)
-                .map(|_| centre + unit(&mut rng) * spread * rng.next_f32())
-                .collect();
-            let bounds = Bounds3::from_points(positions.iter().copied());
-            // Receivers near, far, and inside the box.
-            let x = match case % 3 {
-                0 => point_in(&mut rng, &bounds) + unit(&mut rng) * 1e-3,
-                _ => centre + unit(&mut rng) * (0.5 + 8.0 * rng.next_f32()),
-            };
+            let (positions, bounds, x) = random_cluster(&mut rng, case);
+            let n = positions.len();
             // Omni (some spots).
             let nd = node(bounds, Vec3::ZERO, 1.0);
             let g = geometric_bound(LightType::Omni, &nd, x);
@@ -398,11 +415,7 @@ mod tests {
                 }
             }
             // Oriented: normals clustered around a random direction.
-            let base = unit(&mut rng);
-            let jitter = [0.0f32, 0.2, 1.0, 3.0][(rng.next_u32() % 4) as usize];
-            let normals: Vec<Vec3> = (0..n)
-                .map(|_| (base + unit(&mut rng) * jitter * rng.next_f32()).normalize())
-                .collect();
+            let normals = random_normals(&mut rng, n);
             let (axis, cc) = cover(&normals);
             let nd = node(bounds, axis, cc);
             let g = geometric_bound(LightType::Oriented, &nd, x);
@@ -577,25 +590,11 @@ mod tests {
         let mut rng = Rng::new(17, 4);
         let mut clamped_cases = 0;
         for case in 0..6_000 {
-            let n = 1 + (rng.next_u32() % 8) as usize;
-            let spread = [0.01f32, 0.5, 3.0][(rng.next_u32() % 3) as usize];
-            let centre = unit(&mut rng) * 4.0 * rng.next_f32();
-            let positions: Vec<Vec3> = (0..n)
-                .map(|_| centre + unit(&mut rng) * spread * rng.next_f32())
-                .collect();
-            let bounds = Bounds3::from_points(positions.iter().copied());
-            let x = match case % 3 {
-                0 => point_in(&mut rng, &bounds) + unit(&mut rng) * 1e-3,
-                1 => positions[0] + unit(&mut rng) * 0.05 * rng.next_f32(),
-                _ => centre + unit(&mut rng) * (0.5 + 8.0 * rng.next_f32()),
-            };
+            let (positions, bounds, x) = random_cluster(&mut rng, case);
+            let n = positions.len();
             let min_d = [0.0f32, 1e-3, 0.05, 0.5][(rng.next_u32() % 4) as usize];
             let min_d2 = min_d * min_d;
-            let base = unit(&mut rng);
-            let jitter = [0.0f32, 0.2, 1.0, 3.0][(rng.next_u32() % 4) as usize];
-            let normals: Vec<Vec3> = (0..n)
-                .map(|_| (base + unit(&mut rng) * jitter * rng.next_f32()).normalize())
-                .collect();
+            let normals = random_normals(&mut rng, n);
             let (axis, cc) = cover(&normals);
             let nd = node(bounds, axis, cc);
             let g = clamped_oriented_bound(&nd, x, min_d2);

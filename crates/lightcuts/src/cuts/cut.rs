@@ -158,7 +158,13 @@ fn light_response(
             response(scene, sp, l.geometry(sp.p), None, stats)
         }
         LightType::Indirect => {
-            return indirect_response(scene, sp, &lights.indirect[i], lights.indirect_min_dist2, stats);
+            return indirect_response(
+                scene,
+                sp,
+                &lights.indirect[i],
+                lights.indirect_min_dist2,
+                stats,
+            );
         }
     };
     (exact, 1.0)
@@ -177,7 +183,9 @@ fn cluster_bound(
         return 0.0;
     }
     let g = match kind {
-        LightType::Indirect => bounds::clamped_oriented_bound(node, sp.p, lights.indirect_min_dist2),
+        LightType::Indirect => {
+            bounds::clamped_oriented_bound(node, sp.p, lights.indirect_min_dist2)
+        }
         _ => bounds::geometric_bound(kind, node, sp.p),
     };
     if !(g > 0.0) {
@@ -318,7 +326,10 @@ pub fn lightcut(
         .filter(|e| e.live)
         .fold(Rgb::ZERO, |acc, e| acc + e.estimate);
     let bound_sum = cut.iter().filter(|e| e.live).map(|e| e.bound).sum();
-    for e in cut.iter().filter(|e| e.live && e.kind == LightType::Indirect) {
+    for e in cut
+        .iter()
+        .filter(|e| e.live && e.kind == LightType::Indirect)
+    {
         count_indirect(stats, e.estimate, e.clamp_ratio);
     }
     CutResult {

@@ -89,7 +89,11 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
         },
     );
     let diag = scene.bounds.diagonal().length();
-    let d_min = if diag.is_finite() { opts.vpl_min_distance.max(0.0) * diag } else { 0.0 };
+    let d_min = if diag.is_finite() {
+        opts.vpl_min_distance.max(0.0) * diag
+    } else {
+        0.0
+    };
     lights.indirect_min_dist2 = d_min * d_min;
     lights
 }

@@ -110,7 +110,10 @@ impl EmissionSampler for AreaSource<'_> {
         let mesh = &self.scene.meshes[self.emitter.shape];
         let total = *self.cdf.last()?;
         let x = u_pos.x as f64 * total;
-        let t = self.cdf.partition_point(|&c| c <= x).min(self.cdf.len() - 1);
+        let t = self
+            .cdf
+            .partition_point(|&c| c <= x)
+            .min(self.cdf.len() - 1);
         let lo = if t == 0 { 0.0 } else { self.cdf[t - 1] };
         let width = self.cdf[t] - lo;
         // Reuse the part of u_pos.x within the chosen triangle.

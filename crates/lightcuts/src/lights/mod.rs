@@ -9,7 +9,9 @@ mod point_light;
 pub mod vpl;
 
 pub use conversion::{from_scene, LightOptions, DEFAULT_VPL_MIN_DISTANCE};
-pub use point_light::{clamped_geometry, DirectionalLight, Geometry, Incident, OmniLight, OrientedLight};
+pub use point_light::{
+    clamped_geometry, DirectionalLight, Geometry, Incident, OmniLight, OrientedLight,
+};
 
 /// All point lights of a scene, one list per type (each type gets its own light tree).
 #[derive(Clone, Debug, Default)]

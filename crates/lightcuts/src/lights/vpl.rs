@@ -90,7 +90,14 @@ pub fn trace(scene: &Scene, opts: &VplOptions) -> Vec<OrientedLight> {
                 let e = cdf.partition_point(|&x| x <= u).min(srcs.len() - 1);
                 let lo = if e == 0 { 0.0 } else { cdf[e - 1] };
                 let p_e = ((cdf[e] - lo) / total) as f32;
-                trace_path(scene, srcs[e].as_ref(), p_e * opts.paths as f32, last, &mut rng, &mut out);
+                trace_path(
+                    scene,
+                    srcs[e].as_ref(),
+                    p_e * opts.paths as f32,
+                    last,
+                    &mut rng,
+                    &mut out,
+                );
             }
             out
         })
@@ -144,7 +151,11 @@ fn trace_path(
             let probe = bsdf.eval(hit.uv, wi, Vec3::new(0.0, 0.0, side));
             let rho = bsdf.diffuse_reflectance(hit.uv);
             if !probe.is_black() && !rho.is_black() {
-                let normal = if hit.ng.dot(wi_world) > 0.0 { hit.ng } else { -hit.ng };
+                let normal = if hit.ng.dot(wi_world) > 0.0 {
+                    hit.ng
+                } else {
+                    -hit.ng
+                };
                 let intensity = flux * rho * FRAC_1_PI;
                 if intensity.is_finite() {
                     out.push(OrientedLight {

@@ -78,20 +78,20 @@ pub(crate) fn prims(lights: &PointLights, kind: LightType) -> Vec<Prim> {
             })
             .collect(),
         LightType::Oriented | LightType::Indirect => if kind == LightType::Oriented {
-                &lights.oriented
-            } else {
-                &lights.indirect
-            }
-            .iter()
-            .enumerate()
-            .map(|(i, l)| Prim {
-                p: l.position,
-                n: l.normal.try_normalize().unwrap_or(Vec3::Z),
-                cos: 1.0,
-                intensity: l.intensity,
-                id: i as u32,
-            })
-            .collect(),
+            &lights.oriented
+        } else {
+            &lights.indirect
+        }
+        .iter()
+        .enumerate()
+        .map(|(i, l)| Prim {
+            p: l.position,
+            n: l.normal.try_normalize().unwrap_or(Vec3::Z),
+            cos: 1.0,
+            intensity: l.intensity,
+            id: i as u32,
+        })
+        .collect(),
         LightType::Directional => lights
             .directional
             .iter()

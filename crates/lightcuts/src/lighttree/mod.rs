@@ -168,7 +168,13 @@ impl LightTrees {
         self.iter().map(|t| t.bytes()).sum()
     }
     pub fn iter(&self) -> impl Iterator<Item = &LightTree> {
-        [&self.omni, &self.oriented, &self.directional, &self.indirect].into_iter()
+        [
+            &self.omni,
+            &self.oriented,
+            &self.directional,
+            &self.indirect,
+        ]
+        .into_iter()
     }
     pub fn get(&self, kind: LightType) -> &LightTree {
         match kind {

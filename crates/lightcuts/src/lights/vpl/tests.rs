@@ -19,15 +19,27 @@ fn closed_box(rho: f32, emitter: &str) -> Scene {
             {emitter}
         </scene>"#
     );
-    load_str(&xml, std::path::Path::new("."), &LoadOptions::default(), &Diagnostics::new(true))
-        .unwrap_or_else(|e| panic!("{e}"))
+    load_str(
+        &xml,
+        std::path::Path::new("."),
+        &LoadOptions::default(),
+        &Diagnostics::new(true),
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
 }
 
 const POINT: &str = r#"<emitter type="point"><point name="position" x="0.1" y="-0.2" z="0.3"/>
     <rgb name="intensity" value="2"/></emitter>"#;
 
 fn power(scene: &Scene, paths: usize, max_depth: i64, seed: u64) -> (usize, f64) {
-    let v = trace(scene, &VplOptions { paths, max_depth, seed });
+    let v = trace(
+        scene,
+        &VplOptions {
+            paths,
+            max_depth,
+            seed,
+        },
+    );
     (v.len(), total_power(&v).luminance() as f64)
 }
 
@@ -40,7 +52,10 @@ fn closed_box_power_is_the_geometric_series() {
         let expect: f64 = (1..=k).map(|i| phi * rho.powi(i as i32)).sum();
         let (_, got) = power(&scene, 40_000, max_depth, 3);
         let rel = (got - expect) / expect;
-        assert!(rel.abs() < 0.02, "rho {rho} max_depth {max_depth}: {got} vs {expect} ({rel:+.4})");
+        assert!(
+            rel.abs() < 0.02,
+            "rho {rho} max_depth {max_depth}: {got} vs {expect} ({rel:+.4})"
+        );
     }
 }
 
@@ -55,7 +70,11 @@ fn area_and_spot_emitters_deliver_their_power() {
     let phi = std::f64::consts::PI * 3.0 * 0.04;
     let (_, got) = power(&scene, 40_000, 3, 1);
     // One bounce: ρ Φ (the black light absorbs what comes back, but max_depth 3 stops first).
-    assert!((got / (0.5 * phi) - 1.0).abs() < 0.02, "{got} vs {}", 0.5 * phi);
+    assert!(
+        (got / (0.5 * phi) - 1.0).abs() < 0.02,
+        "{got} vs {}",
+        0.5 * phi
+    );
     // A spot with no transition (beam = cutoff): Φ = I · 2π (1 − cos θ_c).
     let spot = r#"<emitter type="spot"><float name="cutoff_angle" value="30"/>
         <float name="beam_width" value="30"/><rgb name="intensity" value="2"/>
@@ -63,7 +82,11 @@ fn area_and_spot_emitters_deliver_their_power() {
     let scene = closed_box(0.5, spot);
     let phi = 2.0 * 2.0 * std::f64::consts::PI * (1.0 - 30f64.to_radians().cos());
     let (_, got) = power(&scene, 40_000, 3, 1);
-    assert!((got / (0.5 * phi) - 1.0).abs() < 0.02, "{got} vs {}", 0.5 * phi);
+    assert!(
+        (got / (0.5 * phi) - 1.0).abs() < 0.02,
+        "{got} vs {}",
+        0.5 * phi
+    );
 }
 
 #[test]
@@ -81,10 +104,35 @@ fn max_depth_two_leaves_no_vpls_and_depth_limits_the_count() {
 #[test]
 fn deterministic_per_seed() {
     let scene = closed_box(0.5, POINT);
-    let a = trace(&scene, &VplOptions { paths: 3000, max_depth: -1, seed: 9 });
-    let b = trace(&scene, &VplOptions { paths: 3000, max_depth: -1, seed: 9 });
-    let c = trace(&scene, &VplOptions { paths: 3000, max_depth: -1, seed: 10 });
-    let key = |v: &[OrientedLight]| v.iter().map(|l| (l.position.to_array(), l.intensity.sum())).collect::<Vec<_>>();
+    let a = trace(
+        &scene,
+        &VplOptions {
+            paths: 3000,
+            max_depth: -1,
+            seed: 9,
+        },
+    );
+    let b = trace(
+        &scene,
+        &VplOptions {
+            paths: 3000,
+            max_depth: -1,
+            seed: 9,
+        },
+    );
+    let c = trace(
+        &scene,
+        &VplOptions {
+            paths: 3000,
+            max_depth: -1,
+            seed: 10,
+        },
+    );
+    let key = |v: &[OrientedLight]| {
+        v.iter()
+            .map(|l| (l.position.to_array(), l.intensity.sum()))
+            .collect::<Vec<_>>()
+    };
     assert_eq!(key(&a), key(&b));
     assert_ne!(key(&a), key(&c));
 }
@@ -93,7 +141,14 @@ fn deterministic_per_seed() {
 fn vpls_face_the_side_the_particle_came_from() {
     // Light inside the cube: every VPL's normal points inwards (towards the centre).
     let scene = closed_box(0.5, POINT);
-    for l in trace(&scene, &VplOptions { paths: 2000, max_depth: -1, seed: 1 }) {
+    for l in trace(
+        &scene,
+        &VplOptions {
+            paths: 2000,
+            max_depth: -1,
+            seed: 1,
+        },
+    ) {
         assert!(l.normal.dot(-l.position) > 0.0, "{l:?}");
     }
     // A one-sided diffuse box lit from inside reflects nothing (its front faces outwards).
