@@ -70,7 +70,7 @@ pub fn cos_bound_z(b: &Bounds3) -> f32 {
 /// node.bounds − x for omni/oriented; node.bounds itself (unit directions) for directional.
 pub fn direction_box(kind: LightType, node: &LightNode, x: Vec3) -> Bounds3 {
     match kind {
-        LightType::Omni | LightType::Oriented => {
+        LightType::Omni | LightType::Oriented | LightType::Indirect => {
             if node.bounds.is_empty() {
                 Bounds3::EMPTY
             } else {
@@ -109,16 +109,30 @@ pub fn geometric_bound(kind: LightType, node: &LightNode, x: Vec3) -> f32 {
             }
             inv_dist2(node, x)
         }
-        LightType::Oriented => {
-            if node.bounds.is_empty() {
-                return 0.0;
-            }
-            let c = oriented_cos_bound(node, x);
-            if c <= 0.0 {
-                return 0.0;
-            }
-            c * inv_dist2(node, x)
-        }
+        // Without the clamp: also an upper bound on clamped VPLs (clamping only lowers G).
+        LightType::Oriented | LightType::Indirect => clamped_oriented_bound(node, x, 0.0),
+    }
+}
+
+/// Upper bound on the clamped G = max(0, cos φ) / max(d², min_dist2) of every oriented light
+/// in the node (min_dist2 = 0: the exact G): the cosine bound over 1 / max(d²_min, min_dist2),
+/// since every light's d² ≥ d²_min (distance from x to the box). Finite whenever min_dist2 > 0,
+/// even with x inside the box: a VPL cluster next to the receiver need not be refined to its
+/// leaves.
+pub fn clamped_oriented_bound(node: &LightNode, x: Vec3, min_dist2: f32) -> f32 {
+    if node.bounds.is_empty() {
+        return 0.0;
+    }
+    let c = oriented_cos_bound(node, x);
+    if c <= 0.0 {
+        return 0.0;
+    }
+    let d2 = node.bounds.distance_squared(x).max(min_dist2);
+    if d2 > 0.0 {
+        // Relative margin: the exact evaluation rounds its own d² differently.
+        c * (1.0 + 1e-6) / d2
+    } else {
+        f32::INFINITY
     }
 }
 
@@ -350,23 +364,40 @@ mod tests {
         (axis, c)
     }
 
+    /// 1 to 8 light positions around a random centre, their box, and a receiver: inside the
+    /// box, next to a light, or well away (by `case`).
+    fn random_cluster(rng: &mut Rng, case: usize) -> (Vec<Vec3>, Bounds3, Vec3) {
+        let n = 1 + (rng.next_u32() % 8) as usize;
+        let spread = [0.01f32, 0.5, 3.0][(rng.next_u32() % 3) as usize];
+        let centre = unit(rng) * 4.0 * rng.next_f32();
+        let positions: Vec<Vec3> = (0..n)
+            .map(|_| centre + unit(rng) * spread * rng.next_f32())
+            .collect();
+        let bounds = Bounds3::from_points(positions.iter().copied());
+        let x = match case % 3 {
+            0 => point_in(rng, &bounds) + unit(rng) * 1e-3,
+            1 => positions[0] + unit(rng) * 0.05 * rng.next_f32(),
+            _ => centre + unit(rng) * (0.5 + 8.0 * rng.next_f32()),
+        };
+        (positions, bounds, x)
+    }
+
+    /// `n` unit normals clustered around a random direction (tight to nearly arbitrary).
+    fn random_normals(rng: &mut Rng, n: usize) -> Vec<Vec3> {
+        let base = unit(rng);
+        let jitter = [0.0f32, 0.2, 1.0, 3.0][(rng.next_u32() % 4) as usize];
+        (0..n)
+            .map(|_| (base + unit(rng) * jitter * rng.next_f32()).normalize())
+            .collect()
+    }
+
     #[test]
     fn geometric_bound_holds_for_random_nodes_of_each_type() {
         let mut rng = Rng::new(42, 2);
         let mut nonzero_oriented = 0;
         for case in 0..6_000 {
-            let n = 1 + (rng.next_u32() % 8) as usize;
-            let spread = [0.01f32, 0.5, 3.0][(rng.next_u32() % 3) as usize];
-            let centre = unit(&mut rng) * 4.0 * rng.next_f32();
-            let positions: Vec<Vec3> = (0..n)
-                .map(|_| centre + unit(&mut rng) * spread * rng.next_f32())
-                .collect();
-            let bounds = Bounds3::from_points(positions.iter().copied());
-            // Receivers near, far, and inside the box.
-            let x = match case % 3 {
-                0 => point_in(&mut rng, &bounds) + unit(&mut rng) * 1e-3,
-                _ => centre + unit(&mut rng) * (0.5 + 8.0 * rng.next_f32()),
-            };
+            let (positions, bounds, x) = random_cluster(&mut rng, case);
+            let n = positions.len();
             // Omni (some spots).
             let nd = node(bounds, Vec3::ZERO, 1.0);
             let g = geometric_bound(LightType::Omni, &nd, x);
@@ -384,11 +415,7 @@ mod tests {
                 }
             }
             // Oriented: normals clustered around a random direction.
-            let base = unit(&mut rng);
-            let jitter = [0.0f32, 0.2, 1.0, 3.0][(rng.next_u32() % 4) as usize];
-            let normals: Vec<Vec3> = (0..n)
-                .map(|_| (base + unit(&mut rng) * jitter * rng.next_f32()).normalize())
-                .collect();
+            let normals = random_normals(&mut rng, n);
             let (axis, cc) = cover(&normals);
             let nd = node(bounds, axis, cc);
             let g = geometric_bound(LightType::Oriented, &nd, x);
@@ -552,5 +579,45 @@ mod tests {
         // Omni direction box is the shifted position box.
         let db = direction_box(LightType::Omni, &nd, Vec3::new(1.0, 0.0, 0.0));
         assert_eq!(db.min, Vec3::new(-1.0, 0.0, 1.0));
+    }
+
+    /// VPL clusters: the clamped bound is never below any light's clamped G, also for
+    /// receivers inside or right next to the box, where it stays finite (the point of the
+    /// clamp) and at most cos/min_dist2.
+    #[test]
+    fn clamped_oriented_bound_holds_and_stays_finite() {
+        use crate::lights::clamped_geometry;
+        let mut rng = Rng::new(17, 4);
+        let mut clamped_cases = 0;
+        for case in 0..6_000 {
+            let (positions, bounds, x) = random_cluster(&mut rng, case);
+            let n = positions.len();
+            let min_d = [0.0f32, 1e-3, 0.05, 0.5][(rng.next_u32() % 4) as usize];
+            let min_d2 = min_d * min_d;
+            let normals = random_normals(&mut rng, n);
+            let (axis, cc) = cover(&normals);
+            let nd = node(bounds, axis, cc);
+            let g = clamped_oriented_bound(&nd, x, min_d2);
+            if min_d2 > 0.0 {
+                assert!(g.is_finite() && g <= (1.0 + 1e-5) / min_d2, "{g} {min_d2}");
+            }
+            for (&p, &nrm) in positions.iter().zip(&normals) {
+                let l = OrientedLight {
+                    position: p,
+                    normal: nrm,
+                    intensity: Rgb::ONE,
+                };
+                if let Some((geom, unclamped)) = clamped_geometry(&l, x, min_d2) {
+                    assert!(geom.g <= unclamped);
+                    clamped_cases += (geom.g < unclamped) as usize;
+                    assert!(
+                        geom.g <= g,
+                        "{x:?} {bounds:?} cone {axis:?} {cc} min_d {min_d}: {} > {g}",
+                        geom.g
+                    );
+                }
+            }
+        }
+        assert!(clamped_cases > 1_000, "{clamped_cases}");
     }
 }

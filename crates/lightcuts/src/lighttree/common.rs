@@ -77,18 +77,21 @@ pub(crate) fn prims(lights: &PointLights, kind: LightType) -> Vec<Prim> {
                 }
             })
             .collect(),
-        LightType::Oriented => lights
-            .oriented
-            .iter()
-            .enumerate()
-            .map(|(i, l)| Prim {
-                p: l.position,
-                n: l.normal.try_normalize().unwrap_or(Vec3::Z),
-                cos: 1.0,
-                intensity: l.intensity,
-                id: i as u32,
-            })
-            .collect(),
+        LightType::Oriented | LightType::Indirect => if kind == LightType::Oriented {
+            &lights.oriented
+        } else {
+            &lights.indirect
+        }
+        .iter()
+        .enumerate()
+        .map(|(i, l)| Prim {
+            p: l.position,
+            n: l.normal.try_normalize().unwrap_or(Vec3::Z),
+            cos: 1.0,
+            intensity: l.intensity,
+            id: i as u32,
+        })
+        .collect(),
         LightType::Directional => lights
             .directional
             .iter()
