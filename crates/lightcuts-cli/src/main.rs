@@ -447,6 +447,7 @@ fn cmd_info(a: InfoArgs) -> Result<()> {
             lightcuts::emitters::Emitter::Point(_) => "point",
             lightcuts::emitters::Emitter::Spot(_) => "spot",
             lightcuts::emitters::Emitter::Directional(_) => "directional",
+            lightcuts::emitters::Emitter::SunSky(_) => "sunsky",
         };
         *kinds.entry(k).or_default() += 1;
     }

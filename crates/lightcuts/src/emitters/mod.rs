@@ -6,11 +6,13 @@ mod area;
 mod directional;
 mod point;
 mod spot;
+pub mod sunsky;
 
 pub use area::AreaEmitter;
 pub use directional::DirectionalEmitter;
 pub use point::PointEmitter;
 pub use spot::{SpotEmitter, SpotProfile};
+pub use sunsky::SunSky;
 
 use crate::error::{Diagnostics, Result};
 use crate::scene_description::Plugin;
@@ -21,10 +23,12 @@ pub enum Emitter {
     Point(PointEmitter),
     Spot(SpotEmitter),
     Directional(DirectionalEmitter),
+    /// Sun (directional lights) and sky (a lat-long image for the environment light).
+    SunSky(SunSky),
 }
 
 /// Emitter plugins that later stages will support; loading a scene with them warns and skips.
-const NOT_YET_SUPPORTED: &[&str] = &["envmap", "constant", "sunsky", "sky", "sun", "projector"];
+const NOT_YET_SUPPORTED: &[&str] = &["envmap", "constant", "projector"];
 
 /// Builds a free-standing (non-area) emitter. `Ok(None)` after a warning for kinds we skip.
 pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Option<Emitter>> {
@@ -32,6 +36,7 @@ pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Option<Emitter
         "point" => Emitter::Point(PointEmitter::from_plugin(plugin)?),
         "spot" => Emitter::Spot(SpotEmitter::from_plugin(plugin, diag)?),
         "directional" => Emitter::Directional(DirectionalEmitter::from_plugin(plugin)?),
+        "sunsky" | "sun" | "sky" => Emitter::SunSky(SunSky::from_plugin(plugin, diag)?),
         "area" => {
             return Err(plugin.error("an area emitter must be nested inside a <shape>"));
         }

@@ -48,6 +48,10 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
                 intensity: d.irradiance,
             }),
             Emitter::Area(a) => areas.push(a),
+            // The sky goes through the environment light (its lat-long image); the sun is here.
+            Emitter::SunSky(s) => lights
+                .directional
+                .extend(s.sun_lights(crate::emitters::sunsky::SUN_LIGHTS)),
         }
     }
     let powers: Vec<f64> = areas
