@@ -3,6 +3,7 @@
 
 mod generate;
 mod interrupt;
+mod sky;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -40,6 +41,8 @@ enum Command {
     Info(InfoArgs),
     /// Write a benchmark scene (Mitsuba 3 XML) lit by N generated lights.
     Generate(generate::GenerateArgs),
+    /// Write a sun-and-sky's sky (no sun) as a lat-long EXR in Mitsuba's envmap layout.
+    Sky(sky::SkyArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -201,6 +204,7 @@ fn main() -> ExitCode {
         Command::Compare(a) => cmd_compare(a),
         Command::Info(a) => cmd_info(a),
         Command::Generate(a) => generate::cmd_generate(a),
+        Command::Sky(a) => sky::cmd_sky(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
