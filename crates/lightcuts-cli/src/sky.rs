@@ -115,7 +115,7 @@ fn from_scene(path: &std::path::Path) -> Result<SunSky> {
     s.emitters
         .into_iter()
         .find_map(|e| match e {
-            Emitter::SunSky(s) if s.params().sky_scale > 0.0 => Some(s),
+            Emitter::SunSky(s) if s.params().sky_scale > 0.0 => Some(*s),
             _ => None,
         })
         .ok_or_else(|| Error::format(path, "the scene has no sunsky or sky emitter with a sky"))
@@ -128,7 +128,11 @@ pub fn cmd_sky(a: SkyArgs) -> Result<()> {
     };
     let (w, h) = (a.width, a.width / 2 + 1);
     let img = sky.sky_latlong(w, h);
-    film::write_image(&a.output, &film::Image::from_rgb(w as usize, h as usize, &img.texels), 0.0)?;
+    film::write_image(
+        &a.output,
+        &film::Image::from_rgb(w as usize, h as usize, &img.texels),
+        0.0,
+    )?;
     match sky.sun() {
         Some(sun) => eprintln!(
             "{}: {w}×{h} sky; sun (not in the image) towards ({:.5}, {:.5}, {:.5}), irradiance ({:.4}, {:.4}, {:.4})",

@@ -18,7 +18,16 @@ fn sky_exr_matches_library_sky() {
     let dir = out_dir("elev");
     let out = dir.join("sky.exr");
     let r = Command::new(env!("CARGO_BIN_EXE_lightcuts"))
-        .args(["sky", "--y-up", "--sun-elevation", "30", "--sun-azimuth", "180", "--turbidity", "4"])
+        .args([
+            "sky",
+            "--y-up",
+            "--sun-elevation",
+            "30",
+            "--sun-azimuth",
+            "180",
+            "--turbidity",
+            "4",
+        ])
         .args(["--width", "64", "-o"])
         .arg(&out)
         .output()
@@ -40,7 +49,10 @@ fn sky_exr_matches_library_sky() {
         let want = sky.sky_radiance(latlong::pixel_direction(x, y, 64, 33));
         let got = rgb[(y * 64 + x) as usize];
         for c in 0..3 {
-            assert!((got.0[c] - want.0[c]).abs() <= 1e-5 * want.0[c].max(1e-3), "{x},{y}");
+            assert!(
+                (got.0[c] - want.0[c]).abs() <= 1e-5 * want.0[c].max(1e-3),
+                "{x},{y}"
+            );
         }
         assert!(want.luminance() > 0.0);
     }
@@ -51,7 +63,8 @@ fn sky_exr_matches_library_sky() {
 #[test]
 fn sky_from_scene_and_bad_input() {
     let dir = out_dir("scene");
-    let scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/sky-check/scene_sunsky.xml");
+    let scene =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/sky-check/scene_sunsky.xml");
     let out = dir.join("sky.exr");
     let r = Command::new(env!("CARGO_BIN_EXE_lightcuts"))
         .args(["sky", "--width", "32", "--scene"])
@@ -64,7 +77,11 @@ fn sky_from_scene_and_bad_input() {
     assert!(out.is_file());
     // A scene without a sky is refused by name.
     let bad = dir.join("nosky.xml");
-    std::fs::write(&bad, r#"<scene version="3.0.0"><sensor type="perspective"/></scene>"#).unwrap();
+    std::fs::write(
+        &bad,
+        r#"<scene version="3.0.0"><sensor type="perspective"/></scene>"#,
+    )
+    .unwrap();
     let r = Command::new(env!("CARGO_BIN_EXE_lightcuts"))
         .args(["sky", "--scene"])
         .arg(&bad)
@@ -73,6 +90,9 @@ fn sky_from_scene_and_bad_input() {
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&r.stderr);
-    assert!(!r.status.success() && err.contains("nosky.xml") && err.contains("sky"), "{err}");
+    assert!(
+        !r.status.success() && err.contains("nosky.xml") && err.contains("sky"),
+        "{err}"
+    );
     assert!(!dir.join("x.exr").exists());
 }

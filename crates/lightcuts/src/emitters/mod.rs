@@ -24,7 +24,7 @@ pub enum Emitter {
     Spot(SpotEmitter),
     Directional(DirectionalEmitter),
     /// Sun (directional lights) and sky (a lat-long image for the environment light).
-    SunSky(SunSky),
+    SunSky(Box<SunSky>),
 }
 
 /// Emitter plugins that later stages will support; loading a scene with them warns and skips.
@@ -36,7 +36,7 @@ pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Option<Emitter
         "point" => Emitter::Point(PointEmitter::from_plugin(plugin)?),
         "spot" => Emitter::Spot(SpotEmitter::from_plugin(plugin, diag)?),
         "directional" => Emitter::Directional(DirectionalEmitter::from_plugin(plugin)?),
-        "sunsky" | "sun" | "sky" => Emitter::SunSky(SunSky::from_plugin(plugin, diag)?),
+        "sunsky" | "sun" | "sky" => Emitter::SunSky(Box::new(SunSky::from_plugin(plugin, diag)?)),
         "area" => {
             return Err(plugin.error("an area emitter must be nested inside a <shape>"));
         }

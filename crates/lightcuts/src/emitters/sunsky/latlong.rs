@@ -25,7 +25,10 @@ pub fn uv_direction(u: f64, v: f64) -> Vec3 {
 /// (u, v) ∈ [0, 1)² × [0, 1] of a unit direction.
 pub fn direction_uv(d: Vec3) -> (f64, f64) {
     let u = (d.x as f64).atan2(-d.z as f64) / std::f64::consts::TAU;
-    (u.rem_euclid(1.0), (d.y as f64).clamp(-1.0, 1.0).acos() / std::f64::consts::PI)
+    (
+        u.rem_euclid(1.0),
+        (d.y as f64).clamp(-1.0, 1.0).acos() / std::f64::consts::PI,
+    )
 }
 
 /// Solid angle a texel in row y stands for: rows are spaced π/(height − 1) apart with half rows
@@ -54,13 +57,11 @@ mod tests {
         let xi = |x: f64| (x as i64).rem_euclid(w as i64) as usize;
         let at = |x: usize, y: usize| img[y * w + x];
         let (xa, xb, ya) = (xi(x0), xi(x0 + 1.0), y0 as usize);
-        let mut out = [0.0; 2];
-        for c in 0..2 {
+        std::array::from_fn(|c| {
             let top = at(xa, ya)[c] * (1.0 - tx) + at(xb, ya)[c] * tx;
             let bot = at(xa, ya + 1)[c] * (1.0 - tx) + at(xb, ya + 1)[c] * tx;
-            out[c] = top * (1.0 - ty) + bot * ty;
-        }
-        out
+            top * (1.0 - ty) + bot * ty
+        })
     }
 
     /// An 8×4 image with texel (x, y) = (x + 1, y + 1, 1), evaluated by Mitsuba 3.9.1:
@@ -84,7 +85,10 @@ mod tests {
         for (d, want) in cases {
             let got = lookup(&img, w, h, d);
             for c in 0..2 {
-                assert!((got[c] - want[c]).abs() < 2e-3, "{d:?}: {got:?} vs {want:?}");
+                assert!(
+                    (got[c] - want[c]).abs() < 2e-3,
+                    "{d:?}: {got:?} vs {want:?}"
+                );
             }
         }
     }

@@ -122,13 +122,19 @@ impl SunSky {
             return Err(format!("sky_scale {} must be finite and ≥ 0", p.sky_scale));
         }
         if !(p.sun_aperture_deg > 0.0 && p.sun_aperture_deg < 180.0) {
-            return Err(format!("sun_aperture {} must be in ]0, 180[ degrees", p.sun_aperture_deg));
+            return Err(format!(
+                "sun_aperture {} must be in ]0, 180[ degrees",
+                p.sun_aperture_deg
+            ));
         }
         let sun_local = match p.sun {
             SunPosition::Direction(d) => p.to_world.inverse().vector(d),
             SunPosition::Time(t, loc) => {
                 if !(1..=12).contains(&t.month) || !(1..=31).contains(&t.day) {
-                    return Err(format!("date {}-{}-{} is not a valid date", t.year, t.month, t.day));
+                    return Err(format!(
+                        "date {}-{}-{} is not a valid date",
+                        t.year, t.month, t.day
+                    ));
                 }
                 if !(-90.0..=90.0).contains(&loc.latitude) || !loc.longitude.is_finite() {
                     return Err(format!(
@@ -136,8 +142,10 @@ impl SunSky {
                         loc.latitude, loc.longitude
                     ));
                 }
-                if !(t.hour.is_finite() && t.minute.is_finite() && t.second.is_finite())
-                    || !loc.timezone.is_finite()
+                if !(t.hour.is_finite()
+                    && t.minute.is_finite()
+                    && t.second.is_finite()
+                    && loc.timezone.is_finite())
                 {
                     return Err("time and timezone must be finite".into());
                 }
@@ -233,7 +241,11 @@ impl SunSky {
     /// Parameters read (so not reported as unused) but outside the Preetham model.
     fn warn_unmodelled(p: &Plugin, diag: &Diagnostics) -> Result<()> {
         let mut ignored = Vec::new();
-        if p.prop("albedo").is_some() || p.children.iter().any(|c| c.name.as_deref() == Some("albedo")) {
+        if p.prop("albedo").is_some()
+            || p.children
+                .iter()
+                .any(|c| c.name.as_deref() == Some("albedo"))
+        {
             ignored.push("albedo (the Preetham model has no ground albedo)");
         }
         if p.bool("complex_sun", false)? {
@@ -305,7 +317,11 @@ impl SunSky {
         let sun_zenith = (self.sun_local.z as f64).clamp(-1.0, 1.0).acos();
         let radiance = preetham::sun_radiance(self.params.turbidity, sun_zenith)
             * (self.params.sun_scale * area_ratio) as f32;
-        let direction = self.params.to_world.vector(self.sun_local).try_normalize()?;
+        let direction = self
+            .params
+            .to_world
+            .vector(self.sun_local)
+            .try_normalize()?;
         Some(Sun {
             direction,
             angular_radius: half,

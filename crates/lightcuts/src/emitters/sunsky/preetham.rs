@@ -112,11 +112,7 @@ impl PreethamSky {
     /// Luminance (kcd/m²) and chromaticity x, y of the sky at view zenith cosine `cos_theta`
     /// (≥ 0) and angle `gamma` from the sun.
     pub fn y_xy(&self, cos_theta: f64, gamma: f64) -> [f64; 3] {
-        let mut out = [0.0; 3];
-        for k in 0..3 {
-            out[k] = self.zenith_over_f0[k] * perez(&self.coeffs[k], cos_theta, gamma);
-        }
-        out
+        std::array::from_fn(|k| self.zenith_over_f0[k] * perez(&self.coeffs[k], cos_theta, gamma))
     }
 
     /// Linear sRGB radiance in the project's emission units (see [`CIE_Y_INTEGRAL`]).

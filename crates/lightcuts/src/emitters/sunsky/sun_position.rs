@@ -71,10 +71,10 @@ pub fn sun_zenith_azimuth(t: &DateTime, loc: &Location) -> (f64, f64) {
     let omega = 2.1429 - 0.001_039_459_4 * n;
     let mean_longitude = 4.895_063_0 + 0.017_202_791_698 * n;
     let anomaly = 6.240_060_0 + 0.017_201_969_9 * n;
-    let ecliptic_longitude = mean_longitude + 0.033_416_07 * anomaly.sin()
-        + 0.000_348_94 * (2.0 * anomaly).sin()
-        - 0.000_113_4
-        - 0.000_020_3 * omega.sin();
+    let ecliptic_longitude =
+        mean_longitude + 0.033_416_07 * anomaly.sin() + 0.000_348_94 * (2.0 * anomaly).sin()
+            - 0.000_113_4
+            - 0.000_020_3 * omega.sin();
     let obliquity = 0.409_092_8 - 6.2140e-9 * n + 0.000_039_6 * omega.cos();
 
     // Celestial coordinates.
@@ -196,7 +196,14 @@ mod tests {
         };
         let (zenith, azimuth) = sun_zenith_azimuth(&t, &loc);
         let elevation = 90.0 - zenith.to_degrees();
-        assert!((elevation - (90.0 - 51.4769)).abs() < 0.3, "elevation {elevation}");
-        assert!((azimuth.to_degrees() - 180.0).abs() < 1.0, "azimuth {}", azimuth.to_degrees());
+        assert!(
+            (elevation - (90.0 - 51.4769)).abs() < 0.3,
+            "elevation {elevation}"
+        );
+        assert!(
+            (azimuth.to_degrees() - 180.0).abs() < 1.0,
+            "azimuth {}",
+            azimuth.to_degrees()
+        );
     }
 }

@@ -40,7 +40,10 @@ fn sun_lights_carry_the_model_irradiance() {
             facing += l.intensity * (-l.direction).dot(sun.direction);
         }
         for c in 0..3 {
-            assert!((facing.0[c] / sun.irradiance.0[c] - 1.0).abs() < 2e-5, "k={k}");
+            assert!(
+                (facing.0[c] / sun.irradiance.0[c] - 1.0).abs() < 2e-5,
+                "k={k}"
+            );
         }
     }
 }
@@ -62,7 +65,11 @@ fn sun_irradiance_is_physical_and_aperture_independent() {
     let base = y_up_sky(60.0).sun().unwrap().irradiance;
     let wide = SunSky::new(SunSkyParams {
         sun_aperture_deg: 5.0,
-        sun: SunPosition::Direction(Vec3::new(0.0, 60f32.to_radians().sin(), -60f32.to_radians().cos())),
+        sun: SunPosition::Direction(Vec3::new(
+            0.0,
+            60f32.to_radians().sin(),
+            -60f32.to_radians().cos(),
+        )),
         to_world: z_to_y(),
         ..Default::default()
     })
@@ -92,7 +99,10 @@ fn sky_image_irradiance_and_symmetry() {
             let m = img.texel(w - 1 - x, y);
             let t = img.texel(x, y);
             for c in 0..3 {
-                assert!((m.0[c] - t.0[c]).abs() <= 1e-4 * t.0[c].abs().max(1e-3), "{x},{y}");
+                assert!(
+                    (m.0[c] - t.0[c]).abs() <= 1e-4 * t.0[c].abs().max(1e-3),
+                    "{x},{y}"
+                );
             }
         }
     }
@@ -118,8 +128,13 @@ fn sky_image_irradiance_and_symmetry() {
 fn load(xml: &str) -> (scene::Scene, Diagnostics) {
     let diag = Diagnostics::new(false);
     let xml = xml.replace("</scene>", r#"<sensor type="perspective"/></scene>"#);
-    let s = scene::load_str(&xml, Path::new("sky-test.xml"), &LoadOptions::default(), &diag)
-        .unwrap();
+    let s = scene::load_str(
+        &xml,
+        Path::new("sky-test.xml"),
+        &LoadOptions::default(),
+        &diag,
+    )
+    .unwrap();
     (s, diag)
 }
 
@@ -127,7 +142,7 @@ fn sunsky_of(s: &scene::Scene) -> &SunSky {
     s.emitters
         .iter()
         .find_map(|e| match e {
-            Emitter::SunSky(s) => Some(s),
+            Emitter::SunSky(s) => Some(s.as_ref()),
             _ => None,
         })
         .expect("a sunsky emitter")
@@ -137,10 +152,15 @@ fn sunsky_of(s: &scene::Scene) -> &SunSky {
 /// `sun_direction`), and its lights reach the point-light conversion.
 #[test]
 fn mitsuba3_sunsky_from_xml() {
-    let (s, diag) = load(r#"<scene version="3.0.0"><emitter type="sunsky"><float name="sky_scale" value="2"/></emitter></scene>"#);
+    let (s, diag) = load(
+        r#"<scene version="3.0.0"><emitter type="sunsky"><float name="sky_scale" value="2"/></emitter></scene>"#,
+    );
     let sky = sunsky_of(&s);
     let d = sky.sun().unwrap().direction;
-    assert!((d - Vec3::new(0.0513854, 0.691748, 0.720308)).length() < 2e-4, "{d:?}");
+    assert!(
+        (d - Vec3::new(0.0513854, 0.691748, 0.720308)).length() < 2e-4,
+        "{d:?}"
+    );
     assert_eq!(sky.params().sky_scale, 2.0);
     let lights = crate::lights::from_scene(&s, &Default::default());
     assert_eq!(lights.directional.len(), SUN_LIGHTS);
@@ -150,13 +170,17 @@ fn mitsuba3_sunsky_from_xml() {
 /// Mitsuba 0.6 forms: `sun` is the sun alone, `sky` the sky alone, both in 0.6's +Y-up frame.
 #[test]
 fn mitsuba06_sun_and_sky_from_xml() {
-    let (s, _) = load(r#"<scene version="0.6.0"><emitter type="sun"><vector name="sunDirection" x="0" y="1" z="1"/><float name="sunRadiusScale" value="2"/></emitter></scene>"#);
+    let (s, _) = load(
+        r#"<scene version="0.6.0"><emitter type="sun"><vector name="sunDirection" x="0" y="1" z="1"/><float name="sunRadiusScale" value="2"/></emitter></scene>"#,
+    );
     let sun = sunsky_of(&s).sun().unwrap();
     assert!((sun.direction - Vec3::new(0.0, 1.0, 1.0).normalize()).length() < 1e-5);
     assert!((sun.angular_radius - SUN_APERTURE_DEG.to_radians()).abs() < 1e-9);
     assert!(sunsky_of(&s).sky_radiance(Vec3::Y).is_black());
 
-    let (s, _) = load(r#"<scene version="0.6.0"><emitter type="sky"><float name="turbidity" value="4"/></emitter></scene>"#);
+    let (s, _) = load(
+        r#"<scene version="0.6.0"><emitter type="sky"><float name="turbidity" value="4"/></emitter></scene>"#,
+    );
     let sky = sunsky_of(&s);
     assert!(sky.sun().is_none());
     assert!(!sky.sky_radiance(Vec3::Y).is_black(), "0.6's zenith is +Y");
@@ -172,7 +196,10 @@ fn bad_parameters_name_the_element() {
         panic!("turbidity 11 accepted");
     };
     let err = err.to_string();
-    assert!(err.contains("bad.xml") && err.contains("sunsky") && err.contains("turbidity"), "{err}");
+    assert!(
+        err.contains("bad.xml") && err.contains("sunsky") && err.contains("turbidity"),
+        "{err}"
+    );
     let xml = r#"<scene version="3.0.0"><emitter type="sunsky"><integer name="month" value="13"/></emitter></scene>"#;
     assert!(scene::load_str(xml, Path::new("bad.xml"), &LoadOptions::default(), &diag).is_err());
 }
@@ -180,9 +207,14 @@ fn bad_parameters_name_the_element() {
 /// Night: Mitsuba emits nothing; we warn and give no lights.
 #[test]
 fn sun_below_horizon_emits_nothing() {
-    let (s, diag) = load(r#"<scene version="3.0.0"><emitter type="sunsky"><float name="hour" value="2"/></emitter></scene>"#);
+    let (s, diag) = load(
+        r#"<scene version="3.0.0"><emitter type="sunsky"><float name="hour" value="2"/></emitter></scene>"#,
+    );
     let sky = sunsky_of(&s);
     assert!(sky.sun().is_none() && sky.sun_lights(4).is_empty());
     assert!(sky.sky_latlong(16, 8).texels.iter().all(|t| t.is_black()));
-    assert!(diag.warnings().iter().any(|w| w.contains("below the horizon")));
+    assert!(diag
+        .warnings()
+        .iter()
+        .any(|w| w.contains("below the horizon")));
 }
