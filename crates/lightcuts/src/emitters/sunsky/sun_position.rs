@@ -125,6 +125,25 @@ pub fn sun_direction(t: &DateTime, loc: &Location) -> Vec3 {
 mod tests {
     use super::*;
 
+    fn date(year: i64, month: i64, day: i64, hour: f64, minute: f64) -> DateTime {
+        DateTime {
+            year,
+            month,
+            day,
+            hour,
+            minute,
+            second: 0.0,
+        }
+    }
+
+    fn place(latitude: f64, longitude: f64, timezone: f64) -> Location {
+        Location {
+            latitude,
+            longitude,
+            timezone,
+        }
+    }
+
     fn close(a: Vec3, b: Vec3, tol: f32) {
         assert!((a - b).length() < tol, "{a:?} vs {b:?}");
     }
@@ -138,37 +157,15 @@ mod tests {
             Vec3::new(0.0513854, 0.691748, 0.720308),
             2e-4,
         );
-        let london = Location {
-            latitude: 51.5,
-            longitude: -0.12,
-            timezone: 0.0,
-        };
-        let t = DateTime {
-            year: 2020,
-            month: 3,
-            day: 20,
-            hour: 12.0,
-            minute: 0.0,
-            second: 0.0,
-        };
+        let london = place(51.5, -0.12, 0.0);
+        let t = date(2020, 3, 20, 12.0, 0.0);
         close(
             sun_direction(&t, &london),
             Vec3::new(0.780706, -0.0340287, 0.623972),
             2e-4,
         );
-        let sydney = Location {
-            latitude: -33.87,
-            longitude: 151.21,
-            timezone: 10.0,
-        };
-        let t = DateTime {
-            year: 2021,
-            month: 12,
-            day: 21,
-            hour: 9.0,
-            minute: 30.0,
-            second: 0.0,
-        };
+        let sydney = place(-33.87, 151.21, 10.0);
+        let t = date(2021, 12, 21, 9.0, 30.0);
         close(
             sun_direction(&t, &sydney),
             Vec3::new(-0.0846322, -0.536337, 0.83975),
@@ -181,19 +178,8 @@ mod tests {
     /// that day, moves it by under 2.5° in azimuth).
     #[test]
     fn equinox_noon_at_greenwich() {
-        let loc = Location {
-            latitude: 51.4769,
-            longitude: 0.0,
-            timezone: 0.0,
-        };
-        let t = DateTime {
-            year: 2020,
-            month: 3,
-            day: 20,
-            hour: 12.0,
-            minute: 7.5,
-            second: 0.0,
-        };
+        let loc = place(51.4769, 0.0, 0.0);
+        let t = date(2020, 3, 20, 12.0, 7.5);
         let (zenith, azimuth) = sun_zenith_azimuth(&t, &loc);
         let elevation = 90.0 - zenith.to_degrees();
         assert!(
