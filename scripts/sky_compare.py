@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import subprocess
 import sys
 import tempfile
@@ -66,9 +67,12 @@ def lum(rgb: np.ndarray) -> np.ndarray:
 
 def compare(lc: str, turbidity: float, elev: float, width: int, tmp: Path) -> dict:
     exr = tmp / f"sky_{elev:g}.exr"
-    subprocess.run([lc, "sky", "--y-up", "--sun-elevation", str(elev), "--sun-azimuth", "180",
-                    "--turbidity", str(turbidity), "--width", str(width), "-o", str(exr)],
-                   check=True, capture_output=True)
+    run = subprocess.run([lc, "sky", "--y-up", "--sun-elevation", str(elev), "--sun-azimuth", "180",
+                          "--turbidity", str(turbidity), "--width", str(width), "-o", str(exr)],
+                         check=True, capture_output=True, text=True)
+    # `lightcuts sky` reports the sun's irradiance (on a surface facing it) on stderr.
+    m = re.search(r"irradiance \(([^)]*)\)", run.stderr)
+    sun_ours = [float(x) for x in m.group(1).split(",")] if m else None
     h = width // 2 + 1
     d, sa = grid_dirs(width, h)
     ours = np.array(mi.Bitmap(str(exr))).reshape(-1, 3).astype(np.float64)
@@ -79,6 +83,11 @@ def compare(lc: str, turbidity: float, elev: float, width: int, tmp: Path) -> di
     sky = mi.load_dict({"type": "sunsky", "sun_scale": 0.0, "turbidity": turbidity,
                         "sun_direction": mi.ScalarVector3f(world), "to_world": Y_UP})
     theirs = eval_emitter(sky, d)
+    # Mitsuba's sun: a uniform disk (complex_sun off) of radiance L over 0.5358 deg: E = L * omega.
+    sun = mi.load_dict({"type": "sunsky", "sky_scale": 0.0, "turbidity": turbidity,
+                        "sun_direction": mi.ScalarVector3f(world), "to_world": Y_UP})
+    omega = 2 * math.pi * (1 - math.cos(math.radians(0.5 * 0.5358)))
+    sun_theirs = (eval_emitter(sun, np.array([world]))[0] * omega).tolist()
     env = mi.load_dict({"type": "envmap", "filename": str(exr)})
     back = eval_emitter(env, d)
     up = d[:, 1] > 1e-6
@@ -96,6 +105,7 @@ def compare(lc: str, turbidity: float, elev: float, width: int, tmp: Path) -> di
         "horizontal_irradiance_ours": e_ours, "horizontal_irradiance_mitsuba": e_theirs,
         "irradiance_ratio": e_ours / e_theirs,
         "envmap_roundtrip_max_rel_err": float(rt),
+        "sun_irradiance_ours": sun_ours, "sun_irradiance_mitsuba": sun_theirs,
     }
 
 
@@ -133,7 +143,9 @@ def main() -> int:
                   f"RGB ratio ours/mitsuba {np.round(r['rgb_ratio_ours_over_mitsuba'], 3).tolist()}, "
                   f"E_h ours {r['horizontal_irradiance_ours']:.4f} mitsuba "
                   f"{r['horizontal_irradiance_mitsuba']:.4f} (ratio {r['irradiance_ratio']:.3f}), "
-                  f"envmap round trip max rel err {r['envmap_roundtrip_max_rel_err']:.2e}")
+                  f"envmap round trip max rel err {r['envmap_roundtrip_max_rel_err']:.2e}; "
+                  f"sun E ours {np.round(r['sun_irradiance_ours'], 4).tolist()} "
+                  f"mitsuba {np.round(r['sun_irradiance_mitsuba'], 4).tolist()}")
     if a.json:
         Path(a.json).write_text(json.dumps(rows, indent=2))
     return 0

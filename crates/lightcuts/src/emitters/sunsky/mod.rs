@@ -9,7 +9,12 @@
 //! - the sun's radiance is Preetham's transmittance (Rayleigh + aerosol, no ozone/water/gas
 //!   bands) applied to a 5772 K black body, a uniform disk (Mitsuba's default too; its
 //!   `complex_sun` limb darkening is not modelled);
-//! - `scripts/sky_compare.py` measures the difference against Mitsuba's own sky.
+//! - measured against Mitsuba 3.9.1's `sunsky` by `scripts/sky_compare.py --elevations
+//!   5,10,30,60,85` (T = 3, sun due south, 256×129 lat-long grid): our sky is brighter, its
+//!   horizontal irradiance 1.72, 1.51, 1.54, 1.66, 1.77 × Mitsuba's at sun elevations 5°, 10°,
+//!   30°, 60°, 85° (mean |ΔL|/L over the sky 0.54–0.71; Preetham's zenith luminance is known to
+//!   be high: Zotti, Wilkie, Purgathofer 2007); our sun's irradiance is within 8% of Mitsuba's
+//!   above 30° elevation, but 0.4–0.6 × at 5°–10° (Preetham's aerosol extinction at air mass ≈ 10).
 //!
 //! What is the same: the sun's position from date, time and place (the PSA algorithm,
 //! [`sun_position`], checked against Mitsuba's values), the sky frame (+Z up, +X south, +Y west
@@ -288,7 +293,9 @@ impl SunSky {
     }
 
     /// The sky (no sun) as a `width` × `height` lat-long linear-RGB radiance image in world
-    /// space, laid out as Mitsuba's `envmap` reads it ([`latlong`]).
+    /// space (`to_world` already applied: use it with an identity transform and scale 1), laid
+    /// out as Mitsuba's `envmap` reads it ([`latlong`]; rows on the poles, so a height of
+    /// width / 2 + 1 gives square texels).
     pub fn sky_latlong(&self, width: u32, height: u32) -> Image {
         let mut texels = Vec::with_capacity(width as usize * height as usize);
         for y in 0..height {
