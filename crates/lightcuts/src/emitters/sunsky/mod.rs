@@ -231,6 +231,17 @@ impl SunSky {
         };
         Self::warn_unmodelled(p, diag)?;
         let sky = SunSky::new(params).map_err(|m| p.error(m))?;
+        // Until the sky image is wired to the environment light (it is computed, see
+        // `sky_latlong`), only the sun reaches the point lights.
+        if sky.sky.is_some() && sky.params.sky_scale > 0.0 {
+            diag.warn_at(
+                &p.loc,
+                format!(
+                    "{}: the sky is not yet turned into lights; only the sun is rendered",
+                    p.describe()
+                ),
+            )?;
+        }
         if sky.sky.is_none() {
             diag.warn_at(
                 &p.loc,

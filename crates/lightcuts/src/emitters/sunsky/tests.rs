@@ -164,7 +164,8 @@ fn mitsuba3_sunsky_from_xml() {
     assert_eq!(sky.params().sky_scale, 2.0);
     let lights = crate::lights::from_scene(&s, &Default::default());
     assert_eq!(lights.directional.len(), SUN_LIGHTS);
-    assert!(diag.warnings().is_empty(), "{:?}", diag.warnings());
+    let w = diag.warnings();
+    assert!(w.len() == 1 && w[0].contains("sky is not yet turned into lights"), "{w:?}");
 }
 
 /// Mitsuba 0.6 forms: `sun` is the sun alone, `sky` the sky alone, both in 0.6's +Y-up frame.
