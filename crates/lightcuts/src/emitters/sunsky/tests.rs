@@ -165,7 +165,10 @@ fn mitsuba3_sunsky_from_xml() {
     let lights = crate::lights::from_scene(&s, &Default::default());
     assert_eq!(lights.directional.len(), SUN_LIGHTS);
     let w = diag.warnings();
-    assert!(w.len() == 1 && w[0].contains("sky is not yet turned into lights"), "{w:?}");
+    assert!(
+        w.len() == 1 && w[0].contains("sky is not yet turned into lights"),
+        "{w:?}"
+    );
 }
 
 /// Mitsuba 0.6 forms: `sun` is the sun alone, `sky` the sky alone, both in 0.6's +Y-up frame.
