@@ -105,7 +105,8 @@ pub struct SunSky {
 }
 
 /// Mitsuba 0.6's sky frame in terms of Mitsuba 3's: 0.6 puts the zenith on +Y and the sun at
-/// (sin φ sin θ, cos θ, −cos φ sin θ) for azimuth φ from north, i.e. 3's (x, y, z) ↦ (−y, z, x).
+/// (sin φ sin θ, cos θ, −cos φ sin θ) for azimuth φ from north (its `toSphere` in `sun.h`, with
+/// the PSA azimuth not shifted by π), i.e. 3's (x, y, z) ↦ (−y, z, x).
 fn legacy_frame() -> Transform {
     Transform::new(Mat4::from_mat3(Mat3::from_cols(Vec3::Z, -Vec3::X, Vec3::Y)))
 }
