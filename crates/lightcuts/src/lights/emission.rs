@@ -42,10 +42,17 @@ pub fn sources(scene: &Scene) -> Vec<Box<dyn EmissionSampler + '_>> {
             }
             Emitter::Point(p) => out.push(Box::new(PointSource(p))),
             Emitter::Spot(s) => out.push(Box::new(SpotSource(s))),
-            Emitter::Directional(d) => out.push(Box::new(DistantSource {
-                emitter: d,
-                bounds: scene.bounds,
-            })),
+            Emitter::Directional(d) => out.push(Box::new(DistantSource::new(d, scene.bounds))),
+            // The sun as the same directional lights that light the scene directly.
+            Emitter::SunSky(s) => {
+                for l in s.sun_lights(crate::emitters::sunsky::SUN_LIGHTS) {
+                    out.push(Box::new(DistantSource {
+                        direction: l.direction,
+                        irradiance: l.intensity,
+                        bounds: scene.bounds,
+                    }));
+                }
+            }
         }
     }
     out.retain(|s| s.power().luminance() > 0.0 && s.power().is_finite());
@@ -189,30 +196,37 @@ impl EmissionSampler for SpotSource<'_> {
     }
 }
 
-/// A directional light: parallel rays from [`distant_origin`], flux = E · disk area.
-struct DistantSource<'a> {
-    emitter: &'a DirectionalEmitter,
+/// A directional light (a `directional` emitter, or one of the sun's): parallel rays from
+/// [`distant_origin`], flux = E · disk area.
+struct DistantSource {
+    /// Where the light travels.
+    direction: Vec3,
+    irradiance: Rgb,
     bounds: Bounds3,
 }
 
-impl DistantSource<'_> {
-    fn dir(&self) -> Option<Vec3> {
-        self.emitter.direction.try_normalize()
+impl DistantSource {
+    fn new(d: &DirectionalEmitter, bounds: Bounds3) -> Self {
+        DistantSource {
+            direction: d.direction,
+            irradiance: d.irradiance,
+            bounds,
+        }
     }
 }
 
-impl EmissionSampler for DistantSource<'_> {
+impl EmissionSampler for DistantSource {
     fn power(&self) -> Rgb {
         let (_, area) = distant_origin(&self.bounds, Vec3::Z, Vec2::ZERO);
-        self.emitter.irradiance * area
+        self.irradiance * area
     }
     fn sample(&self, u_pos: Vec2, _u_dir: Vec2) -> Option<EmissionRay> {
-        let dir = self.dir()?;
+        let dir = self.direction.try_normalize()?;
         let (origin, area) = distant_origin(&self.bounds, dir, u_pos);
         Some(EmissionRay {
             origin,
             dir,
-            flux: self.emitter.irradiance * area,
+            flux: self.irradiance * area,
         })
     }
 }
