@@ -91,6 +91,9 @@ struct SceneArgs {
     /// Oriented point lights that area emitters are split into (shared ∝ power).
     #[arg(long, default_value_t = 4096)]
     area_samples: usize,
+    /// Directional point lights that an environment map (`envmap`, `constant`) is split into.
+    #[arg(long, default_value_t = lightcuts::lights::LightOptions::default().env_lights)]
+    env_lights: usize,
     /// Treat every warning (unknown plugin, unused property, ...) as an error.
     #[arg(long)]
     strict: bool,
@@ -234,6 +237,7 @@ fn load(
 fn light_options(a: &SceneArgs, seed: u64) -> LightOptions {
     LightOptions {
         area_samples: a.area_samples,
+        env_lights: a.env_lights,
         seed,
     }
 }
@@ -447,6 +451,7 @@ fn cmd_info(a: InfoArgs) -> Result<()> {
             lightcuts::emitters::Emitter::Point(_) => "point",
             lightcuts::emitters::Emitter::Spot(_) => "spot",
             lightcuts::emitters::Emitter::Directional(_) => "directional",
+            lightcuts::emitters::Emitter::Environment(_) => "environment",
         };
         *kinds.entry(k).or_default() += 1;
     }

@@ -42,7 +42,9 @@ mod tests {
                 assert!(e.contains(&p.display().to_string()), "{e}");
             }
         }
-        let e = read_to_string(Path::new("/nonexistent/x.xml")).unwrap_err().to_string();
+        let e = read_to_string(Path::new("/nonexistent/x.xml"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("/nonexistent/x.xml"), "{e}");
     }
 }

@@ -40,6 +40,7 @@ fn check(name: &str, body: &str, dir: &Path) {
         &LightOptions {
             area_samples: 64,
             seed: 1,
+            ..Default::default()
         },
     );
     let opts = RenderOptions {

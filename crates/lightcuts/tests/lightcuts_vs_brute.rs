@@ -71,6 +71,7 @@ fn lightcuts_match_brute_force_on_all_light_types_and_glossy_materials() {
         &LightOptions {
             area_samples: 400,
             seed: 0,
+            ..Default::default()
         },
     );
     assert!(
@@ -146,6 +147,7 @@ fn every_cut_error_is_within_its_bounds() {
         &LightOptions {
             area_samples: 400,
             seed: 0,
+            ..Default::default()
         },
     );
     let trees = LightTrees::build(

@@ -3,12 +3,16 @@
 //! radiance an eye ray sees when it hits an area emitter.
 
 mod area;
+mod constant;
 mod directional;
+mod environment;
+mod envmap;
 mod point;
 mod spot;
 
 pub use area::AreaEmitter;
 pub use directional::DirectionalEmitter;
+pub use environment::{direction_to_uv, uv_to_direction, Environment};
 pub use point::PointEmitter;
 pub use spot::{SpotEmitter, SpotProfile};
 
@@ -21,10 +25,12 @@ pub enum Emitter {
     Point(PointEmitter),
     Spot(SpotEmitter),
     Directional(DirectionalEmitter),
+    /// `envmap` or `constant`: at most one per scene, as in Mitsuba.
+    Environment(Environment),
 }
 
 /// Emitter plugins that later stages will support; loading a scene with them warns and skips.
-const NOT_YET_SUPPORTED: &[&str] = &["envmap", "constant", "sunsky", "sky", "sun", "projector"];
+const NOT_YET_SUPPORTED: &[&str] = &["sunsky", "sky", "sun", "projector"];
 
 /// Builds a free-standing (non-area) emitter. `Ok(None)` after a warning for kinds we skip.
 pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Option<Emitter>> {
@@ -32,6 +38,8 @@ pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Option<Emitter
         "point" => Emitter::Point(PointEmitter::from_plugin(plugin)?),
         "spot" => Emitter::Spot(SpotEmitter::from_plugin(plugin, diag)?),
         "directional" => Emitter::Directional(DirectionalEmitter::from_plugin(plugin)?),
+        "envmap" => Emitter::Environment(envmap::from_plugin(plugin, diag)?),
+        "constant" => Emitter::Environment(constant::from_plugin(plugin)?),
         "area" => {
             return Err(plugin.error("an area emitter must be nested inside a <shape>"));
         }

@@ -1,4 +1,5 @@
-//! The eye path: camera ray → delta surfaces → first non-specular surface.
+//! The eye path: camera ray → delta surfaces → first non-specular surface (or out of the
+//! scene, into the environment).
 
 use crate::color::Rgb;
 use crate::math::sampling::Rng;
@@ -80,12 +81,18 @@ fn emission(scene: &Scene, s: &SurfaceHit, to_view: Vec3) -> Rgb {
     }
 }
 
+/// Radiance along a ray that leaves the scene: the environment, if there is one.
+fn escaped(scene: &Scene, dir: Vec3) -> Rgb {
+    scene.environment().map_or(Rgb::ZERO, |env| env.eval(dir))
+}
+
 /// Follows an eye ray (unit direction) to its first non-specular surface.
 pub fn trace_eye(scene: &Scene, mut ray: Ray, mut t_max: f32, rng: &mut Rng) -> EyeVertex {
     let mut out = EyeVertex::default();
     let mut weight = Rgb::ONE;
     for _ in 0..MAX_SPECULAR_CHAIN {
         let Some(s) = surface(scene, &ray, t_max) else {
+            out.emitted += weight * escaped(scene, ray.d);
             break;
         };
         let to_view_world = -ray.d;
@@ -132,9 +139,12 @@ pub fn trace_eye(scene: &Scene, mut ray: Ray, mut t_max: f32, rng: &mut Rng) -> 
         if let Some((wi, w)) = bsdf.sample_delta(s.uv, to_view, rng.next_2d()) {
             let d = frame.to_world(wi).normalize();
             let r = Ray::new(offset_origin(s.p, s.ng, d), d);
-            if let Some(s2) = surface(scene, &r, f32::INFINITY) {
-                out.emitted += weight * w * emission(scene, &s2, -d);
-            }
+            out.emitted += weight
+                * w
+                * match surface(scene, &r, f32::INFINITY) {
+                    Some(s2) => emission(scene, &s2, -d),
+                    None => escaped(scene, d),
+                };
         }
         out.shading = Some(sp);
         break;

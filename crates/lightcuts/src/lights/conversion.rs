@@ -4,11 +4,12 @@
 //! oriented lights: the sample budget is shared between emitters in proportion to their power
 //! (area × mean radiance), and each emitter's samples are stratified over its surface
 //! (a stratified coordinate picks the triangle by area and one barycentric axis, a radical
-//! inverse the other), each carrying I = L_e · A / n.
+//! inverse the other), each carrying I = L_e · A / n. Environments become directional
+//! lights (`environment.rs`).
 
 use super::{DirectionalLight, OmniLight, OrientedLight, PointLights};
 use crate::emitters::{AreaEmitter, Emitter};
-use crate::math::sampling::{square_to_triangle, Rng};
+use crate::math::sampling::{radical_inverse_2, square_to_triangle, Rng};
 use crate::math::Vec2;
 use crate::scene::Scene;
 
@@ -16,6 +17,8 @@ use crate::scene::Scene;
 pub struct LightOptions {
     /// Oriented lights shared by all area emitters (each emitter gets at least one).
     pub area_samples: usize,
+    /// Directional lights an environment map is split into.
+    pub env_lights: usize,
     pub seed: u64,
 }
 
@@ -23,6 +26,7 @@ impl Default for LightOptions {
     fn default() -> Self {
         LightOptions {
             area_samples: 4096,
+            env_lights: 4096,
             seed: 0,
         }
     }
@@ -48,6 +52,12 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
                 intensity: d.irradiance,
             }),
             Emitter::Area(a) => areas.push(a),
+            Emitter::Environment(env) => super::environment::sample_environment(
+                env,
+                opts.env_lights,
+                opts.seed ^ 0xe471_e4f1,
+                &mut lights.directional,
+            ),
         }
     }
     let powers: Vec<f64> = areas
@@ -98,11 +108,6 @@ fn allocate(powers: &[f64], total: usize) -> Vec<usize> {
         counts[i] += 1;
     }
     counts
-}
-
-fn radical_inverse_2(mut i: u32) -> f32 {
-    i = i.reverse_bits();
-    (i >> 8) as f32 * (1.0 / 16_777_216.0)
 }
 
 fn sample_area(scene: &Scene, a: &AreaEmitter, n: usize, seed: u64, out: &mut Vec<OrientedLight>) {
@@ -163,11 +168,5 @@ mod tests {
         assert_eq!(c.iter().sum::<usize>(), 10);
         assert!(c[1] >= 1);
         assert_eq!(allocate(&[0.0], 10), vec![0]);
-    }
-    #[test]
-    fn radical_inverse_is_van_der_corput() {
-        assert_eq!(radical_inverse_2(1), 0.5);
-        assert_eq!(radical_inverse_2(2), 0.25);
-        assert_eq!(radical_inverse_2(3), 0.75);
     }
 }

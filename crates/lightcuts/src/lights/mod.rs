@@ -4,6 +4,7 @@
 //! integrators and light trees read them.
 
 mod conversion;
+mod environment;
 mod point_light;
 
 pub use conversion::{from_scene, LightOptions};

@@ -2,6 +2,7 @@
 //! transforms and orthonormal frames.
 
 mod bounds;
+pub mod distribution;
 mod frame;
 pub mod sampling;
 mod transform;

@@ -45,6 +45,11 @@ pub fn hash64(mut x: u64) -> u64 {
     x ^ (x >> 31)
 }
 
+/// The base-2 radical inverse (van der Corput) of `i`, in [0, 1).
+pub fn radical_inverse_2(i: u32) -> f32 {
+    (i.reverse_bits() >> 8) as f32 * (1.0 / 16_777_216.0)
+}
+
 /// Sample `i` of an `n`-point jittered grid (n rounded to a near-square grid by the caller).
 pub fn stratified_2d(i: u32, nx: u32, ny: u32, jitter: Vec2) -> Vec2 {
     let x = i % nx;
@@ -101,6 +106,12 @@ pub fn square_to_cosine_hemisphere(u: Vec2) -> Vec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[test]
+    fn radical_inverse_is_van_der_corput() {
+        assert_eq!(radical_inverse_2(1), 0.5);
+        assert_eq!(radical_inverse_2(2), 0.25);
+        assert_eq!(radical_inverse_2(3), 0.75);
+    }
     #[test]
     fn rng_is_deterministic_and_uniform() {
         let mut a = Rng::new(7, 3);

@@ -98,6 +98,13 @@ fn build<'a>(
             "emitter" => {
                 // Skipped emitters were already warned about: no "unused property" noise.
                 if let Some(e) = emitters::from_plugin(p, diag)? {
+                    let is_env = |e: &Emitter| matches!(e, Emitter::Environment(_));
+                    if is_env(&e) && b.emitters.iter().any(is_env) {
+                        // Mitsuba refuses such scenes too.
+                        return Err(
+                            p.error("only one environment emitter can be specified per scene")
+                        );
+                    }
                     b.consumed.push(p);
                     b.emitters.push(e);
                 }

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 
 use crate::accel::Accel;
 use crate::bsdfs::Bsdf;
-use crate::emitters::Emitter;
+use crate::emitters::{Emitter, Environment};
 use crate::film::RFilter;
 use crate::math::Bounds3;
 use crate::sensors::Camera;
@@ -68,6 +68,13 @@ pub struct Scene {
 impl Scene {
     pub fn triangle_count(&self) -> usize {
         self.meshes.iter().map(|m| m.triangle_count()).sum()
+    }
+    /// The environment emitter (`envmap`, `constant`), if any: what escaping rays see.
+    pub fn environment(&self) -> Option<&Environment> {
+        self.emitters.iter().find_map(|e| match e {
+            Emitter::Environment(env) => Some(env),
+            _ => None,
+        })
     }
     /// A distance longer than any in the scene, for shadow rays towards directional lights.
     pub fn ray_far(&self) -> f32 {

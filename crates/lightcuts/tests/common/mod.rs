@@ -57,6 +57,7 @@ pub fn render_brute(scene: &Scene, spp: u32, area_samples: usize, threads: usize
         &LightOptions {
             area_samples,
             seed: 0,
+            ..Default::default()
         },
     );
     let integrator = Brute { lights: &lights };
