@@ -7,7 +7,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
-use lightcuts::cuts::CutOptions;
+use lightcuts::cuts::{CutOptions, Representatives};
 use lightcuts::error::Diagnostics;
 use lightcuts::film::{self, RFilter};
 use lightcuts::integrators::{Brute, Lightcuts};
@@ -18,7 +18,10 @@ use lightcuts::scene::{self, LoadOptions, Scene};
 
 fn load(path: &Path, defines: &[(&str, &str)], size: (usize, usize)) -> Scene {
     let opts = LoadOptions {
-        defines: defines.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect(),
+        defines: defines
+            .iter()
+            .map(|(a, b)| (a.to_string(), b.to_string()))
+            .collect(),
         width: Some(size.0),
         height: Some(size.1),
         // The reference is box-filtered whatever the file says.
@@ -48,42 +51,71 @@ fn render_lightcuts(scene: &Scene, spp: u32, env_lights: usize) -> film::Image {
     let lc = Lightcuts {
         lights: &lights,
         trees: &trees,
-        options: CutOptions::default(),
+        // Fixed representatives make one cluster's error the same in every pixel: over a
+        // whole sky that adds up to a coherent bias (-2.3% on the spheres scene, brute
+        // -0.1%); drawn per sample it becomes noise that averages out.
+        options: CutOptions {
+            representatives: Representatives::PerSample,
+            ..Default::default()
+        },
     };
-    let opts = RenderOptions { spp, seed: 1, threads: 0 };
+    let opts = RenderOptions {
+        spp,
+        seed: 1,
+        threads: 0,
+    };
     render::render(scene, &lc, &opts, &|_, _| {}, &AtomicBool::new(false))
         .unwrap_or_else(|e| panic!("{e}"))
         .image
 }
 
 fn check(scene: &Scene, reference: &str, spp: u32) -> film::CompareStats {
-    let reference = film::read_image(&common::repo_root().join(reference))
-        .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!((reference.width, reference.height), (scene.film.width, scene.film.height));
+    let reference =
+        film::read_image(&common::repo_root().join(reference)).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        (reference.width, reference.height),
+        (scene.film.width, scene.film.height)
+    );
     let ours = render_lightcuts(scene, spp, 4096);
     let s = film::compare_images(&ours, &reference).unwrap_or_else(|e| panic!("{e}"));
     eprintln!("{}: {s:?}", scene.source.display());
     // 3%: the acceptance bound; Mitsuba's reference keeps ~1.2% noise, our 32 spp eye
     // samples add aliasing noise on checker edges and mirror reflections.
-    assert!(s.mean_rel_error <= 0.03, "mean relative error {}", s.mean_rel_error);
-    assert!(s.brightness_bias.abs() <= 0.015, "brightness bias {}", s.brightness_bias);
+    assert!(
+        s.mean_rel_error <= 0.03,
+        "mean relative error {}",
+        s.mean_rel_error
+    );
+    assert!(
+        s.brightness_bias.abs() <= 0.015,
+        "brightness bias {}",
+        s.brightness_bias
+    );
     s
 }
 
 #[test]
 fn matpreview_matches_mitsuba_direct_light() {
-    let Some(shared) = common::shared_scenes() else { return };
+    let Some(shared) = common::shared_scenes() else {
+        return;
+    };
     let path = shared.join("mitsuba3-matpreview/scenes/matpreview/matpreview.xml");
     if !path.is_file() {
         println!("skipping: {} not found", path.display());
         return;
     }
-    check(&load(&path, &[], (128, 96)), "scenes/references/matpreview-direct.exr", 32);
+    check(
+        &load(&path, &[], (128, 96)),
+        "scenes/references/matpreview-direct.exr",
+        32,
+    );
 }
 
 #[test]
 fn hdr_envmap_scene_matches_mitsuba_direct_light() {
-    let Some(shared) = common::shared_scenes() else { return };
+    let Some(shared) = common::shared_scenes() else {
+        return;
+    };
     let map = shared.join("envmaps-hdr/examples/textures/equirectangular/royal_esplanade_1k.hdr");
     if !map.is_file() {
         println!("skipping: {} not found", map.display());
@@ -113,7 +145,12 @@ const CAMERA: &str = r#"
 fn scene_from(name: &str, body: &str) -> lightcuts::Result<Scene> {
     let dir = temp_dir(name);
     let xml = format!("<scene version=\"3.0.0\">{CAMERA}{body}</scene>");
-    scene::load_str(&xml, &dir.join("scene.xml"), &LoadOptions::default(), &Diagnostics::new(false))
+    scene::load_str(
+        &xml,
+        &dir.join("scene.xml"),
+        &LoadOptions::default(),
+        &Diagnostics::new(false),
+    )
 }
 
 /// A diffuse square facing the camera under a constant environment L reflects ρ·L (the
@@ -127,16 +164,29 @@ fn constant_environment_gives_the_analytic_radiance() {
                <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf></shape>"#,
     )
     .unwrap();
-    let lights = lights::from_scene(&scene, &LightOptions { env_lights: 4096, ..Default::default() });
+    let lights = lights::from_scene(
+        &scene,
+        &LightOptions {
+            env_lights: 4096,
+            ..Default::default()
+        },
+    );
     let brute = Brute { lights: &lights };
-    let opts = RenderOptions { spp: 1, seed: 1, threads: 1 };
+    let opts = RenderOptions {
+        spp: 1,
+        seed: 1,
+        threads: 1,
+    };
     let img = render::render(&scene, &brute, &opts, &|_, _| {}, &AtomicBool::new(false))
         .unwrap()
         .image;
     let rgb = img.rgb().unwrap();
     let (centre, corner) = (rgb[4 * 8 + 4], rgb[0]);
     for (c, want) in [(0, 1.0), (1, 0.5), (2, 0.25)] {
-        assert!((centre.0[c] - want).abs() < 0.005 * want, "centre {centre:?}");
+        assert!(
+            (centre.0[c] - want).abs() < 0.005 * want,
+            "centre {centre:?}"
+        );
     }
     assert_eq!(corner.0, [2.0, 1.0, 0.5], "background sees the environment");
 }
@@ -153,7 +203,11 @@ fn rays_escaping_after_a_mirror_see_the_environment() {
     .unwrap();
     let lights = lights::from_scene(&scene, &LightOptions::default());
     let brute = Brute { lights: &lights };
-    let opts = RenderOptions { spp: 1, seed: 1, threads: 1 };
+    let opts = RenderOptions {
+        spp: 1,
+        seed: 1,
+        threads: 1,
+    };
     let img = render::render(&scene, &brute, &opts, &|_, _| {}, &AtomicBool::new(false))
         .unwrap()
         .image;
@@ -172,7 +226,10 @@ fn a_second_environment_is_refused_like_mitsuba() {
     .err()
     .expect("two environments must fail");
     let msg = err.to_string();
-    assert!(msg.contains("only one environment") && msg.contains("constant"), "{msg}");
+    assert!(
+        msg.contains("only one environment") && msg.contains("constant"),
+        "{msg}"
+    );
 }
 
 #[test]

@@ -52,12 +52,24 @@ fn bitmap_radiance_is_sampled_where_it_is() {
     let lit = &lights.oriented;
     // About half the samples fall on the white half: strata follow each triangle's own
     // (warped) square, which the texel edge x = 0 cuts across, so not exactly half.
-    assert!((lit.len() as i64 - n as i64 / 2).abs() <= n as i64 / 50, "{}", lit.len());
+    assert!(
+        (lit.len() as i64 - n as i64 / 2).abs() <= n as i64 / 50,
+        "{}",
+        lit.len()
+    );
     let mut total = Rgb::ZERO;
     for l in lit {
-        assert!(l.position.x > 0.0, "a light on the black half: {:?}", l.position);
+        assert!(
+            l.position.x > 0.0,
+            "a light on the black half: {:?}",
+            l.position
+        );
         let want = area / n as f32;
-        assert!((l.intensity.r() - want).abs() < 1e-5 * want, "{:?}", l.intensity);
+        assert!(
+            (l.intensity.r() - want).abs() < 1e-5 * want,
+            "{:?}",
+            l.intensity
+        );
         total += l.intensity;
     }
     assert!((total.g() - area / 2.0).abs() < 0.01 * area, "{total:?}");
