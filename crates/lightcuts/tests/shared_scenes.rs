@@ -16,17 +16,17 @@ const SUPPORTED: &[(&str, &[&str])] = &[
     ("mitsuba3-cbox/scenes/cbox/cbox.xml", &[]),
     ("mitsuba3-cbox/scenes/cbox/cbox-rgb.xml", &[]),
     ("mitsuba3-cbox/scenes/cbox/cbox-spectral.xml", &[]),
-    ("mitsuba3-matpreview/scenes/matpreview/matpreview.xml", &["envmap"]),
+    ("mitsuba3-matpreview/scenes/matpreview/matpreview.xml", &[]),
     ("mitsuba3-veach-mis/docs/scenes/integrator_direct_both.xml", &[]),
     ("mitsuba3-test-scenes-with-refs/tests/scenes/bsdf_spheres/test_arealight_path.xml", &[]),
     ("mitsuba3-test-scenes-with-refs/tests/scenes/bsdf_spheres/test_pointlight_path.xml", &[]),
-    ("mitsuba3-test-scenes-with-refs/tests/scenes/bsdf_spheres/test_envmap_path.xml", &["envmap"]),
-    ("mitsuba3-test-scenes-with-refs/tests/scenes/bsdf_spheres/test_constant_path.xml", &["constant"]),
-    ("mitsuba3-test-scenes-with-refs/tests/scenes/bsdf_spheres/test_textured_diffuse_path.xml", &["envmap"]),
+    ("mitsuba3-test-scenes-with-refs/tests/scenes/bsdf_spheres/test_envmap_path.xml", &[]),
+    ("mitsuba3-test-scenes-with-refs/tests/scenes/bsdf_spheres/test_constant_path.xml", &[]),
+    ("mitsuba3-test-scenes-with-refs/tests/scenes/bsdf_spheres/test_textured_diffuse_path.xml", &[]),
     ("mitsuba3-test-scenes-with-refs/tests/scenes/floating_sphere/test_directional_direct.xml", &[]),
-    ("mitsuba3-test-scenes-with-refs/tests/scenes/infinite_mirrors/scene_path.xml", &["envmap"]),
+    ("mitsuba3-test-scenes-with-refs/tests/scenes/infinite_mirrors/scene_path.xml", &[]),
     ("mitsuba3-test-scenes-with-refs/tests/scenes/projector/test_projector_constant_direct.xml", &["projector"]),
-    ("mitsuba3-test-scenes-with-refs/tests/scenes/spot_light/test_spot_direct.xml", &["constant", "texture"]),
+    ("mitsuba3-test-scenes-with-refs/tests/scenes/spot_light/test_spot_direct.xml", &["texture"]),
     ("mitsuba3-test-scenes-with-refs/tests/scenes/texture_interp/test_texture_interp_direct.xml", &[]),
     ("mitsuba3-test-scenes-with-refs/tests/scenes/various_emitters/test_various_emitters_ptracer.xml", &["projector"]),
 ];
@@ -77,14 +77,16 @@ fn unsupported_parts_fail_under_strict_naming_the_plugin() {
     let Some(root) = common::shared_scenes() else {
         return;
     };
-    let path = root.join("mitsuba3-matpreview/scenes/matpreview/matpreview.xml");
+    let path = root.join(
+        "mitsuba3-test-scenes-with-refs/tests/scenes/projector/test_projector_constant_direct.xml",
+    );
     let diag = Diagnostics::new(true);
     let err = scene::load(&path, &LoadOptions::default(), &diag)
         .err()
         .expect("strict load must fail");
     let msg = err.to_string();
     assert!(
-        msg.contains("envmap") && msg.contains("matpreview.xml:"),
+        msg.contains("projector") && msg.contains("test_projector_constant_direct.xml:"),
         "{msg}"
     );
 }
