@@ -9,11 +9,12 @@ here="$(cd "$(dirname "$0")" && pwd)"
 root="$here/../.."
 PY="${PY:-$HOME/.cache/lightcuts-peers/venv/bin/python}"
 LC="${LC:-$root/target/release/lightcuts}"
-SPP="${SPP:-1024}"
+SPP="${SPP:-4096}"
 "$LC" sky --scene "$here/scene_sunsky.xml" --width 512 -o "$here/sky.exr"
 REF=("$PY" "$root/scripts/mitsuba_reference.py" --variant llvm_ad_rgb --max-depth 2 --box-filter
      --seed 0 --width 128 --height 128 --spp "$SPP")
 "${REF[@]}" "$here/scene_envmap.xml" -o "$here/reference_envmap.exr"
+cp "$here/reference_envmap.exr" "$root/scenes/references/sky-check-envmap.exr"  # what tests/sunsky.rs reads
 "${REF[@]}" "$here/scene_sunsky.xml" -o "$here/reference_mitsuba_sunsky.exr"
 "$LC" compare "$here/reference_envmap.exr" "$here/reference_mitsuba_sunsky.exr"
 if [ "${RENDER_OURS:-0}" = 1 ]; then

@@ -106,6 +106,9 @@ struct SceneArgs {
     /// fraction of the scene's bounding-box diagonal.
     #[arg(long, default_value_t = lights::DEFAULT_VPL_MIN_DISTANCE)]
     vpl_min_distance: f32,
+    /// Directional point lights that an environment map (`envmap`, `constant`) is split into.
+    #[arg(long, default_value_t = lightcuts::lights::LightOptions::default().env_lights)]
+    env_lights: usize,
     /// Treat every warning (unknown plugin, unused property, ...) as an error.
     #[arg(long)]
     strict: bool,
@@ -253,6 +256,7 @@ fn load(
 fn light_options(a: &SceneArgs, seed: u64, scene: &Scene) -> LightOptions {
     LightOptions {
         area_samples: a.area_samples,
+        env_lights: a.env_lights,
         seed,
         vpl_paths: a.vpls,
         max_depth: scene.integrator.max_depth,
@@ -411,7 +415,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
 }
 
 fn light_counts(l: &PointLights) -> serde_json::Value {
-    json!({ "omni": l.omni.len(), "oriented": l.oriented.len(), "directional": l.directional.len(), "indirect": l.indirect.len(), "total": l.len() })
+    json!({ "omni": l.omni.len(), "oriented": l.oriented.len(), "directional": l.directional.len(), "indirect": l.indirect.len(), "total": l.len(), "by_origin": l.origins })
 }
 
 /// `out.exr` → `out.partial.exr`.
@@ -479,6 +483,7 @@ fn cmd_info(a: InfoArgs) -> Result<()> {
             lightcuts::emitters::Emitter::Spot(_) => "spot",
             lightcuts::emitters::Emitter::Directional(_) => "directional",
             lightcuts::emitters::Emitter::SunSky(_) => "sunsky",
+            lightcuts::emitters::Emitter::Environment(_) => "environment",
         };
         *kinds.entry(k).or_default() += 1;
     }

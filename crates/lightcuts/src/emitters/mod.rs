@@ -3,13 +3,17 @@
 //! radiance an eye ray sees when it hits an area emitter.
 
 mod area;
+mod constant;
 mod directional;
+mod environment;
+mod envmap;
 mod point;
 mod spot;
 pub mod sunsky;
 
 pub use area::AreaEmitter;
 pub use directional::DirectionalEmitter;
+pub use environment::{direction_to_uv, uv_to_direction, Environment};
 pub use point::PointEmitter;
 pub use spot::{SpotEmitter, SpotProfile};
 pub use sunsky::SunSky;
@@ -25,10 +29,12 @@ pub enum Emitter {
     Directional(DirectionalEmitter),
     /// Sun (directional lights) and sky (a lat-long image for the environment light).
     SunSky(Box<SunSky>),
+    /// `envmap` or `constant`: at most one per scene, as in Mitsuba.
+    Environment(Environment),
 }
 
 /// Emitter plugins that later stages will support; loading a scene with them warns and skips.
-const NOT_YET_SUPPORTED: &[&str] = &["envmap", "constant", "projector"];
+const NOT_YET_SUPPORTED: &[&str] = &["projector"];
 
 /// Builds a free-standing (non-area) emitter. `Ok(None)` after a warning for kinds we skip.
 pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Option<Emitter>> {
@@ -37,6 +43,8 @@ pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Option<Emitter
         "spot" => Emitter::Spot(SpotEmitter::from_plugin(plugin, diag)?),
         "directional" => Emitter::Directional(DirectionalEmitter::from_plugin(plugin)?),
         "sunsky" | "sun" | "sky" => Emitter::SunSky(Box::new(SunSky::from_plugin(plugin, diag)?)),
+        "envmap" => Emitter::Environment(envmap::from_plugin(plugin, diag)?),
+        "constant" => Emitter::Environment(constant::from_plugin(plugin)?),
         "area" => {
             return Err(plugin.error("an area emitter must be nested inside a <shape>"));
         }

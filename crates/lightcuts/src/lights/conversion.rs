@@ -4,11 +4,12 @@
 //! oriented lights: the sample budget is shared between emitters in proportion to their power
 //! (area × mean radiance), and each emitter's samples are stratified over its surface
 //! (a stratified coordinate picks the triangle by area and one barycentric axis, a radical
-//! inverse the other), each carrying I = L_e · A / n.
+//! inverse the other), each carrying I = L_e · A / n. Environments become directional
+//! lights (`environment.rs`).
 
 use super::{DirectionalLight, OmniLight, OrientedLight, PointLights};
 use crate::emitters::{AreaEmitter, Emitter};
-use crate::math::sampling::{square_to_triangle, Rng};
+use crate::math::sampling::{radical_inverse_2, square_to_triangle, Rng};
 use crate::math::Vec2;
 use crate::scene::Scene;
 
@@ -16,6 +17,8 @@ use crate::scene::Scene;
 pub struct LightOptions {
     /// Oriented lights shared by all area emitters (each emitter gets at least one).
     pub area_samples: usize,
+    /// Directional lights an environment map is split into.
+    pub env_lights: usize,
     pub seed: u64,
     /// Particle paths traced for indirect light (`--vpls`); each leaves a VPL per diffuse vertex.
     pub vpl_paths: usize,
@@ -29,6 +32,7 @@ impl Default for LightOptions {
     fn default() -> Self {
         LightOptions {
             area_samples: 4096,
+            env_lights: 4096,
             seed: 0,
             vpl_paths: 100_000,
             max_depth: 2,
@@ -44,7 +48,9 @@ pub const DEFAULT_VPL_MIN_DISTANCE: f32 = 0.01;
 pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
     let mut lights = PointLights::default();
     let mut areas = Vec::new();
+    let mut o = super::Origins::default();
     for e in &scene.emitters {
+        let (omni, dirs) = (lights.omni.len(), lights.directional.len());
         match e {
             Emitter::Point(p) => lights.omni.push(OmniLight {
                 position: p.position,
@@ -61,10 +67,26 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
                 intensity: d.irradiance,
             }),
             Emitter::Area(a) => areas.push(a),
-            // The sky goes through the environment light (its lat-long image); the sun is here.
+            // The sky is an environment of its own (the loader adds it); the sun is here.
             Emitter::SunSky(s) => lights
                 .directional
                 .extend(s.sun_lights(crate::emitters::sunsky::SUN_LIGHTS)),
+            Emitter::Environment(env) => super::environment::sample_environment(
+                env,
+                opts.env_lights,
+                opts.seed ^ 0xe471_e4f1,
+                &mut lights.directional,
+            ),
+        }
+        let (omni, dirs) = (lights.omni.len() - omni, lights.directional.len() - dirs);
+        match e {
+            Emitter::Point(_) => o.point += omni,
+            Emitter::Spot(_) => o.spot += omni,
+            Emitter::Directional(_) => o.directional += dirs,
+            Emitter::SunSky(_) => o.sun += dirs,
+            Emitter::Environment(env) if env.is_sky => o.sky += dirs,
+            Emitter::Environment(_) => o.env += dirs,
+            Emitter::Area(_) => {}
         }
     }
     let powers: Vec<f64> = areas
@@ -91,6 +113,7 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
             max_depth: opts.max_depth,
             seed: opts.seed,
         },
+        &lights.directional,
     );
     let diag = scene.bounds.diagonal().length();
     let d_min = if diag.is_finite() {
@@ -99,6 +122,9 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
         0.0
     };
     lights.indirect_min_dist2 = d_min * d_min;
+    o.area = lights.oriented.len();
+    o.indirect = lights.indirect.len();
+    lights.origins = o;
     lights
 }
 
@@ -130,11 +156,6 @@ fn allocate(powers: &[f64], total: usize) -> Vec<usize> {
         counts[i] += 1;
     }
     counts
-}
-
-fn radical_inverse_2(mut i: u32) -> f32 {
-    i = i.reverse_bits();
-    (i >> 8) as f32 * (1.0 / 16_777_216.0)
 }
 
 fn sample_area(scene: &Scene, a: &AreaEmitter, n: usize, seed: u64, out: &mut Vec<OrientedLight>) {
@@ -195,11 +216,5 @@ mod tests {
         assert_eq!(c.iter().sum::<usize>(), 10);
         assert!(c[1] >= 1);
         assert_eq!(allocate(&[0.0], 10), vec![0]);
-    }
-    #[test]
-    fn radical_inverse_is_van_der_corput() {
-        assert_eq!(radical_inverse_2(1), 0.5);
-        assert_eq!(radical_inverse_2(2), 0.25);
-        assert_eq!(radical_inverse_2(3), 0.75);
     }
 }

@@ -4,11 +4,13 @@
 //! between emitters, and a sampled ray carrying its flux. Environment and sun/sky emitters
 //! plug in by implementing the trait (their rays start from [`distant_origin`], the disk
 //! covering the scene that directional sources shoot from) and adding an arm to [`sources`].
+//! Distant emitters need nothing more: their directional point lights become beams.
 
 use std::f32::consts::PI;
 
+use super::DirectionalLight;
 use crate::color::Rgb;
-use crate::emitters::{AreaEmitter, DirectionalEmitter, Emitter, PointEmitter, SpotEmitter};
+use crate::emitters::{AreaEmitter, Emitter, PointEmitter, SpotEmitter};
 use crate::math::sampling::{square_to_cosine_hemisphere, square_to_disk, square_to_triangle};
 use crate::math::{offset_origin, Bounds3, Frame, Vec2, Vec3};
 use crate::scene::Scene;
@@ -30,8 +32,14 @@ pub trait EmissionSampler: Sync {
     fn sample(&self, u_pos: Vec2, u_dir: Vec2) -> Option<EmissionRay>;
 }
 
-/// The particle sources of a scene, one per emitter that emits.
-pub fn sources(scene: &Scene) -> Vec<Box<dyn EmissionSampler + '_>> {
+/// The particle sources of a scene, one per emitter that emits. Distant light (`directional`
+/// emitters, the sun, environment maps and the sky) comes in as the directional point lights
+/// it was already converted to, each a parallel beam: the indirect light then starts from the
+/// same discretisation as the direct light.
+pub fn sources<'a>(
+    scene: &'a Scene,
+    distant: &[DirectionalLight],
+) -> Vec<Box<dyn EmissionSampler + 'a>> {
     let mut out: Vec<Box<dyn EmissionSampler>> = Vec::new();
     for e in &scene.emitters {
         match e {
@@ -42,18 +50,15 @@ pub fn sources(scene: &Scene) -> Vec<Box<dyn EmissionSampler + '_>> {
             }
             Emitter::Point(p) => out.push(Box::new(PointSource(p))),
             Emitter::Spot(s) => out.push(Box::new(SpotSource(s))),
-            Emitter::Directional(d) => out.push(Box::new(DistantSource::new(d, scene.bounds))),
-            // The sun as the same directional lights that light the scene directly.
-            Emitter::SunSky(s) => {
-                for l in s.sun_lights(crate::emitters::sunsky::SUN_LIGHTS) {
-                    out.push(Box::new(DistantSource {
-                        direction: l.direction,
-                        irradiance: l.intensity,
-                        bounds: scene.bounds,
-                    }));
-                }
-            }
+            Emitter::Directional(_) | Emitter::SunSky(_) | Emitter::Environment(_) => {}
         }
+    }
+    for l in distant {
+        out.push(Box::new(DistantSource {
+            direction: l.direction,
+            irradiance: l.intensity,
+            bounds: scene.bounds,
+        }));
     }
     out.retain(|s| s.power().luminance() > 0.0 && s.power().is_finite());
     out
@@ -203,16 +208,6 @@ struct DistantSource {
     direction: Vec3,
     irradiance: Rgb,
     bounds: Bounds3,
-}
-
-impl DistantSource {
-    fn new(d: &DirectionalEmitter, bounds: Bounds3) -> Self {
-        DistantSource {
-            direction: d.direction,
-            irradiance: d.irradiance,
-            bounds,
-        }
-    }
 }
 
 impl EmissionSampler for DistantSource {

@@ -5,6 +5,7 @@
 
 mod conversion;
 pub mod emission;
+mod environment;
 mod point_light;
 pub mod vpl;
 
@@ -23,6 +24,22 @@ pub struct PointLights {
     pub indirect: Vec<OrientedLight>,
     /// d² below which the VPLs' G is clamped (0: exact), see [`clamped_geometry`].
     pub indirect_min_dist2: f32,
+    /// How many point lights came from each kind of emitter (for the stats).
+    pub origins: Origins,
+}
+
+/// Point-light counts by the emitter they came from (the types above mix them: directional
+/// lights come from `directional` emitters, the sun, environment maps and the sky).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Origins {
+    pub point: usize,
+    pub spot: usize,
+    pub area: usize,
+    pub directional: usize,
+    pub env: usize,
+    pub sun: usize,
+    pub sky: usize,
+    pub indirect: usize,
 }
 
 impl PointLights {

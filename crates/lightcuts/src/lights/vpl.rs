@@ -34,7 +34,7 @@ use std::f32::consts::{FRAC_1_PI, PI};
 use rayon::prelude::*;
 
 use super::emission::{sources, EmissionSampler};
-use super::OrientedLight;
+use super::{DirectionalLight, OrientedLight};
 use crate::color::Rgb;
 use crate::integrators::eye_path::surface;
 use crate::math::sampling::{hash64, square_to_cosine_hemisphere, Rng};
@@ -65,9 +65,10 @@ pub fn max_vertex(max_depth: i64) -> usize {
 }
 
 /// Traces `opts.paths` particle paths and returns their VPLs.
-pub fn trace(scene: &Scene, opts: &VplOptions) -> Vec<OrientedLight> {
+/// `distant`: the scene's directional point lights (directional emitters, sun, environment).
+pub fn trace(scene: &Scene, opts: &VplOptions, distant: &[DirectionalLight]) -> Vec<OrientedLight> {
     let last = max_vertex(opts.max_depth);
-    let srcs = sources(scene);
+    let srcs = sources(scene, distant);
     if last == 0 || opts.paths == 0 || srcs.is_empty() {
         return Vec::new();
     }
@@ -139,7 +140,7 @@ fn trace_path(
                 ray = Ray::new(offset_origin(hit.p, hit.ng, ray.d), ray.d);
                 continue;
             }
-            flux = flux * (1.0 / opacity);
+            flux *= 1.0 / opacity;
         }
         passes = 0;
         let frame = Frame::from_normal(hit.ns);
@@ -172,14 +173,14 @@ fn trace_path(
         let Some((wo, weight)) = continue_path(bsdf, hit.uv, wi, rng) else {
             return;
         };
-        flux = flux * weight;
+        flux *= weight;
         vertex += 1;
         if vertex >= RR_VERTEX {
             let q = (flux.max_component() / start.max_component().max(1e-30)).min(0.95);
             if !(q > 0.0) || rng.next_f32() >= q {
                 return;
             }
-            flux = flux * (1.0 / q);
+            flux *= 1.0 / q;
         }
         if flux.is_black() || !flux.is_finite() {
             return;

@@ -98,8 +98,29 @@ fn build<'a>(
             "emitter" => {
                 // Skipped emitters were already warned about: no "unused property" noise.
                 if let Some(e) = emitters::from_plugin(p, diag)? {
+                    let is_env = |e: &Emitter| matches!(e, Emitter::Environment(_));
+                    if is_env(&e) && b.emitters.iter().any(is_env) {
+                        // Mitsuba refuses such scenes too.
+                        return Err(
+                            p.error("only one environment emitter can be specified per scene")
+                        );
+                    }
                     b.consumed.push(p);
+                    let sky = match &e {
+                        Emitter::SunSky(s) => s.sky_environment(),
+                        _ => None,
+                    };
                     b.emitters.push(e);
+                    if let Some(env) = sky {
+                        // Mitsuba's sunsky is an environment emitter: one per scene, too.
+                        if b.emitters.iter().any(is_env) {
+                            return Err(p.error(
+                                "only one environment emitter can be specified per scene \
+                                 (the sky is one)",
+                            ));
+                        }
+                        b.emitters.push(Emitter::Environment(env));
+                    }
                 }
             }
             "sensor" => {

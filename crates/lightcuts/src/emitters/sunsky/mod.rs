@@ -95,6 +95,9 @@ pub struct Sun {
     pub irradiance: Rgb,
 }
 
+/// Width of the lat-long grid the sky is sampled on for rendering.
+pub const SKY_WIDTH: u32 = 512;
+
 #[derive(Clone, Debug)]
 pub struct SunSky {
     params: SunSkyParams,
@@ -232,17 +235,6 @@ impl SunSky {
         };
         Self::warn_unmodelled(p, diag)?;
         let sky = SunSky::new(params).map_err(|m| p.error(m))?;
-        // Until the sky image is wired to the environment light (it is computed, see
-        // `sky_latlong`), only the sun reaches the point lights.
-        if sky.sky.is_some() && sky.params.sky_scale > 0.0 {
-            diag.warn_at(
-                &p.loc,
-                format!(
-                    "{}: the sky is not yet turned into lights; only the sun is rendered",
-                    p.describe()
-                ),
-            )?;
-        }
         if sky.sky.is_none() {
             diag.warn_at(
                 &p.loc,
@@ -320,6 +312,25 @@ impl SunSky {
             height,
             texels,
         }
+    }
+
+    /// The sky as an environment light (what escaping rays see, converted to directional
+    /// lights like an `envmap`), unless it is below the horizon or scaled to zero. Sampled on
+    /// a [`SKY_WIDTH`] × (SKY_WIDTH / 2 + 1) grid: the Preetham sky is smooth at that scale.
+    pub fn sky_environment(&self) -> Option<crate::emitters::Environment> {
+        self.sky.as_ref()?;
+        if !(self.params.sky_scale > 0.0) {
+            return None;
+        }
+        let image = self.sky_latlong(SKY_WIDTH, SKY_WIDTH / 2 + 1);
+        let mut env = crate::emitters::Environment::from_lat_long(
+            &image,
+            crate::math::Transform::IDENTITY,
+            1.0,
+        )
+        .ok()?;
+        env.is_sky = true;
+        Some(env)
     }
 
     /// The sun, unless it is below the horizon or scaled to zero.

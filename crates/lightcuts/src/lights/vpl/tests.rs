@@ -28,6 +28,18 @@ fn closed_box(rho: f32, emitter: &str) -> Scene {
     .unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// [`super::trace`] with the scene's own distant lights (directional emitters, sun, env).
+fn trace(scene: &Scene, opts: &VplOptions) -> Vec<OrientedLight> {
+    let direct = crate::lights::from_scene(
+        scene,
+        &crate::lights::LightOptions {
+            vpl_paths: 0,
+            ..Default::default()
+        },
+    );
+    super::trace(scene, opts, &direct.directional)
+}
+
 const POINT: &str = r#"<emitter type="point"><point name="position" x="0.1" y="-0.2" z="0.3"/>
     <rgb name="intensity" value="2"/></emitter>"#;
 
