@@ -28,6 +28,21 @@ pub fn read_to_string(path: &Path) -> Result<String> {
     std::fs::read_to_string(path).map_err(|e| Error::io(path, e))
 }
 
+/// No image format packs more than about 16k samples into a byte (1-bit PNG or a constant EXR
+/// at deflate's best ratio), so a small file claiming a huge image is corrupt: refuse it
+/// rather than allocate gigabytes for it (a 397-byte EXR asked for 2.3 GB). `claim` describes
+/// the size for the message.
+pub fn ensure_plausible_size(path: &Path, samples: u128, claim: &str) -> Result<()> {
+    let file_len = std::fs::metadata(path).map_or(u64::MAX, |m| m.len());
+    if samples > 1 << 24 && samples / 16384 > file_len as u128 {
+        return Err(Error::format(
+            path,
+            format!("{claim}, more than its {file_len} bytes can hold"),
+        ));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -104,6 +104,11 @@ pub fn read_exr(path: &Path) -> Result<Image> {
             format!("EXR header claims {samples} samples; refusing more than 2^30"),
         ));
     }
+    crate::files::ensure_plausible_size(
+        path,
+        samples,
+        &format!("EXR header claims {samples} samples"),
+    )?;
     let exr_image = x::read()
         .no_deep_data()
         .largest_resolution_level()

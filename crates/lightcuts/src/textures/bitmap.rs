@@ -88,15 +88,11 @@ impl Image {
                 "image claims {w}×{h} pixels; refusing sizes of 0 or more than 2^28 pixels"
             )));
         }
-        // No format packs more than about 8k pixels into a byte (1-bit PNG at deflate's best
-        // ratio), so a small file claiming a huge image is corrupt: refuse it rather than
-        // allocate gigabytes for it (a 400-byte EXR asked for 2.4 GB).
-        let file_len = std::fs::metadata(path).map_or(u64::MAX, |m| m.len());
-        if pixels > 1 << 24 && pixels / 16384 > file_len {
-            return Err(msg(format!(
-                "image claims {w}×{h} pixels, more than its {file_len} bytes can hold"
-            )));
-        }
+        crate::files::ensure_plausible_size(
+            path,
+            pixels as u128,
+            &format!("image claims {w}×{h} pixels"),
+        )?;
         let mut reader = open()?;
         let mut limits = Limits::default();
         // Room for the largest accepted image as RGBA f32, plus decoder scratch.
