@@ -34,7 +34,8 @@ pub struct GenerateArgs {
     /// Number of lights (total power stays the same: each light's ∝ 1/N); not for --kind sky.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=generate::room_max_lights()))]
     lights: Option<u64>,
-    /// The lat-long environment map (EXR or HDR) of --kind sky; written as an absolute path.
+    /// The lat-long environment map (EXR or HDR) of --kind sky; written relative to the scene
+    /// when it lies in the scene's folder or below, else as an absolute path.
     #[arg(long, value_name = "FILE")]
     envmap: Option<PathBuf>,
     #[arg(long, value_enum, default_value = "point")]
@@ -65,12 +66,7 @@ pub fn cmd_generate(a: GenerateArgs) -> Result<()> {
                 Some(p) if !p.is_file() => {
                     return Err(lightcuts::Error::format(p, "no such environment map file"));
                 }
-                Some(p) => Some(
-                    std::path::absolute(p)
-                        .map_err(|e| lightcuts::Error::io(p, e))?
-                        .display()
-                        .to_string(),
-                ),
+                Some(p) => Some(envmap_reference(p, &a.output)?),
                 None => None,
             };
             let opts = RoomOptions {
@@ -102,4 +98,17 @@ pub fn cmd_generate(a: GenerateArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// How the scene file names the map: relative to the scene's folder when it is inside it (so
+/// that scene and map move together), else absolute.
+fn envmap_reference(map: &std::path::Path, scene: &std::path::Path) -> Result<String> {
+    let abs = |p: &std::path::Path| std::path::absolute(p).map_err(|e| lightcuts::Error::io(p, e));
+    let map_abs = abs(map)?;
+    let dir = abs(scene)?.parent().map(|d| d.to_path_buf());
+    let shown = match dir.as_deref().and_then(|d| map_abs.strip_prefix(d).ok()) {
+        Some(rel) => rel.to_path_buf(),
+        None => map_abs,
+    };
+    Ok(shown.display().to_string())
 }

@@ -57,6 +57,8 @@ enum IntegratorKind {
 enum RepKind {
     Fixed,
     PerSample,
+    /// Per sample for directional lights (environment, sky, sun), fixed for the others.
+    Auto,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -153,8 +155,8 @@ struct RenderArgs {
     #[arg(long, value_enum, default_value = "agglomerative")]
     light_tree: TreeKind,
     /// Lightcuts: representatives fixed at build time (Lightcuts 2005), or drawn per sample
-    /// (decorrelates the cluster errors into noise that averages out over spp).
-    #[arg(long, value_enum, default_value = "fixed")]
+    /// (decorrelates the cluster errors into noise that averages out over spp), or auto.
+    #[arg(long, value_enum, default_value = "auto")]
     representatives: RepKind,
     /// Write the false-colour cut-size picture (with a colour bar) as PNG.
     #[arg(long, value_name = "CUT.png")]
@@ -317,6 +319,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
                     representatives: match a.representatives {
                         RepKind::Fixed => Representatives::Fixed,
                         RepKind::PerSample => Representatives::PerSample,
+                        RepKind::Auto => Representatives::Auto,
                     },
                 },
             })

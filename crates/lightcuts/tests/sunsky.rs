@@ -2,13 +2,14 @@
 //! rendered, against Mitsuba 3 rendering the same sky as an `envmap` (the lat-long EXR that
 //! `lightcuts sky` writes), on `scenes/sky-check` (`scenes/sky-check/render.sh`; reference
 //! `scenes/references/sky-check-envmap.exr`: llvm_ad_rgb, `path` max_depth 2, box filter,
-//! 4096 spp, 128×128).
+//! 4096 spp, 128×128); and the room lit only by that kind of sky through its windows
+//! (`scenes/sky-room`, `scripts/sky_room_reference.sh`).
 
 mod common;
 
 use std::sync::atomic::AtomicBool;
 
-use lightcuts::cuts::{CutOptions, Representatives};
+use lightcuts::cuts::CutOptions;
 use lightcuts::film::{self, RFilter};
 use lightcuts::integrators::Lightcuts;
 use lightcuts::lights::{self, LightOptions};
@@ -17,26 +18,20 @@ use lightcuts::render::{self, RenderOptions};
 use lightcuts::scene::{self, LoadOptions};
 use lightcuts::Diagnostics;
 
-#[test]
-fn sky_as_directional_lights_matches_mitsuba_rendering_our_sky_exr() {
-    let root = common::repo_root();
+/// Lightcuts with default options over the scene's own lights, at `size` with a box filter.
+fn render_lightcuts(
+    path: &std::path::Path,
+    size: usize,
+    spp: u32,
+) -> (lights::PointLights, film::Image) {
     let opts = LoadOptions {
-        width: Some(128),
-        height: Some(128),
+        width: Some(size),
+        height: Some(size),
         filter: Some(RFilter::Box),
         ..Default::default()
     };
-    let scene = scene::load(
-        &root.join("scenes/sky-check/scene_sunsky.xml"),
-        &opts,
-        &Diagnostics::new(true),
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    let scene = scene::load(path, &opts, &Diagnostics::new(true)).unwrap_or_else(|e| panic!("{e}"));
     let lights = lights::from_scene(&scene, &LightOptions::default());
-    // The sky alone (sun_scale 0): every light is one of the sky's.
-    assert_eq!(lights.origins.sky, LightOptions::default().env_lights);
-    assert_eq!(lights.origins.sun, 0);
-    assert_eq!(lights.len(), lights.origins.sky);
     let trees = LightTrees::build(
         &lights,
         &BuildOptions {
@@ -48,24 +43,50 @@ fn sky_as_directional_lights_matches_mitsuba_rendering_our_sky_exr() {
     let lc = Lightcuts {
         lights: &lights,
         trees: &trees,
-        // Per-sample representatives: a fixed one repeats its error over the whole sky
-        // (−0.9% image bias here, +0.2% per sample).
-        options: CutOptions {
-            representatives: Representatives::PerSample,
-            ..Default::default()
-        },
+        options: CutOptions::default(),
     };
     let ropts = RenderOptions {
-        spp: 8,
+        spp,
         seed: 1,
         threads: 0,
     };
-    let ours = render::render(&scene, &lc, &ropts, &|_, _| {}, &AtomicBool::new(false))
+    let image = render::render(&scene, &lc, &ropts, &|_, _| {}, &AtomicBool::new(false))
         .unwrap_or_else(|e| panic!("{e}"))
         .image;
-    let reference = film::read_image(&root.join("scenes/references/sky-check-envmap.exr"))
-        .unwrap_or_else(|e| panic!("{e}"));
-    let s = film::compare_images(&ours, &reference).unwrap_or_else(|e| panic!("{e}"));
+    (lights, image)
+}
+
+fn compare(ours: &film::Image, reference: &str) -> film::CompareStats {
+    let reference =
+        film::read_image(&common::repo_root().join(reference)).unwrap_or_else(|e| panic!("{e}"));
+    film::compare_images(ours, &reference).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn room_lit_by_the_sky_through_its_windows_matches_mitsuba() {
+    let path = common::repo_root().join("scenes/sky-room/scene.xml");
+    let (lights, ours) = render_lightcuts(&path, 64, 16);
+    assert_eq!(lights.origins.env, lights.len());
+    let s = compare(&ours, "scenes/references/sky-room-direct.exr");
+    eprintln!(
+        "sky-room: mean rel. error {:.4}, bias {:+.4}",
+        s.mean_rel_error, s.brightness_bias
+    );
+    assert!(s.mean_rel_error <= 0.03, "{s:?}");
+    assert!(s.brightness_bias.abs() <= 0.01, "{s:?}");
+}
+
+#[test]
+fn sky_as_directional_lights_matches_mitsuba_rendering_our_sky_exr() {
+    let path = common::repo_root().join("scenes/sky-check/scene_sunsky.xml");
+    let (lights, ours) = render_lightcuts(&path, 128, 8);
+    // The sky alone (sun_scale 0): every light is one of the sky's.
+    assert_eq!(lights.origins.sky, LightOptions::default().env_lights);
+    assert_eq!(lights.origins.sun, 0);
+    assert_eq!(lights.len(), lights.origins.sky);
+    // Default (auto) representatives: per sample for these directional lights; a fixed one
+    // repeats its error over the whole sky (−0.9% image bias here, +0.2% per sample).
+    let s = compare(&ours, "scenes/references/sky-check-envmap.exr");
     eprintln!(
         "sky-check: mean rel. error {:.4}, bias {:+.4}",
         s.mean_rel_error, s.brightness_bias

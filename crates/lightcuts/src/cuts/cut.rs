@@ -37,6 +37,22 @@ pub enum Representatives {
     /// children ∝ intensity: the same distribution, but errors decorrelate into noise that
     /// averages out over samples. The child holding the parent's light still reuses its ray.
     PerSample,
+    /// Per sample for directional lights (environment maps, sky, sun), fixed for the others.
+    /// A distant cluster is seen alike from the whole image, so a fixed representative's error
+    /// becomes image-wide bias (measured: −2.4% on an HDR-lit scene, +1.3% in a sky-lit room,
+    /// both < 0.2% per sample); local clusters' errors already vary from pixel to pixel, and
+    /// per-sample draws there add noise where visibility is all-or-nothing.
+    Auto,
+}
+
+impl Representatives {
+    fn per_sample(self, kind: LightType) -> bool {
+        match self {
+            Representatives::Fixed => false,
+            Representatives::PerSample => true,
+            Representatives::Auto => kind == LightType::Directional,
+        }
+    }
 }
 
 impl Default for CutOptions {
@@ -44,7 +60,7 @@ impl Default for CutOptions {
         CutOptions {
             max_error: 0.02,
             max_cut: 1000,
-            representatives: Representatives::Fixed,
+            representatives: Representatives::Auto,
         }
     }
 }
@@ -235,7 +251,6 @@ fn lightcut_nodes(
     rng: &mut Rng,
     stats: &mut SampleStats,
 ) -> (CutResult, Vec<Entry>) {
-    let per_sample = opts.representatives == Representatives::PerSample;
     let mut cut: Vec<Entry> = Vec::with_capacity(64);
     let mut heap: BinaryHeap<ByBound> = BinaryHeap::with_capacity(64);
     let mut total = Rgb::ZERO;
@@ -248,7 +263,7 @@ fn lightcut_nodes(
     for kind in LightType::ALL {
         let t = tree(trees, kind);
         let Some(root) = t.root() else { continue };
-        let rep = if per_sample {
+        let rep = if opts.representatives.per_sample(kind) {
             descend(t, 0, rng)
         } else {
             RepPath {
@@ -288,7 +303,7 @@ fn lightcut_nodes(
         for (side, c) in [pnode.children, pnode.children + 1].into_iter().enumerate() {
             let cnode = &t.nodes[c as usize];
             // The child that holds the parent's representative reuses its shadow ray.
-            let (rep, reuse) = if per_sample {
+            let (rep, reuse) = if opts.representatives.per_sample(parent.kind) {
                 let p = parent.rep;
                 if p.len > 0 && (p.bits & 1) as usize == side {
                     (

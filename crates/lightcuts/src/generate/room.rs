@@ -29,6 +29,9 @@ const LOWEST_LIGHT: f64 = 2.2;
 /// Window in the right wall (x = 8) of the `mixed` room: y and z ranges.
 const WINDOW_Y: [f64; 2] = [1.2, 2.4];
 const WINDOW_Z: [f64; 2] = [2.0, 4.0];
+/// The `sky` room's windows, in both side walls: larger, since the sky is all its light.
+const SKY_WINDOW_Y: [f64; 2] = [0.8, 2.6];
+const SKY_WINDOW_Z: [f64; 2] = [1.0, 5.0];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LightKind {
@@ -530,11 +533,16 @@ pub fn write_room<W: Write>(w: W, opts: &RoomOptions) -> io::Result<RoomSummary>
             )?;
             continue;
         }
+        let (wy, wz) = if sky {
+            (SKY_WINDOW_Y, SKY_WINDOW_Z)
+        } else {
+            (WINDOW_Y, WINDOW_Z)
+        };
         let panels = [
-            ("below", [0.0, rz], [0.0, WINDOW_Y[0]]),
-            ("above", [0.0, rz], [WINDOW_Y[1], ry]),
-            ("front", [0.0, WINDOW_Z[0]], WINDOW_Y),
-            ("back", [WINDOW_Z[1], rz], WINDOW_Y),
+            ("below", [0.0, rz], [0.0, wy[0]]),
+            ("above", [0.0, rz], [wy[1], ry]),
+            ("front", [0.0, wz[0]], wy),
+            ("back", [wz[1], rz], wy),
         ];
         for (part, z, y) in panels {
             rect(
