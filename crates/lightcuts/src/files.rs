@@ -34,7 +34,7 @@ pub fn read_to_string(path: &Path) -> Result<String> {
 /// the size for the message.
 pub fn ensure_plausible_size(path: &Path, samples: u128, claim: &str) -> Result<()> {
     let file_len = std::fs::metadata(path).map_or(u64::MAX, |m| m.len());
-    if samples > 1 << 24 && samples / 16384 > file_len as u128 {
+    if samples > 1 << 16 && samples / 16384 > file_len as u128 {
         return Err(Error::format(
             path,
             format!("{claim}, more than its {file_len} bytes can hold"),
