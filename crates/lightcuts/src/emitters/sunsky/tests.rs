@@ -162,13 +162,15 @@ fn mitsuba3_sunsky_from_xml() {
         "{d:?}"
     );
     assert_eq!(sky.params().sky_scale, 2.0);
-    let lights = crate::lights::from_scene(&s, &Default::default());
-    assert_eq!(lights.directional.len(), SUN_LIGHTS);
+    let opts = crate::lights::LightOptions::default();
+    let lights = crate::lights::from_scene(&s, &opts);
+    // The sun as its directional lights, the sky as an environment's.
+    assert_eq!(lights.origins.sun, SUN_LIGHTS);
+    assert_eq!(lights.origins.sky, opts.env_lights);
+    assert_eq!(lights.directional.len(), SUN_LIGHTS + opts.env_lights);
+    assert!(s.environment().is_some_and(|e| e.is_sky));
     let w = diag.warnings();
-    assert!(
-        w.len() == 1 && w[0].contains("sky is not yet turned into lights"),
-        "{w:?}"
-    );
+    assert!(w.is_empty(), "{w:?}");
 }
 
 /// Mitsuba 0.6 forms: `sun` is the sun alone, `sky` the sky alone, both in 0.6's +Y-up frame.
