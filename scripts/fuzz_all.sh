@@ -8,7 +8,12 @@ cd "$(dirname "$0")/../fuzz"
 LOGDIR=${LOGDIR:-logs}
 mkdir -p "$LOGDIR"
 [ -d seeds/xml_scene ] || (cd seeds && python3 gen_seeds.py)
-for t in xml_scene obj ply serialized image; do
+# ASan keeps freed memory (quarantine, size-class caches): with image decoders allocating tens
+# of MB per input, RSS creeps past -rss_limit_mb while the live heap stays ~30 MB (image
+# target, 7 minutes in). Let it hand memory back, so that the limit catches real hogs only.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-quarantine_size_mb=64:allocator_release_to_os_interval_ms=500}"
+TARGETS=${TARGETS:-"xml_scene obj ply serialized image"}
+for t in $TARGETS; do
     mkdir -p "corpus/$t"
     start=$(date +%s)
     rc=0
