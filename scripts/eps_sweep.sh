@@ -2,7 +2,7 @@
 # Error and cost of lightcuts against brute force over the whole image (no crop), for several
 # --max-error values, on the generated room: one brute-force render, then one lightcuts render
 # per threshold. Prints CPU seconds, speedup, cut sizes and the error statistics per row.
-#   scripts/eps_sweep.sh [LIGHTS=100000] [RES=128] [EPS="0.02 0.01 0.005 0.0025"]
+#   [EXTRA="--estimate-depth 0"] scripts/eps_sweep.sh [LIGHTS=100000] [RES=128] [EPS="0.02 0.01 0.005 0.0025"]
 set -euo pipefail
 N=${1:-100000}; RES=${2:-128}; EPS=${3:-"0.02 0.01 0.005 0.0025"}
 L=${LIGHTCUTS:-$(dirname "$0")/../target/release/lightcuts}
@@ -14,7 +14,7 @@ common=(--spp 1 --width "$RES" --height "$H" --quiet)
 echo "lights $N, ${RES}x$H, 1 spp, load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "max_error | lightcuts CPU s | brute CPU s | speedup | avg cut | max-cut share | mean rel err | p99 | pixels > 2% | bias"
 for e in $EPS; do
-    "$L" render "$T/room.xml" -o "$T/lc.exr" "${common[@]}" --integrator lightcuts --max-error "$e" --stats "$T/lc.json" 2>/dev/null
+    "$L" render "$T/room.xml" -o "$T/lc.exr" "${common[@]}" --integrator lightcuts --max-error "$e" ${EXTRA:-} --stats "$T/lc.json" 2>/dev/null
     "$L" compare "$T/lc.exr" "$T/bf.exr" --json > "$T/cmp.json"
     python3 - "$e" "$T" <<'PY'
 import json, sys

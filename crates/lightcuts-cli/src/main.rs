@@ -158,6 +158,11 @@ struct RenderArgs {
     /// (decorrelates the cluster errors into noise that averages out over spp), or auto.
     #[arg(long, value_enum, default_value = "auto")]
     representatives: RepKind,
+    /// Lightcuts, fixed representatives: a cluster's unshadowed light is estimated from the
+    /// representatives of its nodes this many levels down (up to 2^N of them, no extra shadow
+    /// rays); 0 = its representative alone (Lightcuts 2005).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(0..=4))]
+    estimate_depth: u8,
     /// Write the false-colour cut-size picture (with a colour bar) as PNG.
     #[arg(long, value_name = "CUT.png")]
     cut_image: Option<PathBuf>,
@@ -321,6 +326,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
                         RepKind::PerSample => Representatives::PerSample,
                         RepKind::Auto => Representatives::Auto,
                     },
+                    estimate_depth: a.estimate_depth,
                 },
             })
         }

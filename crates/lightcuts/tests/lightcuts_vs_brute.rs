@@ -187,8 +187,9 @@ fn every_cut_error_is_within_its_bounds() {
 
 /// A fixed representative per cluster (Lightcuts 2005) gives one tree's correlated error over
 /// the whole image; drawing representatives per sample keeps each estimate unbiased, so the
-/// image mean matches the exact sum for a single tree. A spot-light room shows it best
-/// (spots make responses all-or-nothing).
+/// image mean matches the exact sum for a single tree, and the smoothed estimate (unshadowed
+/// light from the representatives two levels down) removes most of it without noise. A
+/// spot-light room shows it best (spots make responses all-or-nothing).
 #[test]
 fn per_sample_representatives_remove_the_single_tree_bias() {
     use lightcuts::cuts::Representatives;
@@ -230,27 +231,41 @@ fn per_sample_representatives_remove_the_single_tree_bias() {
         &cancel,
     )
     .unwrap();
-    let mut biases = Vec::new();
-    for representatives in [Representatives::Fixed, Representatives::PerSample] {
+    // (representatives, estimate depth): Lightcuts 2005, fixed with the smoothed estimate
+    // (the default for these lights), per sample.
+    let variants = [
+        (Representatives::Fixed, 0),
+        (Representatives::Fixed, 2),
+        (Representatives::PerSample, 0),
+    ];
+    let mut stats = Vec::new();
+    for (representatives, estimate_depth) in variants {
         let lc = Lightcuts {
             lights: &lights,
             trees: &trees,
             options: CutOptions {
                 representatives,
+                estimate_depth,
                 ..CutOptions::default()
             },
         };
         let out = render::render(&scene, &lc, &opts, &|_, _| {}, &cancel).unwrap();
         let s = film::compare_images(&out.image, &exact.image).unwrap();
         eprintln!(
-            "{representatives:?}: bias {:+.4}, mean rel. error {:.4}",
+            "{representatives:?}, estimate depth {estimate_depth}: bias {:+.4}, mean rel. error {:.4}",
             s.brightness_bias, s.mean_rel_error
         );
-        biases.push(s.brightness_bias);
+        stats.push(s);
     }
+    for s in &stats[1..] {
+        assert!(s.brightness_bias.abs() < 0.01, "image bias {s:?}");
+    }
+    // Averaging the spots' profiles over four lights per cluster removes most of the single
+    // representative's error (measured 2.5% → 0.3% per pixel), without per-sample noise.
     assert!(
-        biases[1].abs() < 0.01,
-        "per-sample representatives: image bias {}",
-        biases[1]
+        stats[1].mean_rel_error < 0.5 * stats[0].mean_rel_error,
+        "smoothed {:?} vs single representative {:?}",
+        stats[1],
+        stats[0]
     );
 }

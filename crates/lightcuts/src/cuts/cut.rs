@@ -11,7 +11,7 @@ use std::collections::BinaryHeap;
 
 use super::bounds;
 use crate::color::Rgb;
-use crate::integrators::brute::{count_indirect, indirect_response, response};
+use crate::integrators::brute::count_indirect;
 use crate::integrators::{SampleStats, ShadingPoint};
 use crate::lights::PointLights;
 use crate::lighttree::{LightNode, LightTree, LightTrees, LightType};
@@ -25,6 +25,9 @@ pub struct CutOptions {
     /// Most nodes in a cut (default 1000).
     pub max_cut: usize,
     pub representatives: Representatives,
+    /// Depth below a cluster whose nodes' representatives estimate its unshadowed M·G·I
+    /// (0: the representative alone, as in Lightcuts 2005); see [`smoothed_estimate`].
+    pub estimate_depth: u8,
 }
 
 /// How a cluster's representative light is chosen.
@@ -61,6 +64,7 @@ impl Default for CutOptions {
             max_error: 0.02,
             max_cut: 1000,
             representatives: Representatives::Auto,
+            estimate_depth: 2,
         }
     }
 }
@@ -122,6 +126,8 @@ struct Entry {
     response: Rgb,
     /// Indirect lights: unclamped / clamped G of the representative (1 otherwise).
     clamp_ratio: f32,
+    /// What the representative's shadow ray found (`None`: M·G was zero, no ray).
+    vis: Option<bool>,
     /// The representative used (per-sample mode: with its path below the node).
     rep: RepPath,
     estimate: Rgb,
@@ -149,8 +155,9 @@ fn tree(trees: &LightTrees, kind: LightType) -> &LightTree {
     trees.get(kind)
 }
 
-/// M·G·V at unit intensity of light `index` of type `kind`, and the clamp ratio of
-/// [`indirect_response`] (1 for exact lights).
+/// M·G·V at unit intensity of light `index` of type `kind`, the clamp ratio of
+/// [`crate::integrators::brute::indirect_response`] (1 for exact lights), and what the shadow ray found: `None` where M·G
+/// is zero (no ray cast), else the visibility.
 fn light_response(
     scene: &Scene,
     lights: &PointLights,
@@ -158,32 +165,118 @@ fn light_response(
     kind: LightType,
     index: u32,
     stats: &mut SampleStats,
-) -> (Rgb, f32) {
+) -> (Rgb, f32, Option<bool>) {
+    let (mg, ray, ratio) = light_unshadowed(scene, lights, sp, kind, index);
+    let Some((ray, t_max)) = ray else {
+        return (Rgb::ZERO, ratio, None);
+    };
+    stats.shadow_rays += 1;
+    let vis = !scene.accel.occluded(&ray, t_max);
+    (if vis { mg } else { Rgb::ZERO }, ratio, Some(vis))
+}
+
+/// M·G at unit intensity of one light, without its shadow ray, the ray that would test it,
+/// and the clamp ratio (VPLs; 1 otherwise).
+fn light_unshadowed(
+    scene: &Scene,
+    lights: &PointLights,
+    sp: &ShadingPoint,
+    kind: LightType,
+    index: u32,
+) -> (Rgb, Option<(crate::math::Ray, f32)>, f32) {
     let i = index as usize;
-    let exact = match kind {
-        LightType::Omni => {
-            let l = &lights.omni[i];
-            response(scene, sp, l.geometry(sp.p), Some(l.position), stats)
-        }
-        LightType::Oriented => {
-            let l = &lights.oriented[i];
-            response(scene, sp, l.geometry(sp.p), Some(l.position), stats)
-        }
-        LightType::Directional => {
-            let l = &lights.directional[i];
-            response(scene, sp, l.geometry(sp.p), None, stats)
-        }
+    let (geom, pos, ratio) = match kind {
+        LightType::Omni => (
+            lights.omni[i].geometry(sp.p),
+            Some(lights.omni[i].position),
+            1.0,
+        ),
+        LightType::Oriented => (
+            lights.oriented[i].geometry(sp.p),
+            Some(lights.oriented[i].position),
+            1.0,
+        ),
+        LightType::Directional => (lights.directional[i].geometry(sp.p), None, 1.0),
         LightType::Indirect => {
-            return indirect_response(
-                scene,
-                sp,
-                &lights.indirect[i],
-                lights.indirect_min_dist2,
-                stats,
-            );
+            let l = &lights.indirect[i];
+            match crate::lights::clamped_geometry(l, sp.p, lights.indirect_min_dist2) {
+                Some((g, unclamped)) => (Some(g), Some(l.position), unclamped / g.g),
+                None => (None, None, 1.0),
+            }
         }
     };
-    (exact, 1.0)
+    match crate::integrators::brute::unshadowed(scene, sp, geom, pos) {
+        Some((mg, ray)) => (mg, Some(ray), ratio),
+        None => (Rgb::ZERO, None, ratio),
+    }
+}
+
+/// The final estimate of a cluster of the cut with fixed representatives: the visibility its
+/// representative's shadow ray found, times the unshadowed M·G·I summed over the
+/// representatives of its nodes `depth` levels down (fewer where leaves come first), each
+/// weighted by its node's intensity. Lightcuts 2005 uses the representative alone (depth 0);
+/// but most of a converged cut's error comes from the cosine, 1/d² and spot profiles varying
+/// across the largest admitted clusters, which a few more M·G evaluations (no rays) average
+/// out. Only the final cut's nodes are re-estimated: refinement decisions use the plain
+/// representative. Where the representative faces away (no ray was cast), the brightest of
+/// the others gets the shadow ray. Each term is at most the cluster's M_ub·G_ub·I, so the
+/// estimate stays within [0, bound] and the error bound holds.
+#[allow(clippy::too_many_arguments)]
+fn smoothed_estimate(
+    scene: &Scene,
+    lights: &PointLights,
+    sp: &ShadingPoint,
+    t: &LightTree,
+    e: &Entry,
+    depth: u8,
+    stats: &mut SampleStats,
+) -> Rgb {
+    let mut subs: [u32; 16] = [e.node; 16];
+    let mut n = 1usize;
+    for _ in 0..depth.min(4) {
+        let mut next = [0u32; 16];
+        let mut m = 0;
+        for &s in &subs[..n] {
+            let sn = &t.nodes[s as usize];
+            if sn.is_leaf() || m + 2 > 16 {
+                next[m] = s;
+                m += 1;
+            } else {
+                next[m] = sn.children;
+                next[m + 1] = sn.children + 1;
+                m += 2;
+            }
+        }
+        subs = next;
+        n = m;
+    }
+    let mut sum = Rgb::ZERO;
+    let (mut best_lum, mut best_ray) = (0.0f32, None);
+    for &s in &subs[..n] {
+        let sn = &t.nodes[s as usize];
+        let (mg, ray, _) = light_unshadowed(scene, lights, sp, e.kind, sn.rep);
+        let v = mg * sn.intensity;
+        sum += v;
+        if v.luminance() > best_lum {
+            (best_lum, best_ray) = (v.luminance(), ray);
+        }
+    }
+    if sum.is_black() {
+        return Rgb::ZERO;
+    }
+    let vis = match (e.vis, best_ray) {
+        (Some(v), _) => v,
+        (None, Some((ray, t_max))) => {
+            stats.shadow_rays += 1;
+            !scene.accel.occluded(&ray, t_max)
+        }
+        (None, None) => false,
+    };
+    if vis {
+        sum
+    } else {
+        Rgb::ZERO
+    }
 }
 
 /// Error bound of a cluster: luminance of M_ub ⊙ I_C times G_ub (visibility bounded by 1).
@@ -272,12 +365,13 @@ fn lightcut_nodes(
                 len: 0,
             }
         };
-        let (r, clamp_ratio) = light_response(scene, lights, sp, kind, rep.rep, stats);
+        let (r, clamp_ratio, vis) = light_response(scene, lights, sp, kind, rep.rep, stats);
         let e = Entry {
             kind,
             node: 0,
             response: r,
             clamp_ratio,
+            vis,
             rep,
             estimate: r * root.intensity,
             bound: cluster_bound(scene, lights, sp, kind, root),
@@ -327,8 +421,8 @@ fn lightcut_nodes(
                     cnode.rep == pnode.rep,
                 )
             };
-            let (r, clamp_ratio) = if reuse {
-                (parent.response, parent.clamp_ratio)
+            let (r, clamp_ratio, vis) = if reuse {
+                (parent.response, parent.clamp_ratio, parent.vis)
             } else {
                 light_response(scene, lights, sp, parent.kind, rep.rep, stats)
             };
@@ -337,6 +431,7 @@ fn lightcut_nodes(
                 node: c,
                 response: r,
                 clamp_ratio,
+                vis,
                 rep,
                 estimate: r * cnode.intensity,
                 bound: cluster_bound(scene, lights, sp, parent.kind, cnode),
@@ -347,6 +442,21 @@ fn lightcut_nodes(
         }
         cut[idx as usize].live = false;
         size += 1;
+    }
+    if opts.estimate_depth > 0 {
+        for e in cut.iter_mut().filter(|e| e.live && e.bound > 0.0) {
+            if !opts.representatives.per_sample(e.kind) {
+                e.estimate = smoothed_estimate(
+                    scene,
+                    lights,
+                    sp,
+                    tree(trees, e.kind),
+                    e,
+                    opts.estimate_depth,
+                    stats,
+                );
+            }
+        }
     }
     // Re-sum the live nodes: the running total drifts with each subtraction.
     let value = cut

@@ -24,26 +24,40 @@ pub fn response(
     light_pos: Option<Vec3>,
     stats: &mut SampleStats,
 ) -> Rgb {
-    let Some(geom) = geom else { return Rgb::ZERO };
-    let bsdf = &scene.bsdfs[sp.bsdf];
-    if !sp.same_side(geom.wi) && !bsdf.has_transmission() {
+    let Some((mg, (ray, t_max))) = unshadowed(scene, sp, geom, light_pos) else {
         return Rgb::ZERO;
-    }
-    let mg = bsdf.eval(sp.uv, sp.to_view, sp.frame.to_local(geom.wi)) * geom.g;
-    if mg.is_black() {
-        return Rgb::ZERO;
-    }
-    stats.shadow_rays += 1;
-    let o = sp.ray_origin(geom.wi);
-    let (ray, t_max) = match light_pos {
-        Some(y) => (Ray::new(o, y - o), 1.0 - SHADOW_EPSILON),
-        None => (Ray::new(o, geom.wi), scene.ray_far()),
     };
+    stats.shadow_rays += 1;
     if scene.accel.occluded(&ray, t_max) {
         Rgb::ZERO
     } else {
         mg
     }
+}
+
+/// M · G of one light at unit intensity and the shadow ray (with its t_max) that would test
+/// its visibility; `None` where M·G is zero.
+pub fn unshadowed(
+    scene: &Scene,
+    sp: &ShadingPoint,
+    geom: Option<Geometry>,
+    light_pos: Option<Vec3>,
+) -> Option<(Rgb, (Ray, f32))> {
+    let geom = geom?;
+    let bsdf = &scene.bsdfs[sp.bsdf];
+    if !sp.same_side(geom.wi) && !bsdf.has_transmission() {
+        return None;
+    }
+    let mg = bsdf.eval(sp.uv, sp.to_view, sp.frame.to_local(geom.wi)) * geom.g;
+    if mg.is_black() {
+        return None;
+    }
+    let o = sp.ray_origin(geom.wi);
+    let ray = match light_pos {
+        Some(y) => (Ray::new(o, y - o), 1.0 - SHADOW_EPSILON),
+        None => (Ray::new(o, geom.wi), scene.ray_far()),
+    };
+    Some((mg, ray))
 }
 
 /// [`response`] of a VPL with its G clamped at `min_dist2`, and the ratio unclamped / clamped
