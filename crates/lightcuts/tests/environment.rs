@@ -12,7 +12,7 @@ use lightcuts::error::Diagnostics;
 use lightcuts::film::{self, RFilter};
 use lightcuts::integrators::{Brute, Lightcuts};
 use lightcuts::lights::{self, LightOptions};
-use lightcuts::lighttree::{BuildMethod, BuildOptions, LightTrees};
+use lightcuts::lighttree::{BuildOptions, LightTrees};
 use lightcuts::render::{self, RenderOptions};
 use lightcuts::scene::{self, LoadOptions, Scene};
 
@@ -42,11 +42,7 @@ fn render_lightcuts(scene: &Scene, spp: u32, env_lights: usize) -> film::Image {
     assert_eq!(lights.directional.len(), env_lights);
     let trees = LightTrees::build(
         &lights,
-        &BuildOptions {
-            method: BuildMethod::Agglomerative,
-            seed: 0,
-            scene_diagonal: scene.bounds.diagonal().length(),
-        },
+        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
     );
     let lc = Lightcuts {
         lights: &lights,
@@ -96,14 +92,10 @@ fn check(scene: &Scene, reference: &str, spp: u32) -> film::CompareStats {
 
 #[test]
 fn matpreview_matches_mitsuba_direct_light() {
-    let Some(shared) = common::shared_scenes() else {
+    let Some(path) = common::shared_file("mitsuba3-matpreview/scenes/matpreview/matpreview.xml")
+    else {
         return;
     };
-    let path = shared.join("mitsuba3-matpreview/scenes/matpreview/matpreview.xml");
-    if !path.is_file() {
-        println!("skipping: {} not found", path.display());
-        return;
-    }
     check(
         &load(&path, &[], (128, 96)),
         "scenes/references/matpreview-direct.exr",
@@ -113,14 +105,11 @@ fn matpreview_matches_mitsuba_direct_light() {
 
 #[test]
 fn hdr_envmap_scene_matches_mitsuba_direct_light() {
-    let Some(shared) = common::shared_scenes() else {
+    let Some(map) =
+        common::shared_file("envmaps-hdr/examples/textures/equirectangular/royal_esplanade_1k.hdr")
+    else {
         return;
     };
-    let map = shared.join("envmaps-hdr/examples/textures/equirectangular/royal_esplanade_1k.hdr");
-    if !map.is_file() {
-        println!("skipping: {} not found", map.display());
-        return;
-    }
     let scene_path = common::repo_root().join("scenes/envmap-spheres/scene.xml");
     let map = map.to_string_lossy().into_owned();
     let scene = load(&scene_path, &[("envmap", &map)], (128, 128));

@@ -13,7 +13,7 @@ use lightcuts::cuts::CutOptions;
 use lightcuts::film::{self, CompareStats, Image, RFilter};
 use lightcuts::integrators::{Brute, Integrator, Lightcuts};
 use lightcuts::lights::{self, LightOptions, PointLights};
-use lightcuts::lighttree::{BuildMethod, BuildOptions, LightTrees};
+use lightcuts::lighttree::{BuildOptions, LightTrees};
 use lightcuts::render::{self, RenderOptions, RenderStats};
 use lightcuts::scene::{self, LoadOptions, Scene};
 use lightcuts::Diagnostics;
@@ -52,11 +52,7 @@ fn point_lights(scene: &Scene, vpl_paths: usize) -> PointLights {
 fn trees(scene: &Scene, lights: &PointLights) -> LightTrees {
     LightTrees::build(
         lights,
-        &BuildOptions {
-            method: BuildMethod::Agglomerative,
-            seed: 0,
-            scene_diagonal: scene.bounds.diagonal().length(),
-        },
+        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
     )
 }
 
@@ -128,6 +124,11 @@ fn bundled_cornell_box_full_gi_matches_mitsuba() {
         &[("max_depth", "-1")],
         "scenes/references/cornell-box-gi.exr",
     );
+    assert_within_gi_tolerance(&s);
+}
+
+/// The bound for full global illumination against Mitsuba: 5% mean relative error.
+fn assert_within_gi_tolerance(s: &lightcuts::film::CompareStats) {
     assert!(
         s.mean_rel_error <= 0.05,
         "mean relative error {} > 5%",
@@ -142,26 +143,13 @@ fn bundled_cornell_box_full_gi_matches_mitsuba() {
 
 #[test]
 fn bitterli_cornell_box_gi_at_its_max_depth_matches_mitsuba() {
-    let Some(dir) = common::shared_scenes() else {
+    let Some(path) = common::shared_file("bitterli-cornell-box/scenes/cornell-box/scene.xml")
+    else {
         return;
     };
-    let path = dir.join("bitterli-cornell-box/scenes/cornell-box/scene.xml");
-    if !path.is_file() {
-        eprintln!("skipping: {} not found", path.display());
-        return;
-    }
     let s =
         lightcuts_against_reference(&path, &[], "scenes/references/bitterli-cornell-box-gi.exr");
-    assert!(
-        s.mean_rel_error <= 0.05,
-        "mean relative error {} > 5%",
-        s.mean_rel_error
-    );
-    assert!(
-        s.brightness_bias.abs() <= 0.02,
-        "brightness bias {}",
-        s.brightness_bias
-    );
+    assert_within_gi_tolerance(&s);
 }
 
 #[test]

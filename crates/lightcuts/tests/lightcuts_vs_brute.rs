@@ -152,11 +152,7 @@ fn every_cut_error_is_within_its_bounds() {
     );
     let trees = LightTrees::build(
         &lights,
-        &BuildOptions {
-            method: BuildMethod::Agglomerative,
-            seed: 0,
-            scene_diagonal: scene.bounds.diagonal().length(),
-        },
+        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
     );
     let brute = Brute { lights: &lights };
     let opts = CutOptions::default();
@@ -211,11 +207,7 @@ fn per_sample_representatives_remove_the_single_tree_bias() {
     let lights = lights::from_scene(&scene, &LightOptions::default());
     let trees = LightTrees::build(
         &lights,
-        &BuildOptions {
-            method: BuildMethod::Agglomerative,
-            seed: 0,
-            scene_diagonal: scene.bounds.diagonal().length(),
-        },
+        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
     );
     let opts = RenderOptions {
         spp: 4,

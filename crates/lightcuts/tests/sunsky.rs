@@ -13,7 +13,7 @@ use lightcuts::cuts::CutOptions;
 use lightcuts::film::{self, RFilter};
 use lightcuts::integrators::Lightcuts;
 use lightcuts::lights::{self, LightOptions};
-use lightcuts::lighttree::{BuildMethod, BuildOptions, LightTrees};
+use lightcuts::lighttree::{BuildOptions, LightTrees};
 use lightcuts::render::{self, RenderOptions};
 use lightcuts::scene::{self, LoadOptions};
 use lightcuts::Diagnostics;
@@ -34,11 +34,7 @@ fn render_lightcuts(
     let lights = lights::from_scene(&scene, &LightOptions::default());
     let trees = LightTrees::build(
         &lights,
-        &BuildOptions {
-            method: BuildMethod::Agglomerative,
-            seed: 0,
-            scene_diagonal: scene.bounds.diagonal().length(),
-        },
+        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
     );
     let lc = Lightcuts {
         lights: &lights,

@@ -488,7 +488,7 @@ mod diagnostics {
     use super::*;
     use crate::generate::{write_room_file, RoomOptions};
     use crate::integrators::trace_eye;
-    use crate::lighttree::{BuildMethod, BuildOptions};
+    use crate::lighttree::BuildOptions;
     use crate::math::Vec2;
 
     fn exact(
@@ -543,11 +543,7 @@ mod diagnostics {
         let lights = crate::lights::from_scene(&scene, &Default::default());
         let trees = LightTrees::build(
             &lights,
-            &BuildOptions {
-                method: BuildMethod::Agglomerative,
-                seed: 0,
-                scene_diagonal: scene.bounds.diagonal().length(),
-            },
+            &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
         );
         let opts = CutOptions {
             max_error: eps,

@@ -127,6 +127,17 @@ pub struct BuildOptions {
     pub scene_diagonal: f32,
 }
 
+impl BuildOptions {
+    /// The default build (agglomerative, seed 0) for a scene of this diagonal.
+    pub fn agglomerative(scene_diagonal: f32) -> Self {
+        BuildOptions {
+            method: BuildMethod::Agglomerative,
+            seed: 0,
+            scene_diagonal,
+        }
+    }
+}
+
 /// The trees of all types.
 #[derive(Clone, Debug)]
 pub struct LightTrees {

@@ -32,6 +32,17 @@ pub fn shared_scenes() -> Option<PathBuf> {
     }
 }
 
+/// A file under the shared scenes, `None` (with a message) when it or the folder is absent.
+pub fn shared_file(relative: &str) -> Option<PathBuf> {
+    let path = shared_scenes()?.join(relative);
+    if path.is_file() {
+        Some(path)
+    } else {
+        eprintln!("skipping: {} not found", path.display());
+        None
+    }
+}
+
 pub fn load(
     path: &std::path::Path,
     defines: &[(&str, &str)],
