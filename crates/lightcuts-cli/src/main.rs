@@ -163,6 +163,10 @@ struct RenderArgs {
     /// rays); 0 = its representative alone (Lightcuts 2005).
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(0..=4))]
     estimate_depth: u8,
+    /// Lightcuts: where a cut stops at --max-cut (in shadow), its clusters are estimated from
+    /// the lights this many levels down, each with its own shadow ray (0 = as other cuts).
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(0..=4))]
+    max_cut_shadow_depth: u8,
     /// Write the false-colour cut-size picture (with a colour bar) as PNG.
     #[arg(long, value_name = "CUT.png")]
     cut_image: Option<PathBuf>,
@@ -327,6 +331,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
                         RepKind::Auto => Representatives::Auto,
                     },
                     estimate_depth: a.estimate_depth,
+                    max_cut_shadow_depth: a.max_cut_shadow_depth,
                 },
             })
         }

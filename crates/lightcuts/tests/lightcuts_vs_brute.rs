@@ -261,3 +261,68 @@ fn per_sample_representatives_remove_the_single_tree_bias() {
         stats[0]
     );
 }
+
+/// Cuts that stop at `max_cut` are in shadow (the total is small, visibility unbounded): giving
+/// each light that estimates a cluster its own shadow ray there (`max_cut_shadow_depth`)
+/// must bring those pixels closer to the exact sum. A point-light room with a small max cut
+/// makes most shadowed receivers hit it.
+#[test]
+fn full_cuts_in_shadow_get_per_light_visibility() {
+    use lightcuts::generate::{write_room_file, RoomOptions};
+    let dir = std::env::temp_dir().join(format!("lightcuts-maxcut-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("room.xml");
+    write_room_file(
+        &path,
+        &RoomOptions {
+            lights: 3000,
+            res: 32,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let scene = scene::load(&path, &LoadOptions::default(), &Diagnostics::new(true)).unwrap();
+    let lights = lights::from_scene(&scene, &LightOptions::default());
+    let trees = LightTrees::build(
+        &lights,
+        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
+    );
+    let opts = RenderOptions {
+        spp: 1,
+        seed: 3,
+        threads: 0,
+    };
+    let cancel = AtomicBool::new(false);
+    let exact = render::render(
+        &scene,
+        &Brute { lights: &lights },
+        &opts,
+        &|_, _| {},
+        &cancel,
+    )
+    .unwrap()
+    .image;
+    let mut errors = Vec::new();
+    for shadow_depth in [0, 3] {
+        let lc = Lightcuts {
+            lights: &lights,
+            trees: &trees,
+            options: CutOptions {
+                max_error: 0.005,
+                max_cut: 60,
+                max_cut_shadow_depth: shadow_depth,
+                ..CutOptions::default()
+            },
+        };
+        let out = render::render(&scene, &lc, &opts, &|_, _| {}, &cancel).unwrap();
+        assert!(
+            out.stats.frac_max_cut_hit > 0.2,
+            "too few full cuts: {}",
+            out.stats.frac_max_cut_hit
+        );
+        let s = film::compare_images(&out.image, &exact).unwrap();
+        eprintln!("max-cut shadow depth {shadow_depth}: {s:?}");
+        errors.push(s.mean_rel_error);
+    }
+    assert!(errors[1] < 0.8 * errors[0], "{errors:?}");
+}

@@ -28,6 +28,9 @@ pub struct CutOptions {
     /// Depth below a cluster whose nodes' representatives estimate its unshadowed M·G·I
     /// (0: the representative alone, as in Lightcuts 2005); see [`smoothed_estimate`].
     pub estimate_depth: u8,
+    /// When a cut stops at `max_cut`, its clusters are estimated from this many levels down
+    /// with one shadow ray per light used (0: as any other cut).
+    pub max_cut_shadow_depth: u8,
 }
 
 /// How a cluster's representative light is chosen.
@@ -65,6 +68,7 @@ impl Default for CutOptions {
             max_cut: 1000,
             representatives: Representatives::Auto,
             estimate_depth: 2,
+            max_cut_shadow_depth: 3,
         }
     }
 }
@@ -220,7 +224,9 @@ fn light_unshadowed(
 /// out. Only the final cut's nodes are re-estimated: refinement decisions use the plain
 /// representative. Where the representative faces away (no ray was cast), the brightest of
 /// the others gets the shadow ray. Each term is at most the cluster's M_ub·G_ub·I, so the
-/// estimate stays within [0, bound] and the error bound holds.
+/// estimate stays within [0, bound] and the error bound holds. With `each_visible` (cuts that
+/// reached `max_cut`, in shadow) every one of those lights gets its own shadow ray instead:
+/// the error left there is visibility, which one ray per cluster cannot resolve.
 #[allow(clippy::too_many_arguments)]
 fn smoothed_estimate(
     scene: &Scene,
@@ -229,6 +235,7 @@ fn smoothed_estimate(
     t: &LightTree,
     e: &Entry,
     depth: u8,
+    each_visible: bool,
     stats: &mut SampleStats,
 ) -> Rgb {
     let mut subs: [u32; 16] = [e.node; 16];
@@ -252,6 +259,25 @@ fn smoothed_estimate(
     }
     let mut sum = Rgb::ZERO;
     let (mut best_lum, mut best_ray) = (0.0f32, None);
+    if each_visible {
+        let rep = t.nodes[e.node as usize].rep;
+        for &s in &subs[..n] {
+            let sn = &t.nodes[s as usize];
+            let (mg, ray, _) = light_unshadowed(scene, lights, sp, e.kind, sn.rep);
+            let vis = match (sn.rep == rep, e.vis, ray) {
+                (true, Some(v), _) => v,
+                (_, _, Some((ray, t_max))) => {
+                    stats.shadow_rays += 1;
+                    !scene.accel.occluded(&ray, t_max)
+                }
+                _ => false,
+            };
+            if vis {
+                sum += mg * sn.intensity;
+            }
+        }
+        return sum;
+    }
     for &s in &subs[..n] {
         let sn = &t.nodes[s as usize];
         let (mg, ray, _) = light_unshadowed(scene, lights, sp, e.kind, sn.rep);
@@ -443,7 +469,15 @@ fn lightcut_nodes(
         cut[idx as usize].live = false;
         size += 1;
     }
-    if opts.estimate_depth > 0 {
+    // A full cut in shadow: its clusters' visibility is what the single representatives get
+    // wrong, so each of the lights that estimate a cluster gets its own shadow ray there.
+    let each_visible = max_cut_hit && opts.max_cut_shadow_depth > 0;
+    let depth = if each_visible {
+        opts.max_cut_shadow_depth
+    } else {
+        opts.estimate_depth
+    };
+    if depth > 0 {
         for e in cut.iter_mut().filter(|e| e.live && e.bound > 0.0) {
             if !opts.representatives.per_sample(e.kind) {
                 e.estimate = smoothed_estimate(
@@ -452,7 +486,8 @@ fn lightcut_nodes(
                     sp,
                     tree(trees, e.kind),
                     e,
-                    opts.estimate_depth,
+                    depth,
+                    each_visible,
                     stats,
                 );
             }
