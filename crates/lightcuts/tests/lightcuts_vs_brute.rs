@@ -189,26 +189,13 @@ fn every_cut_error_is_within_its_bounds() {
 #[test]
 fn per_sample_representatives_remove_the_single_tree_bias() {
     use lightcuts::cuts::Representatives;
-    use lightcuts::generate::{write_room_file, LightKind, RoomOptions};
-    let dir = std::env::temp_dir().join(format!("lightcuts-reps-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("spots.xml");
-    write_room_file(
-        &path,
-        &RoomOptions {
-            lights: 2000,
-            kind: LightKind::Spot,
-            res: 48,
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let scene = scene::load(&path, &LoadOptions::default(), &Diagnostics::new(true)).unwrap();
-    let lights = lights::from_scene(&scene, &LightOptions::default());
-    let trees = LightTrees::build(
-        &lights,
-        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
-    );
+    use lightcuts::generate::{LightKind, RoomOptions};
+    let (scene, lights, trees) = common::generated_room(&RoomOptions {
+        lights: 2000,
+        kind: LightKind::Spot,
+        res: 48,
+        ..Default::default()
+    });
     let opts = RenderOptions {
         spp: 4,
         seed: 3,
@@ -268,25 +255,12 @@ fn per_sample_representatives_remove_the_single_tree_bias() {
 /// makes most shadowed receivers hit it.
 #[test]
 fn full_cuts_in_shadow_get_per_light_visibility() {
-    use lightcuts::generate::{write_room_file, RoomOptions};
-    let dir = std::env::temp_dir().join(format!("lightcuts-maxcut-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("room.xml");
-    write_room_file(
-        &path,
-        &RoomOptions {
-            lights: 3000,
-            res: 32,
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let scene = scene::load(&path, &LoadOptions::default(), &Diagnostics::new(true)).unwrap();
-    let lights = lights::from_scene(&scene, &LightOptions::default());
-    let trees = LightTrees::build(
-        &lights,
-        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
-    );
+    use lightcuts::generate::RoomOptions;
+    let (scene, lights, trees) = common::generated_room(&RoomOptions {
+        lights: 3000,
+        res: 32,
+        ..Default::default()
+    });
     let opts = RenderOptions {
         spp: 1,
         seed: 3,

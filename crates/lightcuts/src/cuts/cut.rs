@@ -11,7 +11,7 @@ use std::collections::BinaryHeap;
 
 use super::bounds;
 use crate::color::Rgb;
-use crate::integrators::brute::count_indirect;
+use crate::integrators::brute::{count_indirect, visible};
 use crate::integrators::{SampleStats, ShadingPoint};
 use crate::lights::PointLights;
 use crate::lighttree::{LightNode, LightTree, LightTrees, LightType};
@@ -160,8 +160,8 @@ fn tree(trees: &LightTrees, kind: LightType) -> &LightTree {
 }
 
 /// M·G·V at unit intensity of light `index` of type `kind`, the clamp ratio of
-/// [`crate::integrators::brute::indirect_response`] (1 for exact lights), and what the shadow ray found: `None` where M·G
-/// is zero (no ray cast), else the visibility.
+/// [`crate::integrators::brute::indirect_response`] (1 for exact lights), and what the shadow
+/// ray found: `None` where M·G is zero (no ray cast), else the visibility.
 fn light_response(
     scene: &Scene,
     lights: &PointLights,
@@ -171,11 +171,10 @@ fn light_response(
     stats: &mut SampleStats,
 ) -> (Rgb, f32, Option<bool>) {
     let (mg, ray, ratio) = light_unshadowed(scene, lights, sp, kind, index);
-    let Some((ray, t_max)) = ray else {
+    let Some(ray) = ray else {
         return (Rgb::ZERO, ratio, None);
     };
-    stats.shadow_rays += 1;
-    let vis = !scene.accel.occluded(&ray, t_max);
+    let vis = visible(scene, ray, stats);
     (if vis { mg } else { Rgb::ZERO }, ratio, Some(vis))
 }
 
@@ -238,14 +237,55 @@ fn smoothed_estimate(
     each_visible: bool,
     stats: &mut SampleStats,
 ) -> Rgb {
-    let mut subs: [u32; 16] = [e.node; 16];
-    let mut n = 1usize;
+    let (subs, n) = nodes_below(t, e.node, depth);
+    let rep = t.nodes[e.node as usize].rep;
+    let mut sum = Rgb::ZERO;
+    let (mut best_lum, mut best_ray) = (0.0f32, None);
+    for &s in &subs[..n] {
+        let sn = &t.nodes[s as usize];
+        let (mg, ray, _) = light_unshadowed(scene, lights, sp, e.kind, sn.rep);
+        let v = mg * sn.intensity;
+        if each_visible {
+            // The representative's ray was cast already.
+            let seen = match (sn.rep == rep, e.vis, ray) {
+                (true, Some(vis), _) => vis,
+                (_, _, Some(ray)) => visible(scene, ray, stats),
+                _ => false,
+            };
+            if seen {
+                sum += v;
+            }
+        } else {
+            sum += v;
+            if v.luminance() > best_lum {
+                (best_lum, best_ray) = (v.luminance(), ray);
+            }
+        }
+    }
+    if each_visible || sum.is_black() {
+        return sum;
+    }
+    let seen = match (e.vis, best_ray) {
+        (Some(vis), _) => vis,
+        (None, Some(ray)) => visible(scene, ray, stats),
+        (None, None) => false,
+    };
+    if seen {
+        sum
+    } else {
+        Rgb::ZERO
+    }
+}
+
+/// The nodes `depth` levels below `node` (at most 16; a leaf met earlier stands for itself).
+fn nodes_below(t: &LightTree, node: u32, depth: u8) -> ([u32; 16], usize) {
+    let (mut subs, mut n) = ([node; 16], 1);
     for _ in 0..depth.min(4) {
         let mut next = [0u32; 16];
         let mut m = 0;
         for &s in &subs[..n] {
             let sn = &t.nodes[s as usize];
-            if sn.is_leaf() || m + 2 > 16 {
+            if sn.is_leaf() {
                 next[m] = s;
                 m += 1;
             } else {
@@ -254,55 +294,9 @@ fn smoothed_estimate(
                 m += 2;
             }
         }
-        subs = next;
-        n = m;
+        (subs, n) = (next, m);
     }
-    let mut sum = Rgb::ZERO;
-    let (mut best_lum, mut best_ray) = (0.0f32, None);
-    if each_visible {
-        let rep = t.nodes[e.node as usize].rep;
-        for &s in &subs[..n] {
-            let sn = &t.nodes[s as usize];
-            let (mg, ray, _) = light_unshadowed(scene, lights, sp, e.kind, sn.rep);
-            let vis = match (sn.rep == rep, e.vis, ray) {
-                (true, Some(v), _) => v,
-                (_, _, Some((ray, t_max))) => {
-                    stats.shadow_rays += 1;
-                    !scene.accel.occluded(&ray, t_max)
-                }
-                _ => false,
-            };
-            if vis {
-                sum += mg * sn.intensity;
-            }
-        }
-        return sum;
-    }
-    for &s in &subs[..n] {
-        let sn = &t.nodes[s as usize];
-        let (mg, ray, _) = light_unshadowed(scene, lights, sp, e.kind, sn.rep);
-        let v = mg * sn.intensity;
-        sum += v;
-        if v.luminance() > best_lum {
-            (best_lum, best_ray) = (v.luminance(), ray);
-        }
-    }
-    if sum.is_black() {
-        return Rgb::ZERO;
-    }
-    let vis = match (e.vis, best_ray) {
-        (Some(v), _) => v,
-        (None, Some((ray, t_max))) => {
-            stats.shadow_rays += 1;
-            !scene.accel.occluded(&ray, t_max)
-        }
-        (None, None) => false,
-    };
-    if vis {
-        sum
-    } else {
-        Rgb::ZERO
-    }
+    (subs, n)
 }
 
 /// Error bound of a cluster: luminance of M_ub ⊙ I_C times G_ub (visibility bounded by 1).

@@ -24,15 +24,20 @@ pub fn response(
     light_pos: Option<Vec3>,
     stats: &mut SampleStats,
 ) -> Rgb {
-    let Some((mg, (ray, t_max))) = unshadowed(scene, sp, geom, light_pos) else {
+    let Some((mg, ray)) = unshadowed(scene, sp, geom, light_pos) else {
         return Rgb::ZERO;
     };
-    stats.shadow_rays += 1;
-    if scene.accel.occluded(&ray, t_max) {
-        Rgb::ZERO
-    } else {
+    if visible(scene, ray, stats) {
         mg
+    } else {
+        Rgb::ZERO
     }
+}
+
+/// Casts one shadow ray (as [`unshadowed`] built it), counting it.
+pub fn visible(scene: &Scene, (ray, t_max): (Ray, f32), stats: &mut SampleStats) -> bool {
+    stats.shadow_rays += 1;
+    !scene.accel.occluded(&ray, t_max)
 }
 
 /// M · G of one light at unit intensity and the shadow ray (with its t_max) that would test

@@ -9,9 +9,9 @@
 
 use super::{DirectionalLight, OmniLight, OrientedLight, PointLights};
 use crate::emitters::{AreaEmitter, Emitter};
-use crate::math::sampling::{radical_inverse_2, square_to_triangle, Rng};
-use crate::math::Vec2;
+use crate::math::sampling::{radical_inverse_2, Rng};
 use crate::scene::Scene;
+use crate::shapes::{AreaSampler, SurfacePoint};
 
 #[derive(Clone, Debug)]
 pub struct LightOptions {
@@ -160,35 +160,23 @@ fn allocate(powers: &[f64], total: usize) -> Vec<usize> {
 
 fn sample_area(scene: &Scene, a: &AreaEmitter, n: usize, seed: u64, out: &mut Vec<OrientedLight>) {
     let mesh = &scene.meshes[a.shape];
-    let tri_count = mesh.triangle_count();
-    if n == 0 || tri_count == 0 {
+    let Some(sampler) = AreaSampler::new(mesh) else {
+        return;
+    };
+    if n == 0 {
         return;
     }
-    let mut cdf = Vec::with_capacity(tri_count);
-    let mut acc = 0.0f64;
-    for t in 0..tri_count {
-        acc += mesh.area(t) as f64;
-        cdf.push(acc);
-    }
-    let total_area = acc;
-    if !(total_area > 0.0) {
-        return;
-    }
+    let total_area = sampler.total_area();
     let mut rng = Rng::new(seed, 0x5eed);
     for i in 0..n {
-        let u = ((i as f64 + rng.next_f32() as f64) / n as f64) * total_area;
-        let t = cdf.partition_point(|&c| c <= u).min(tri_count - 1);
-        let lo = if t == 0 { 0.0 } else { cdf[t - 1] };
-        let tri_area = cdf[t] - lo;
-        let u_in = if tri_area > 0.0 {
-            ((u - lo) / tri_area).clamp(0.0, 0.999_999)
-        } else {
-            0.5
-        };
+        let u = (i as f64 + rng.next_f32() as f64) / n as f64;
         let v = (radical_inverse_2(i as u32) + rng.next_f32() / n as f32).fract();
-        let (b1, b2) = square_to_triangle(Vec2::new(u_in as f32, v));
-        let [p0, p1, p2] = mesh.vertices(t);
-        let position = p0 * (1.0 - b1 - b2) + p1 * b1 + p2 * b2;
+        let SurfacePoint {
+            triangle: t,
+            b1,
+            b2,
+            position,
+        } = sampler.sample(mesh, u, v);
         let Some(normal) = mesh.face_normal(t).try_normalize() else {
             continue;
         };

@@ -11,9 +11,10 @@ use std::f32::consts::PI;
 use super::DirectionalLight;
 use crate::color::Rgb;
 use crate::emitters::{AreaEmitter, Emitter, PointEmitter, SpotEmitter};
-use crate::math::sampling::{square_to_cosine_hemisphere, square_to_disk, square_to_triangle};
+use crate::math::sampling::{square_to_cosine_hemisphere, square_to_disk};
 use crate::math::{offset_origin, Bounds3, Frame, Vec2, Vec3};
 use crate::scene::Scene;
+use crate::shapes::{AreaSampler, SurfacePoint};
 
 /// One emitted particle: a ray (unit direction) and the flux it carries, radiance · cos over
 /// the pdf of (position, direction), so that its expectation is the emitter's power.
@@ -90,26 +91,19 @@ fn square_to_sphere(u: Vec2) -> Vec3 {
 struct AreaSource<'a> {
     scene: &'a Scene,
     emitter: &'a AreaEmitter,
-    /// Cumulative triangle areas.
-    cdf: Vec<f64>,
+    sampler: AreaSampler,
     area: f32,
 }
 
 impl<'a> AreaSource<'a> {
     fn new(scene: &'a Scene, emitter: &'a AreaEmitter) -> Option<Self> {
-        let mesh = &scene.meshes[emitter.shape];
-        let mut acc = 0.0f64;
-        let cdf: Vec<f64> = (0..mesh.triangle_count())
-            .map(|t| {
-                acc += mesh.area(t) as f64;
-                acc
-            })
-            .collect();
-        (acc > 0.0 && acc.is_finite()).then_some(AreaSource {
+        let sampler = AreaSampler::new(&scene.meshes[emitter.shape])?;
+        let area = sampler.total_area() as f32;
+        Some(AreaSource {
             scene,
             emitter,
-            cdf,
-            area: acc as f32,
+            sampler,
+            area,
         })
     }
 }
@@ -120,23 +114,12 @@ impl EmissionSampler for AreaSource<'_> {
     }
     fn sample(&self, u_pos: Vec2, u_dir: Vec2) -> Option<EmissionRay> {
         let mesh = &self.scene.meshes[self.emitter.shape];
-        let total = *self.cdf.last()?;
-        let x = u_pos.x as f64 * total;
-        let t = self
-            .cdf
-            .partition_point(|&c| c <= x)
-            .min(self.cdf.len() - 1);
-        let lo = if t == 0 { 0.0 } else { self.cdf[t - 1] };
-        let width = self.cdf[t] - lo;
-        // Reuse the part of u_pos.x within the chosen triangle.
-        let ux = if width > 0.0 {
-            ((x - lo) / width).clamp(0.0, 0.999_999) as f32
-        } else {
-            0.5
-        };
-        let (b1, b2) = square_to_triangle(Vec2::new(ux, u_pos.y));
-        let [p0, p1, p2] = mesh.vertices(t);
-        let p = p0 * (1.0 - b1 - b2) + p1 * b1 + p2 * b2;
+        let SurfacePoint {
+            triangle: t,
+            b1,
+            b2,
+            position: p,
+        } = self.sampler.sample(mesh, u_pos.x as f64, u_pos.y);
         let n = mesh.face_normal(t).try_normalize()?;
         let radiance = self.emitter.radiance.eval(mesh.uv(t, b1, b2));
         if radiance.is_black() {

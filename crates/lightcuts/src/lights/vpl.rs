@@ -37,6 +37,7 @@ use super::emission::{sources, EmissionSampler};
 use super::{DirectionalLight, OrientedLight};
 use crate::color::Rgb;
 use crate::integrators::eye_path::surface;
+use crate::math::distribution::Distribution1D;
 use crate::math::sampling::{hash64, square_to_cosine_hemisphere, Rng};
 use crate::math::{offset_origin, Frame, Ray, Vec3};
 use crate::scene::Scene;
@@ -69,16 +70,13 @@ pub fn max_vertex(max_depth: i64) -> usize {
 pub fn trace(scene: &Scene, opts: &VplOptions, distant: &[DirectionalLight]) -> Vec<OrientedLight> {
     let last = max_vertex(opts.max_depth);
     let srcs = sources(scene, distant);
-    if last == 0 || opts.paths == 0 || srcs.is_empty() {
+    let powers: Vec<f64> = srcs.iter().map(|s| s.power().luminance() as f64).collect();
+    let Some(pick) = Distribution1D::new(&powers) else {
+        return Vec::new();
+    };
+    if last == 0 || opts.paths == 0 {
         return Vec::new();
     }
-    let mut cdf = Vec::with_capacity(srcs.len());
-    let mut acc = 0.0f64;
-    for s in &srcs {
-        acc += s.power().luminance().max(0.0) as f64;
-        cdf.push(acc);
-    }
-    let total = acc;
     let key = hash64(opts.seed ^ 0x7e1_u64);
     const CHUNK: usize = 1024;
     let chunks: Vec<Vec<OrientedLight>> = (0..opts.paths.div_ceil(CHUNK))
@@ -87,10 +85,8 @@ pub fn trace(scene: &Scene, opts: &VplOptions, distant: &[DirectionalLight]) -> 
             let mut out = Vec::new();
             for i in c * CHUNK..((c + 1) * CHUNK).min(opts.paths) {
                 let mut rng = Rng::new(key, i as u64);
-                let u = rng.next_f32() as f64 * total;
-                let e = cdf.partition_point(|&x| x <= u).min(srcs.len() - 1);
-                let lo = if e == 0 { 0.0 } else { cdf[e - 1] };
-                let p_e = ((cdf[e] - lo) / total) as f32;
+                let (e, _) = pick.sample(rng.next_f32() as f64);
+                let p_e = pick.pmf(e) as f32;
                 trace_path(
                     scene,
                     srcs[e].as_ref(),

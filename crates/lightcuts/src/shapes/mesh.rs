@@ -314,3 +314,47 @@ mod tests {
         assert!((m.shading_normal(1, 0.3, 0.3) + Vec3::Z).length() < 1e-6);
     }
 }
+
+/// Uniform points on a mesh's surface: triangles chosen ∝ area, then a point in the triangle.
+#[derive(Clone, Debug)]
+pub struct AreaSampler {
+    triangles: crate::math::distribution::Distribution1D,
+}
+
+/// A point sampled on a mesh: its triangle, barycentrics (b1, b2) and position.
+#[derive(Clone, Copy, Debug)]
+pub struct SurfacePoint {
+    pub triangle: usize,
+    pub b1: f32,
+    pub b2: f32,
+    pub position: Vec3,
+}
+
+impl AreaSampler {
+    /// `None` for a mesh without area.
+    pub fn new(mesh: &TriangleMesh) -> Option<Self> {
+        let areas: Vec<f64> = (0..mesh.triangle_count())
+            .map(|t| mesh.area(t) as f64)
+            .collect();
+        crate::math::distribution::Distribution1D::new(&areas)
+            .map(|triangles| AreaSampler { triangles })
+    }
+
+    pub fn total_area(&self) -> f64 {
+        self.triangles.total()
+    }
+
+    /// `ux` picks the triangle (and, remapped, one barycentric axis), `uy` the other, so
+    /// stratified inputs give stratified points.
+    pub fn sample(&self, mesh: &TriangleMesh, ux: f64, uy: f32) -> SurfacePoint {
+        let (t, ux) = self.triangles.sample(ux);
+        let (b1, b2) = crate::math::sampling::square_to_triangle(Vec2::new(ux as f32, uy));
+        let [p0, p1, p2] = mesh.vertices(t);
+        SurfacePoint {
+            triangle: t,
+            b1,
+            b2,
+            position: p0 * (1.0 - b1 - b2) + p1 * b1 + p2 * b2,
+        }
+    }
+}

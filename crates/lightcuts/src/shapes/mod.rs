@@ -20,7 +20,7 @@ use crate::scene_description::Plugin;
 pub use cube::cube;
 pub use cylinder::{cylinder, CYLINDER_SEGMENTS};
 pub use disk::{disk, DISK_SEGMENTS};
-pub use mesh::TriangleMesh;
+pub use mesh::{AreaSampler, SurfacePoint, TriangleMesh};
 pub use obj::read_obj;
 pub use ply::read_ply;
 pub use rectangle::rectangle;

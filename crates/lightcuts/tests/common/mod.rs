@@ -87,3 +87,28 @@ pub fn render_brute(scene: &Scene, spp: u32, area_samples: usize, threads: usize
     .unwrap_or_else(|e| panic!("{e}"))
     .image
 }
+
+/// A generated room (`lightcuts generate room`) written to a temp file and loaded, with its
+/// point lights and default light trees.
+pub fn generated_room(
+    opts: &lightcuts::generate::RoomOptions,
+) -> (Scene, lights::PointLights, lightcuts::lighttree::LightTrees) {
+    use lightcuts::lighttree::{BuildOptions, LightTrees};
+    let dir = std::env::temp_dir().join(format!(
+        "lightcuts-room-{}-{}-{}",
+        opts.kind.name(),
+        opts.lights,
+        std::process::id()
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("room.xml");
+    lightcuts::generate::write_room_file(&path, opts).unwrap();
+    let scene = scene::load(&path, &LoadOptions::default(), &Diagnostics::new(true))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let lights = lights::from_scene(&scene, &LightOptions::default());
+    let trees = LightTrees::build(
+        &lights,
+        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
+    );
+    (scene, lights, trees)
+}
