@@ -7,12 +7,10 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
-use lightcuts::cuts::{CutOptions, Representatives};
 use lightcuts::error::Diagnostics;
 use lightcuts::film::{self, RFilter};
-use lightcuts::integrators::{Brute, Lightcuts};
+use lightcuts::integrators::Brute;
 use lightcuts::lights::{self, LightOptions};
-use lightcuts::lighttree::{BuildOptions, LightTrees};
 use lightcuts::render::{self, RenderOptions};
 use lightcuts::scene::{self, LoadOptions, Scene};
 
@@ -40,29 +38,10 @@ fn render_lightcuts(scene: &Scene, spp: u32, env_lights: usize) -> film::Image {
         },
     );
     assert_eq!(lights.directional.len(), env_lights);
-    let trees = LightTrees::build(
-        &lights,
-        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
-    );
-    let lc = Lightcuts {
-        lights: &lights,
-        trees: &trees,
-        // Fixed representatives make one cluster's error the same in every pixel: over a
-        // whole sky that adds up to a coherent bias (-2.3% on the spheres scene, brute
-        // -0.1%); drawn per sample it becomes noise that averages out.
-        options: CutOptions {
-            representatives: Representatives::PerSample,
-            ..Default::default()
-        },
-    };
-    let opts = RenderOptions {
-        spp,
-        seed: 1,
-        threads: 0,
-    };
-    render::render(scene, &lc, &opts, &|_, _| {}, &AtomicBool::new(false))
-        .unwrap_or_else(|e| panic!("{e}"))
-        .image
+    // Default `auto` representatives: drawn per sample for these directional lights. Fixed
+    // ones make one cluster's error the same in every pixel, which over a whole sky added up
+    // to a coherent bias (−2.3% on the spheres scene, brute −0.1%).
+    common::render_lightcuts(scene, &lights, spp)
 }
 
 fn check(scene: &Scene, reference: &str, spp: u32) -> film::CompareStats {

@@ -7,14 +7,8 @@
 
 mod common;
 
-use std::sync::atomic::AtomicBool;
-
-use lightcuts::cuts::CutOptions;
 use lightcuts::film::{self, RFilter};
-use lightcuts::integrators::Lightcuts;
 use lightcuts::lights::{self, LightOptions};
-use lightcuts::lighttree::{BuildOptions, LightTrees};
-use lightcuts::render::{self, RenderOptions};
 use lightcuts::scene::{self, LoadOptions};
 use lightcuts::Diagnostics;
 
@@ -32,23 +26,7 @@ fn render_lightcuts(
     };
     let scene = scene::load(path, &opts, &Diagnostics::new(true)).unwrap_or_else(|e| panic!("{e}"));
     let lights = lights::from_scene(&scene, &LightOptions::default());
-    let trees = LightTrees::build(
-        &lights,
-        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
-    );
-    let lc = Lightcuts {
-        lights: &lights,
-        trees: &trees,
-        options: CutOptions::default(),
-    };
-    let ropts = RenderOptions {
-        spp,
-        seed: 1,
-        threads: 0,
-    };
-    let image = render::render(&scene, &lc, &ropts, &|_, _| {}, &AtomicBool::new(false))
-        .unwrap_or_else(|e| panic!("{e}"))
-        .image;
+    let image = common::render_lightcuts(&scene, &lights, spp);
     (lights, image)
 }
 

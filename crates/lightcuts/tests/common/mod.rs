@@ -112,3 +112,27 @@ pub fn generated_room(
     );
     (scene, lights, trees)
 }
+
+/// Lightcuts with the default options (trees, cuts, `auto` representatives) over `lights`.
+pub fn render_lightcuts(scene: &Scene, lights: &lights::PointLights, spp: u32) -> Image {
+    use lightcuts::cuts::CutOptions;
+    use lightcuts::integrators::Lightcuts;
+    use lightcuts::lighttree::{BuildOptions, LightTrees};
+    let trees = LightTrees::build(
+        lights,
+        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
+    );
+    let lc = Lightcuts {
+        lights,
+        trees: &trees,
+        options: CutOptions::default(),
+    };
+    let opts = RenderOptions {
+        spp,
+        seed: 1,
+        threads: 0,
+    };
+    render::render(scene, &lc, &opts, &|_, _| {}, &AtomicBool::new(false))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .image
+}
