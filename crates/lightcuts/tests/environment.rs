@@ -40,7 +40,7 @@ fn render_lightcuts(scene: &Scene, spp: u32, env_lights: usize) -> film::Image {
     assert_eq!(lights.directional.len(), env_lights);
     // Default `auto` representatives: drawn per sample for these directional lights. Fixed
     // ones make one cluster's error the same in every pixel, which over a whole sky added up
-    // to a coherent bias (−2.3% on the spheres scene, brute −0.1%).
+    // to a coherent bias (−0.7% on the spheres scene at 16 spp, per sample −0.04%).
     common::render_lightcuts(scene, &lights, spp)
 }
 

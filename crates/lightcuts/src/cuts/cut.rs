@@ -45,9 +45,9 @@ pub enum Representatives {
     PerSample,
     /// Per sample for directional lights (environment maps, sky, sun), fixed for the others.
     /// A distant cluster is seen alike from the whole image, so a fixed representative's error
-    /// becomes image-wide bias (measured: −2.4% on an HDR-lit scene, +1.3% in a sky-lit room,
-    /// both < 0.2% per sample); local clusters' errors already vary from pixel to pixel, and
-    /// per-sample draws there add noise where visibility is all-or-nothing.
+    /// becomes image-wide bias (`scenes/envmap-spheres`, 16 spp: −0.72% fixed, −0.04% per
+    /// sample); local clusters' errors already vary from pixel to pixel, and per-sample draws
+    /// there add noise where visibility is all-or-nothing.
     Auto,
 }
 
