@@ -203,7 +203,7 @@ fn render_tile(
                 let lens = rng.next_2d();
                 let film_pos = Vec2::new(fx as f32, fy as f32) + offset;
                 let (ray, t_max) = scene.camera.generate_ray(film_pos, lens);
-                let eye = trace_eye(scene, ray, t_max, &mut rng);
+                let eye = trace_eye(scene, ray, t_max, 0, &mut rng);
                 let mut value = eye.emitted;
                 if let Some(sp) = &eye.shading {
                     let mut ss = SampleStats::default();

@@ -161,7 +161,7 @@ fn every_cut_error_is_within_its_bounds() {
     for _ in 0..3000 {
         let pos = Vec2::new(rng.next_f32() * 64.0, rng.next_f32() * 48.0);
         let (ray, t_max) = scene.camera.generate_ray(pos, Vec2::ZERO);
-        let Some(sp) = trace_eye(&scene, ray, t_max, &mut rng).shading else {
+        let Some(sp) = trace_eye(&scene, ray, t_max, 0, &mut rng).shading else {
             continue;
         };
         let mut st = SampleStats::default();

@@ -14,7 +14,7 @@ use crate::color::Rgb;
 use crate::integrators::brute::{count_indirect, visible};
 use crate::integrators::{SampleStats, ShadingPoint};
 use crate::lights::PointLights;
-use crate::lighttree::{LightNode, LightTree, LightTrees, LightType};
+use crate::lighttree::{LightTree, LightTrees, LightType};
 use crate::math::sampling::Rng;
 use crate::scene::Scene;
 
@@ -83,42 +83,42 @@ struct RepPath {
 }
 
 /// Draws a light below `node` ∝ intensity by descending the tree, recording the path.
-fn descend(t: &LightTree, node: u32, rng: &mut Rng) -> RepPath {
+fn descend(t: &LightTree, node: u32, time: u32, rng: &mut Rng) -> RepPath {
     let (mut n, mut bits, mut len) = (node, 0u64, 0u8);
     while !t.nodes[n as usize].is_leaf() {
         if len == 64 {
             // Too deep to record: finish without a path (its children will not reuse it).
             return RepPath {
-                rep: descend_leaf(t, n, rng),
+                rep: descend_leaf(t, n, time, rng),
                 bits: 0,
                 len: 0,
             };
         }
-        let right = step(t, n, rng);
+        let right = step(t, n, time, rng);
         bits |= (right as u64) << len;
         len += 1;
         n = t.nodes[n as usize].children + right as u32;
     }
     RepPath {
-        rep: t.nodes[n as usize].rep,
+        rep: t.rep_at(n, time),
         bits,
         len,
     }
 }
 
 /// At interior node `n`, true to go right: children chosen ∝ intensity.
-fn step(t: &LightTree, n: u32, rng: &mut Rng) -> bool {
-    let c = t.nodes[n as usize].children as usize;
-    let (wa, wb) = (t.nodes[c].weight(), t.nodes[c + 1].weight());
+fn step(t: &LightTree, n: u32, time: u32, rng: &mut Rng) -> bool {
+    let c = t.nodes[n as usize].children;
+    let (wa, wb) = (t.weight_at(c, time), t.weight_at(c + 1, time));
     let p_a = if wa + wb > 0.0 { wa / (wa + wb) } else { 0.5 };
     rng.next_f32() >= p_a
 }
 
-fn descend_leaf(t: &LightTree, mut n: u32, rng: &mut Rng) -> u32 {
+fn descend_leaf(t: &LightTree, mut n: u32, time: u32, rng: &mut Rng) -> u32 {
     while !t.nodes[n as usize].is_leaf() {
-        n = t.nodes[n as usize].children + step(t, n, rng) as u32;
+        n = t.nodes[n as usize].children + step(t, n, time, rng) as u32;
     }
-    t.nodes[n as usize].rep
+    t.rep_at(n, time)
 }
 
 /// A node of the current cut.
@@ -131,7 +131,7 @@ struct Entry {
     /// Indirect lights: unclamped / clamped G of the representative (1 otherwise).
     clamp_ratio: f32,
     /// What the representative's shadow ray found (`None`: M·G was zero, no ray).
-    vis: Option<bool>,
+    vis: Option<f32>,
     /// The representative used (per-sample mode: with its path below the node).
     rep: RepPath,
     estimate: Rgb,
@@ -169,13 +169,13 @@ fn light_response(
     kind: LightType,
     index: u32,
     stats: &mut SampleStats,
-) -> (Rgb, f32, Option<bool>) {
+) -> (Rgb, f32, Option<f32>) {
     let (mg, ray, ratio) = light_unshadowed(scene, lights, sp, kind, index);
     let Some(ray) = ray else {
         return (Rgb::ZERO, ratio, None);
     };
-    let vis = visible(scene, ray, stats);
-    (if vis { mg } else { Rgb::ZERO }, ratio, Some(vis))
+    let vis = visible(scene, sp, ray, stats);
+    (mg * vis, ratio, Some(vis))
 }
 
 /// M·G at unit intensity of one light, without its shadow ray, the ray that would test it,
@@ -238,23 +238,21 @@ fn smoothed_estimate(
     stats: &mut SampleStats,
 ) -> Rgb {
     let (subs, n) = nodes_below(t, e.node, depth);
-    let rep = t.nodes[e.node as usize].rep;
+    let rep = t.rep_at(e.node, sp.time);
     let mut sum = Rgb::ZERO;
     let (mut best_lum, mut best_ray) = (0.0f32, None);
     for &s in &subs[..n] {
-        let sn = &t.nodes[s as usize];
-        let (mg, ray, _) = light_unshadowed(scene, lights, sp, e.kind, sn.rep);
-        let v = mg * sn.intensity;
+        let s_rep = t.rep_at(s, sp.time);
+        let (mg, ray, _) = light_unshadowed(scene, lights, sp, e.kind, s_rep);
+        let v = mg * t.intensity_at(s, sp.time);
         if each_visible {
             // The representative's ray was cast already.
-            let seen = match (sn.rep == rep, e.vis, ray) {
+            let seen = match (s_rep == rep, e.vis, ray) {
                 (true, Some(vis), _) => vis,
-                (_, _, Some(ray)) => visible(scene, ray, stats),
-                _ => false,
+                (_, _, Some(ray)) => visible(scene, sp, ray, stats),
+                _ => 0.0,
             };
-            if seen {
-                sum += v;
-            }
+            sum += v * seen;
         } else {
             sum += v;
             if v.luminance() > best_lum {
@@ -267,14 +265,10 @@ fn smoothed_estimate(
     }
     let seen = match (e.vis, best_ray) {
         (Some(vis), _) => vis,
-        (None, Some(ray)) => visible(scene, ray, stats),
-        (None, None) => false,
+        (None, Some(ray)) => visible(scene, sp, ray, stats),
+        (None, None) => 0.0,
     };
-    if seen {
-        sum
-    } else {
-        Rgb::ZERO
-    }
+    sum * seen
 }
 
 /// The nodes `depth` levels below `node` (at most 16; a leaf met earlier stands for itself).
@@ -305,9 +299,11 @@ fn cluster_bound(
     scene: &Scene,
     lights: &PointLights,
     sp: &ShadingPoint,
-    kind: LightType,
-    node: &LightNode,
+    t: &LightTree,
+    index: u32,
 ) -> f32 {
+    let kind = t.kind;
+    let node = &t.nodes[index as usize];
     if node.is_leaf() {
         return 0.0;
     }
@@ -322,7 +318,7 @@ fn cluster_bound(
     }
     let dirs = bounds::to_local_box(&sp.frame, &bounds::direction_box(kind, node, sp.p));
     let m = scene.bsdfs[sp.bsdf].eval_bound(sp.uv, sp.to_view, &dirs);
-    let b = (m * node.intensity).luminance() * g;
+    let b = (m * t.intensity_at(index, sp.time)).luminance() * g;
     // An unbounded cluster (receiver inside its box) must be refined.
     if b.is_nan() {
         f32::INFINITY
@@ -375,12 +371,14 @@ fn lightcut_nodes(
     };
     for kind in LightType::ALL {
         let t = tree(trees, kind);
-        let Some(root) = t.root() else { continue };
+        if t.root().is_none() {
+            continue;
+        }
         let rep = if opts.representatives.per_sample(kind) {
-            descend(t, 0, rng)
+            descend(t, 0, sp.time, rng)
         } else {
             RepPath {
-                rep: root.rep,
+                rep: t.rep_at(0, sp.time),
                 bits: 0,
                 len: 0,
             }
@@ -393,8 +391,8 @@ fn lightcut_nodes(
             clamp_ratio,
             vis,
             rep,
-            estimate: r * root.intensity,
-            bound: cluster_bound(scene, lights, sp, kind, root),
+            estimate: r * t.intensity_at(0, sp.time),
+            bound: cluster_bound(scene, lights, sp, t, 0),
             live: true,
         };
         total += e.estimate;
@@ -415,7 +413,6 @@ fn lightcut_nodes(
         let pnode = &t.nodes[parent.node as usize];
         total = total - parent.estimate;
         for (side, c) in [pnode.children, pnode.children + 1].into_iter().enumerate() {
-            let cnode = &t.nodes[c as usize];
             // The child that holds the parent's representative reuses its shadow ray.
             let (rep, reuse) = if opts.representatives.per_sample(parent.kind) {
                 let p = parent.rep;
@@ -429,16 +426,16 @@ fn lightcut_nodes(
                         true,
                     )
                 } else {
-                    (descend(t, c, rng), false)
+                    (descend(t, c, sp.time, rng), false)
                 }
             } else {
                 (
                     RepPath {
-                        rep: cnode.rep,
+                        rep: t.rep_at(c, sp.time),
                         bits: 0,
                         len: 0,
                     },
-                    cnode.rep == pnode.rep,
+                    t.rep_at(c, sp.time) == t.rep_at(parent.node, sp.time),
                 )
             };
             let (r, clamp_ratio, vis) = if reuse {
@@ -453,8 +450,8 @@ fn lightcut_nodes(
                 clamp_ratio,
                 vis,
                 rep,
-                estimate: r * cnode.intensity,
-                bound: cluster_bound(scene, lights, sp, parent.kind, cnode),
+                estimate: r * t.intensity_at(c, sp.time),
+                bound: cluster_bound(scene, lights, sp, t, c),
                 live: true,
             };
             total += e.estimate;
@@ -588,7 +585,7 @@ mod diagnostics {
         for k in 0..400u32 {
             let px = Vec2::new(((k * 37) % 128) as f32 + 0.5, ((k * 53) % 96) as f32 + 0.5);
             let (ray, tmax) = scene.camera.generate_ray(px, Vec2::splat(0.5));
-            let eye = trace_eye(&scene, ray, tmax, &mut rng);
+            let eye = trace_eye(&scene, ray, tmax, 0, &mut rng);
             let Some(sp) = eye.shading else { continue };
             let mut st = SampleStats::default();
             let (res, cut) = lightcut_nodes(&scene, &lights, &trees, &sp, &opts, &mut rng, &mut st);

@@ -27,17 +27,20 @@ pub fn response(
     let Some((mg, ray)) = unshadowed(scene, sp, geom, light_pos) else {
         return Rgb::ZERO;
     };
-    if visible(scene, ray, stats) {
-        mg
-    } else {
-        Rgb::ZERO
-    }
+    mg * visible(scene, sp, ray, stats)
 }
 
-/// Casts one shadow ray (as [`unshadowed`] built it), counting it.
-pub fn visible(scene: &Scene, (ray, t_max): (Ray, f32), stats: &mut SampleStats) -> bool {
+/// Casts one shadow ray from `sp` (as [`unshadowed`] built it), counting it: the fraction of
+/// light that arrives (0 blocked, 1 free; in between through media), see
+/// [`Scene::transmittance`].
+pub fn visible(
+    scene: &Scene,
+    sp: &ShadingPoint,
+    (ray, t_max): (Ray, f32),
+    stats: &mut SampleStats,
+) -> f32 {
     stats.shadow_rays += 1;
-    !scene.accel.occluded(&ray, t_max)
+    scene.transmittance(&ray, t_max, sp.time)
 }
 
 /// M · G of one light at unit intensity and the shadow ray (with its t_max) that would test

@@ -25,6 +25,9 @@ pub struct ShadingPoint {
     pub bsdf: usize,
     /// Throughput of the specular chain that led here.
     pub weight: Rgb,
+    /// Time instant (index into the scene's instants; 0 without motion): shadow rays test the
+    /// geometry at this instant and only lights present then shine on it.
+    pub time: u32,
 }
 
 impl ShadingPoint {
@@ -88,7 +91,16 @@ fn escaped(scene: &Scene, dir: Vec3) -> Rgb {
 }
 
 /// Follows an eye ray (unit direction) to its first non-specular surface.
-pub fn trace_eye(scene: &Scene, mut ray: Ray, mut t_max: f32, rng: &mut Rng) -> EyeVertex {
+///
+/// `time` is the sample's time instant: the geometry it sees and the instant its shading point
+/// carries.
+pub fn trace_eye(
+    scene: &Scene,
+    mut ray: Ray,
+    mut t_max: f32,
+    time: u32,
+    rng: &mut Rng,
+) -> EyeVertex {
     let mut out = EyeVertex::default();
     let mut weight = Rgb::ONE;
     for _ in 0..MAX_SPECULAR_CHAIN {
@@ -135,6 +147,7 @@ pub fn trace_eye(scene: &Scene, mut ray: Ray, mut t_max: f32, rng: &mut Rng) -> 
             to_view_world,
             bsdf: bsdf_index,
             weight,
+            time,
         };
         // Mixed BSDFs (smooth plastic's coat) also reflect emitters through their delta lobe.
         if let Some((wi, w)) = bsdf.sample_delta(s.uv, to_view, rng.next_2d()) {

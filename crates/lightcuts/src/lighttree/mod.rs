@@ -97,6 +97,28 @@ impl LightTree {
     pub fn root(&self) -> Option<&LightNode> {
         self.nodes.first()
     }
+    /// Summed intensity of the lights below `node` that are present at time instant `time`
+    /// (lights of static emitters are present at every instant). What a receiver at that
+    /// instant sees of the cluster: its estimate and its error bound use this.
+    pub fn intensity_at(&self, node: u32, time: u32) -> Rgb {
+        let _ = time; // every light is static until motion lands
+        self.nodes[node as usize].intensity
+    }
+    /// Upper bound on [`LightTree::intensity_at`] over all instants (for receivers, such as a
+    /// gather cluster, that span several instants).
+    pub fn intensity_max(&self, node: u32) -> Rgb {
+        self.nodes[node as usize].intensity
+    }
+    /// The representative of `node` for receivers at instant `time`: a light present then,
+    /// chosen ∝ intensity among those (fixed at build time).
+    pub fn rep_at(&self, node: u32, time: u32) -> u32 {
+        let _ = time;
+        self.nodes[node as usize].rep
+    }
+    /// [`LightNode::weight`] of the lights present at `time`.
+    pub fn weight_at(&self, node: u32, time: u32) -> f32 {
+        common::weight(self.intensity_at(node, time))
+    }
     pub fn bytes(&self) -> usize {
         self.nodes.len() * std::mem::size_of::<LightNode>()
     }

@@ -76,6 +76,22 @@ impl Scene {
             _ => None,
         })
     }
+    /// Number of discrete time instants the shutter interval is split into (motion blur):
+    /// shading points carry an instant index below this. 1 for a scene without motion.
+    pub fn instants(&self) -> u32 {
+        1
+    }
+    /// The fraction of light that travels along `ray` up to `t_max` (units of `ray.d`) at time
+    /// instant `time`: 0 where geometry blocks it, 1 where nothing does; media (when present)
+    /// make it fractional. Every shadow ray goes through here.
+    pub fn transmittance(&self, ray: &crate::math::Ray, t_max: f32, time: u32) -> f32 {
+        let _ = time;
+        if self.accel.occluded(ray, t_max) {
+            0.0
+        } else {
+            1.0
+        }
+    }
     /// A distance longer than any in the scene, for shadow rays towards directional lights.
     pub fn ray_far(&self) -> f32 {
         let d = self.bounds.diagonal().length();
