@@ -25,11 +25,12 @@ pub struct CutOptions {
     /// Most nodes in a cut (default 1000).
     pub max_cut: usize,
     pub representatives: Representatives,
-    /// Depth below a cluster whose nodes' representatives estimate its unshadowed M·G·I
-    /// (0: the representative alone, as in Lightcuts 2005); see [`smoothed_estimate`].
+    /// Depth below a cluster whose nodes' representatives estimate it, each with its own
+    /// shadow ray (0: the representative alone, as in Lightcuts 2005); see
+    /// [`resolved_estimate`].
     pub estimate_depth: u8,
     /// When a cut stops at `max_cut`, its clusters are estimated from this many levels down
-    /// with one shadow ray per light used (0: as any other cut).
+    /// instead (0: as any other cut).
     pub max_cut_shadow_depth: u8,
 }
 
@@ -214,61 +215,45 @@ fn light_unshadowed(
     }
 }
 
-/// The final estimate of a cluster of the cut with fixed representatives: the visibility its
-/// representative's shadow ray found, times the unshadowed M·G·I summed over the
-/// representatives of its nodes `depth` levels down (fewer where leaves come first), each
-/// weighted by its node's intensity. Lightcuts 2005 uses the representative alone (depth 0);
-/// but most of a converged cut's error comes from the cosine, 1/d² and spot profiles varying
-/// across the largest admitted clusters, which a few more M·G evaluations (no rays) average
-/// out. Only the final cut's nodes are re-estimated: refinement decisions use the plain
-/// representative. Where the representative faces away (no ray was cast), the brightest of
-/// the others gets the shadow ray. Each term is at most the cluster's M_ub·G_ub·I, so the
-/// estimate stays within [0, bound] and the error bound holds. With `each_visible` (cuts that
-/// reached `max_cut`, in shadow) every one of those lights gets its own shadow ray instead:
-/// the error left there is visibility, which one ray per cluster cannot resolve.
-#[allow(clippy::too_many_arguments)]
-fn smoothed_estimate(
+/// The final estimate of a cluster of the cut with fixed representatives: M·G·V·I summed
+/// over the representatives of its nodes `depth` levels down (fewer where leaves come
+/// first), each weighted by its node's intensity and tested by its own shadow ray (the
+/// representative's ray, cast during refinement, is reused). Lightcuts 2005 uses the
+/// representative alone (depth 0). A converged cut's error comes from its largest clusters
+/// (their bounds are near the threshold and within a few times their true light): partly
+/// from the cosine, 1/d² and spot profiles varying across them, mostly from clusters that are
+/// partly shadowed, which one ray cannot tell (`cut_error_sources`). Resolving both there
+/// costs fewer rays than refining the cut until single rays are good enough: at 100k lights,
+/// max-error 0.015 with four lights per cluster is more accurate than 0.004 with one, in
+/// about half the time (docs/eps-sweep-100k-resolved.txt). Only the final cut's nodes are
+/// re-estimated: refinement decisions use the plain representative. Each term is at most
+/// the cluster's M_ub·G_ub·I, so the estimate stays within [0, bound] and the error bound
+/// holds.
+fn resolved_estimate(
     scene: &Scene,
     lights: &PointLights,
     sp: &ShadingPoint,
     t: &LightTree,
     e: &Entry,
     depth: u8,
-    each_visible: bool,
     stats: &mut SampleStats,
 ) -> Rgb {
     let (subs, n) = nodes_below(t, e.node, depth);
     let rep = t.rep_at(e.node, sp.time);
     let mut sum = Rgb::ZERO;
-    let (mut best_lum, mut best_ray) = (0.0f32, None);
     for &s in &subs[..n] {
         let s_rep = t.rep_at(s, sp.time);
+        if s_rep == rep && e.vis.is_some() {
+            // M·G·V known from refinement.
+            sum += e.response * t.intensity_at(s, sp.time);
+            continue;
+        }
         let (mg, ray, _) = light_unshadowed(scene, lights, sp, e.kind, s_rep);
-        let v = mg * t.intensity_at(s, sp.time);
-        if each_visible {
-            // The representative's ray was cast already.
-            let seen = match (s_rep == rep, e.vis, ray) {
-                (true, Some(vis), _) => vis,
-                (_, _, Some(ray)) => visible(scene, sp, ray, stats),
-                _ => 0.0,
-            };
-            sum += v * seen;
-        } else {
-            sum += v;
-            if v.luminance() > best_lum {
-                (best_lum, best_ray) = (v.luminance(), ray);
-            }
+        if let Some(ray) = ray {
+            sum += mg * t.intensity_at(s, sp.time) * visible(scene, sp, ray, stats);
         }
     }
-    if each_visible || sum.is_black() {
-        return sum;
-    }
-    let seen = match (e.vis, best_ray) {
-        (Some(vis), _) => vis,
-        (None, Some(ray)) => visible(scene, sp, ray, stats),
-        (None, None) => 0.0,
-    };
-    sum * seen
+    sum
 }
 
 /// The nodes `depth` levels below `node` (at most 16; a leaf met earlier stands for itself).
@@ -460,10 +445,9 @@ fn lightcut_nodes(
         cut[idx as usize].live = false;
         size += 1;
     }
-    // A full cut in shadow: its clusters' visibility is what the single representatives get
-    // wrong, so each of the lights that estimate a cluster gets its own shadow ray there.
-    let each_visible = max_cut_hit && opts.max_cut_shadow_depth > 0;
-    let depth = if each_visible {
+    // A full cut is in shadow (the total is small, visibility unbounded): its clusters are
+    // resolved deeper.
+    let depth = if max_cut_hit && opts.max_cut_shadow_depth > 0 {
         opts.max_cut_shadow_depth
     } else {
         opts.estimate_depth
@@ -471,16 +455,8 @@ fn lightcut_nodes(
     if depth > 0 {
         for e in cut.iter_mut().filter(|e| e.live && e.bound > 0.0) {
             if !opts.representatives.per_sample(e.kind) {
-                e.estimate = smoothed_estimate(
-                    scene,
-                    lights,
-                    sp,
-                    tree(trees, e.kind),
-                    e,
-                    depth,
-                    each_visible,
-                    stats,
-                );
+                let t = tree(trees, e.kind);
+                e.estimate = resolved_estimate(scene, lights, sp, t, e, depth, stats);
             }
         }
     }
