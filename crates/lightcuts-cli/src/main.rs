@@ -146,7 +146,7 @@ struct RenderArgs {
     #[arg(long)]
     height: Option<usize>,
     /// Lightcuts: refine until every cluster's error bound is below this fraction of the total.
-    #[arg(long, default_value_t = 0.02)]
+    #[arg(long, default_value_t = 0.015)]
     max_error: f32,
     /// Lightcuts: most nodes in a cut.
     #[arg(long, default_value_t = 1000)]
@@ -158,14 +158,14 @@ struct RenderArgs {
     /// (decorrelates the cluster errors into noise that averages out over spp), or auto.
     #[arg(long, value_enum, default_value = "auto")]
     representatives: RepKind,
-    /// Lightcuts, fixed representatives: a cluster's unshadowed light is estimated from the
-    /// representatives of its nodes this many levels down (up to 2^N of them, no extra shadow
-    /// rays); 0 = its representative alone (Lightcuts 2005).
+    /// Lightcuts, fixed representatives: each cluster of the final cut is estimated from the
+    /// representatives of its nodes this many levels down (up to 2^N of them, a shadow ray
+    /// each); 0 = its representative alone (Lightcuts 2005).
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(0..=4))]
     estimate_depth: u8,
     /// Lightcuts: where a cut stops at --max-cut (in shadow), its clusters are estimated from
     /// the lights this many levels down, each with its own shadow ray (0 = as other cuts).
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(0..=4))]
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u8).range(0..=4))]
     max_cut_shadow_depth: u8,
     /// Write the false-colour cut-size picture (with a colour bar) as PNG.
     #[arg(long, value_name = "CUT.png")]

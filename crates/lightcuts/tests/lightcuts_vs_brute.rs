@@ -122,10 +122,23 @@ fn lightcuts_match_brute_force_on_all_light_types_and_glossy_materials() {
             "{method:?}: brightness bias {}",
             s.brightness_bias
         );
+        // The cut prunes the lights, and its cost is what the estimate promises: each cluster
+        // of the final cut casts at most one ray per light that estimates it (2^estimate_depth;
+        // the representative's ray is reused). Against brute force the rays depend on the
+        // light count: here, 702 lights, about half as many.
+        let depth = CutOptions::default().estimate_depth;
         assert!(
-            out.stats.shadow_rays * 3 < brute.stats.shadow_rays,
+            out.stats.avg_cut_size * 3.0 < lights.len() as f64,
+            "{method:?}: average cut {} of {} lights",
+            out.stats.avg_cut_size,
+            lights.len()
+        );
+        assert!(
+            out.stats.shadow_rays as f64
+                <= (1u64 << depth) as f64 * out.stats.avg_cut_size * out.stats.samples as f64,
             "{method:?}: lightcuts cast too many shadow rays"
         );
+        assert!(out.stats.shadow_rays < brute.stats.shadow_rays);
     }
 }
 
@@ -251,44 +264,28 @@ fn per_sample_representatives_remove_the_single_tree_bias() {
 
 /// Cuts that stop at `max_cut` are in shadow (the total is small, visibility unbounded): giving
 /// each light that estimates a cluster its own shadow ray there (`max_cut_shadow_depth`)
-/// must bring those pixels closer to the exact sum. A point-light room with a small max cut
-/// makes most shadowed receivers hit it.
+/// must bring those pixels closer to the exact sum than the representatives alone
+/// (`estimate_depth` 0). A point-light room with a small max cut makes most shadowed
+/// receivers hit it.
 #[test]
 fn full_cuts_in_shadow_get_per_light_visibility() {
     use lightcuts::generate::RoomOptions;
-    let (scene, lights, trees) = common::generated_room(&RoomOptions {
+    let room = RoomOptions {
         lights: 3000,
         res: 32,
         ..Default::default()
-    });
-    let opts = RenderOptions {
-        spp: 1,
-        seed: 3,
-        threads: 0,
     };
-    let cancel = AtomicBool::new(false);
-    let exact = render::render(
-        &scene,
-        &Brute { lights: &lights },
-        &opts,
-        &|_, _| {},
-        &cancel,
-    )
-    .unwrap()
-    .image;
+    let (scene, lights, trees, opts, exact) = room_and_exact(&room, 3);
     let mut errors = Vec::new();
     for shadow_depth in [0, 3] {
-        let lc = Lightcuts {
-            lights: &lights,
-            trees: &trees,
-            options: CutOptions {
-                max_error: 0.005,
-                max_cut: 60,
-                max_cut_shadow_depth: shadow_depth,
-                ..CutOptions::default()
-            },
+        let options = CutOptions {
+            max_error: 0.005,
+            max_cut: 60,
+            estimate_depth: 0,
+            max_cut_shadow_depth: shadow_depth,
+            ..CutOptions::default()
         };
-        let out = render::render(&scene, &lc, &opts, &|_, _| {}, &cancel).unwrap();
+        let out = render_cut(&scene, &lights, &trees, &opts, options);
         assert!(
             out.stats.frac_max_cut_hit > 0.2,
             "too few full cuts: {}",
@@ -299,4 +296,77 @@ fn full_cuts_in_shadow_get_per_light_visibility() {
         errors.push(s.mean_rel_error);
     }
     assert!(errors[1] < 0.8 * errors[0], "{errors:?}");
+}
+
+/// A generated room, its lights and trees, 1-spp render options and the brute-force image.
+fn room_and_exact(
+    room: &lightcuts::generate::RoomOptions,
+    seed: u64,
+) -> (
+    lightcuts::scene::Scene,
+    lights::PointLights,
+    LightTrees,
+    RenderOptions,
+    film::Image,
+) {
+    let (scene, lights, trees) = common::generated_room(room);
+    let opts = RenderOptions {
+        spp: 1,
+        seed,
+        threads: 0,
+    };
+    let brute = Brute { lights: &lights };
+    let exact = render::render(&scene, &brute, &opts, &|_, _| {}, &AtomicBool::new(false));
+    let exact = exact.unwrap().image;
+    (scene, lights, trees, opts, exact)
+}
+
+fn render_cut(
+    scene: &lightcuts::scene::Scene,
+    lights: &lights::PointLights,
+    trees: &LightTrees,
+    opts: &RenderOptions,
+    options: CutOptions,
+) -> render::RenderOutput {
+    let lc = Lightcuts {
+        lights,
+        trees,
+        options,
+    };
+    render::render(scene, &lc, opts, &|_, _| {}, &AtomicBool::new(false)).unwrap()
+}
+
+/// Issue 3's accuracy criterion with the default options, on a point-light room (the
+/// generated room, small): mean relative error ≤ 1% and at most 1% of pixels over 2%. Giving
+/// each final cluster four lights with their own rays (the default `estimate_depth` 2) is what
+/// gets there at this threshold: the representatives alone (depth 0) leave several times the
+/// error on the same cuts.
+#[test]
+fn resolved_clusters_meet_the_per_pixel_criterion() {
+    use lightcuts::generate::RoomOptions;
+    let room = RoomOptions {
+        lights: 20000,
+        res: 48,
+        ..Default::default()
+    };
+    let (scene, lights, trees, opts, exact) = room_and_exact(&room, 5);
+    let mut stats = Vec::new();
+    for estimate_depth in [2, 0] {
+        let options = CutOptions {
+            estimate_depth,
+            ..CutOptions::default()
+        };
+        let out = render_cut(&scene, &lights, &trees, &opts, options);
+        let s = film::compare_images(&out.image, &exact).unwrap();
+        let cut = out.stats.avg_cut_size;
+        eprintln!("estimate depth {estimate_depth}: {s:?}, avg cut {cut:.1}");
+        stats.push(s);
+    }
+    let (resolved, single) = (&stats[0], &stats[1]);
+    assert!(resolved.mean_rel_error <= 0.01, "{resolved:?}");
+    assert!(resolved.frac_over_2pct <= 0.01, "{resolved:?}");
+    assert!(
+        resolved.mean_rel_error < 0.6 * single.mean_rel_error,
+        "resolved {resolved:?} vs representatives alone {single:?}"
+    );
 }

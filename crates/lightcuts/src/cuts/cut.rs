@@ -20,14 +20,17 @@ use crate::scene::Scene;
 
 #[derive(Clone, Copy, Debug)]
 pub struct CutOptions {
-    /// Refine while the largest bound exceeds this fraction of the total (default 2%).
+    /// Refine while the largest bound exceeds this fraction of the total (default 1.5%:
+    /// Weber's 2% is per cluster, and a pixel's error sums those of its largest clusters;
+    /// with the resolved estimate, 1.5% keeps 99% of pixels within 2% of the exact sum at
+    /// 100k lights, docs/eps-sweep-100k-resolved.txt).
     pub max_error: f32,
     /// Most nodes in a cut (default 1000).
     pub max_cut: usize,
     pub representatives: Representatives,
     /// Depth below a cluster whose nodes' representatives estimate it, each with its own
     /// shadow ray (0: the representative alone, as in Lightcuts 2005); see
-    /// [`resolved_estimate`].
+    /// [`resolve_estimates`].
     pub estimate_depth: u8,
     /// When a cut stops at `max_cut`, its clusters are estimated from this many levels down
     /// instead (0: as any other cut).
@@ -65,11 +68,13 @@ impl Representatives {
 impl Default for CutOptions {
     fn default() -> Self {
         CutOptions {
-            max_error: 0.02,
+            max_error: 0.015,
             max_cut: 1000,
             representatives: Representatives::Auto,
             estimate_depth: 2,
-            max_cut_shadow_depth: 3,
+            // Full cuts resolved one level deeper cost twice the rays for no measured gain
+            // once every cut resolves its clusters (0.68% vs 0.72% of pixels over 2%).
+            max_cut_shadow_depth: 0,
         }
     }
 }
@@ -215,7 +220,7 @@ fn light_unshadowed(
     }
 }
 
-/// The final estimate of a cluster of the cut with fixed representatives: M·G·V·I summed
+/// The final estimates of the cut's clusters with fixed representatives: M·G·V·I summed
 /// over the representatives of its nodes `depth` levels down (fewer where leaves come
 /// first), each weighted by its node's intensity and tested by its own shadow ray (the
 /// representative's ray, cast during refinement, is reused). Lightcuts 2005 uses the
@@ -229,31 +234,47 @@ fn light_unshadowed(
 /// re-estimated: refinement decisions use the plain representative. Each term is at most
 /// the cluster's M_ub·G_ub·I, so the estimate stays within [0, bound] and the error bound
 /// holds.
-fn resolved_estimate(
+#[allow(clippy::too_many_arguments)]
+fn resolve_estimates(
     scene: &Scene,
     lights: &PointLights,
+    trees: &LightTrees,
     sp: &ShadingPoint,
-    t: &LightTree,
-    e: &Entry,
+    cut: &mut [Entry],
     depth: u8,
+    representatives: Representatives,
     stats: &mut SampleStats,
-) -> Rgb {
-    let (subs, n) = nodes_below(t, e.node, depth);
-    let rep = t.rep_at(e.node, sp.time);
-    let mut sum = Rgb::ZERO;
-    for &s in &subs[..n] {
+) {
+    // In three passes, first the nodes below every cluster, then every M·G, then the rays:
+    // the tree's and the lights' memory loads then overlap instead of each waiting behind a
+    // ray (they were a fifth of the time at 100k lights).
+    let mut below: Vec<(u32, u32)> = Vec::with_capacity(cut.len() << depth.min(4));
+    for (i, e) in cut.iter_mut().enumerate() {
+        if e.live && e.bound > 0.0 && !representatives.per_sample(e.kind) {
+            let (subs, n) = nodes_below(tree(trees, e.kind), e.node, depth);
+            below.extend(subs[..n].iter().map(|&s| (i as u32, s)));
+            e.estimate = Rgb::ZERO;
+        }
+    }
+    let mut unseen = Vec::with_capacity(below.len());
+    for &(i, s) in &below {
+        let e = &mut cut[i as usize];
+        let t = tree(trees, e.kind);
         let s_rep = t.rep_at(s, sp.time);
-        if s_rep == rep && e.vis.is_some() {
+        let intensity = t.intensity_at(s, sp.time);
+        if s_rep == t.rep_at(e.node, sp.time) && e.vis.is_some() {
             // M·G·V known from refinement.
-            sum += e.response * t.intensity_at(s, sp.time);
+            e.estimate += e.response * intensity;
             continue;
         }
         let (mg, ray, _) = light_unshadowed(scene, lights, sp, e.kind, s_rep);
         if let Some(ray) = ray {
-            sum += mg * t.intensity_at(s, sp.time) * visible(scene, sp, ray, stats);
+            unseen.push((i, mg * intensity, ray));
         }
     }
-    sum
+    for (i, v, ray) in unseen {
+        cut[i as usize].estimate += v * visible(scene, sp, ray, stats);
+    }
 }
 
 /// The nodes `depth` levels below `node` (at most 16; a leaf met earlier stands for itself).
@@ -453,12 +474,16 @@ fn lightcut_nodes(
         opts.estimate_depth
     };
     if depth > 0 {
-        for e in cut.iter_mut().filter(|e| e.live && e.bound > 0.0) {
-            if !opts.representatives.per_sample(e.kind) {
-                let t = tree(trees, e.kind);
-                e.estimate = resolved_estimate(scene, lights, sp, t, e, depth, stats);
-            }
-        }
+        resolve_estimates(
+            scene,
+            lights,
+            trees,
+            sp,
+            &mut cut,
+            depth,
+            opts.representatives,
+            stats,
+        );
     }
     // Re-sum the live nodes: the running total drifts with each subtraction.
     let value = cut
