@@ -196,8 +196,8 @@ fn every_cut_error_is_within_its_bounds() {
 
 /// A fixed representative per cluster (Lightcuts 2005) gives one tree's correlated error over
 /// the whole image; drawing representatives per sample keeps each estimate unbiased, so the
-/// image mean matches the exact sum for a single tree, and the smoothed estimate (unshadowed
-/// light from the representatives two levels down) removes most of it without noise. A
+/// image mean matches the exact sum for a single tree, and the resolved estimate (the
+/// representatives two levels down, a shadow ray each) removes most of it without noise. A
 /// spot-light room shows it best (spots make responses all-or-nothing).
 #[test]
 fn per_sample_representatives_remove_the_single_tree_bias() {
@@ -223,7 +223,7 @@ fn per_sample_representatives_remove_the_single_tree_bias() {
         &cancel,
     )
     .unwrap();
-    // (representatives, estimate depth): Lightcuts 2005, fixed with the smoothed estimate
+    // (representatives, estimate depth): Lightcuts 2005, fixed with the resolved estimate
     // (the default for these lights), per sample.
     let variants = [
         (Representatives::Fixed, 0),
@@ -256,7 +256,7 @@ fn per_sample_representatives_remove_the_single_tree_bias() {
     // representative's error (measured 2.5% → 0.3% per pixel), without per-sample noise.
     assert!(
         stats[1].mean_rel_error < 0.5 * stats[0].mean_rel_error,
-        "smoothed {:?} vs single representative {:?}",
+        "resolved {:?} vs single representative {:?}",
         stats[1],
         stats[0]
     );

@@ -2,9 +2,11 @@
 //!
 //! Start from the roots of all light trees; repeatedly take the cluster with the largest error
 //! bound and replace it by its two children, until that bound is at most `max_error` times the
-//! total estimate (Weber's law: 2% is about the smallest visible change) or the cut holds
-//! `max_cut` nodes. One child shares its parent's representative, so its M·G·V is reused:
-//! each refinement casts at most one new shadow ray.
+//! total estimate (Weber's law: 2% is about the smallest visible change; 1.5% by default, see
+//! [`CutOptions::max_error`]) or the cut holds `max_cut` nodes. One child shares its parent's
+//! representative, so its M·G·V is reused: each refinement casts at most one new shadow ray.
+//! The final cut's clusters are then resolved from a few lights each, a ray apiece
+//! ([`resolve_estimates`]).
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
