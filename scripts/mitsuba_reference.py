@@ -4,12 +4,14 @@
     python scripts/mitsuba_reference.py SCENE.xml -o OUT.exr [--variant scalar_rgb|llvm_ad_rgb]
         [--spp N] [--seed N] [--max-depth N] [-D name=value]... [--width W --height H]
         [--box-filter] [--halves] [--power-weights] [--samples-per-pass N] [--threads N]
+        [--integrator path|volpath]
 
 Run it with the interpreter of the venv made by scripts/peers/setup-mitsuba.sh
 ($HOME/.cache/lightcuts-peers/venv/bin/python).
 
 What it forces, for any scene (also scenes split into <include> fragments):
   * the integrator becomes  <integrator type="path"><integer name="max_depth" value=N/></integrator>
+    (type="volpath" with --integrator volpath, for scenes with participating media);
     (default N = 2: direct light only, what a plain lightcut computes);
   * with --spp, the sampler's sample_count (and mi.render(spp=...));
   * with --width/--height, the film size (crop_* removed);
@@ -79,7 +81,7 @@ class SceneEditor:
         self.found = {"integrator": 0, "film": 0, "sampler": 0}
 
     def _integrator(self, max_depth: int) -> ET.Element:
-        e = ET.Element("integrator", {"type": "path"})
+        e = ET.Element("integrator", {"type": self.args.integrator})
         ET.SubElement(e, "integer", {"name": "max_depth", "value": str(max_depth)})
         spp = self.args.spp_per_render
         if self.args.samples_per_pass and spp and spp > self.args.samples_per_pass:
@@ -319,6 +321,8 @@ def main(argv=None):
                    help="llvm: render in passes of this many spp (bounds memory; default: "
                         "about 16M samples per pass, rounded to a power of two)")
     p.add_argument("--threads", type=int, default=None, help="render threads (default: all cores)")
+    p.add_argument("--integrator", choices=["path", "volpath"], default="path",
+                   help="Mitsuba integrator (volpath for participating media)")
     args = p.parse_args(argv)
     if (args.width is None) != (args.height is None):
         p.error("--width and --height go together")
@@ -372,7 +376,7 @@ def main(argv=None):
         "mitsuba": mi.__version__,
         "drjit": dr.__version__,
         "variant": variant,
-        "integrator": "path",
+        "integrator": args.integrator,
         "max_depth": args.max_depth,
         "defines": dict(args.define),
         "box_filter": args.box_filter,

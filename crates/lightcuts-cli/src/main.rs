@@ -111,6 +111,10 @@ struct SceneArgs {
     /// Directional point lights that an environment map (`envmap`, `constant`) is split into.
     #[arg(long, default_value_t = lightcuts::lights::LightOptions::default().env_lights)]
     env_lights: usize,
+    /// Volume gather points sampled along each eye-ray segment inside a participating medium
+    /// (distance sampling ∝ transmittance; each is shaded like a surface point).
+    #[arg(long, default_value_t = lightcuts::media::DEFAULT_MEDIUM_SAMPLES)]
+    medium_samples: u32,
     /// Treat every warning (unknown plugin, unused property, ...) as an error.
     #[arg(long)]
     strict: bool,
@@ -261,6 +265,7 @@ fn load(
     if let Some(d) = a.max_depth {
         scene.integrator.max_depth = d;
     }
+    scene.media.samples = a.medium_samples;
     Ok((scene, diag))
 }
 

@@ -26,6 +26,7 @@ pub mod integrators;
 pub mod lights;
 pub mod lighttree;
 pub mod math;
+pub mod media;
 pub mod render;
 pub mod scene;
 pub mod scene_description;

@@ -205,7 +205,9 @@ fn render_tile(
                 let (ray, t_max) = scene.camera.generate_ray(film_pos, lens);
                 let eye = trace_eye(scene, ray, t_max, 0, &mut rng);
                 let mut value = eye.emitted;
-                if let Some(sp) = &eye.shading {
+                // Volume gather points are shaded like the surface point (their material is
+                // the medium's phase function).
+                for sp in eye.shading.iter().chain(&eye.volume) {
                     let mut ss = SampleStats::default();
                     value += sp.weight * integrator.shade(scene, sp, &mut rng, &mut ss);
                     st.shading_points += 1;

@@ -66,7 +66,10 @@ impl Bsdf {
                 b.first.eval_bound(uv, to_view, dirs) * (1.0 - w)
                     + b.second.eval_bound(uv, to_view, dirs) * w
             }
-            Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => Rgb::ZERO,
+            Bsdf::Phase(p) => Rgb::splat(p.eval_bound(to_view, dirs)),
+            Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) | Bsdf::Null => {
+                Rgb::ZERO
+            }
         }
     }
 }

@@ -1,6 +1,6 @@
 //! BSDFs, one file per Mitsuba plugin: `diffuse`, `twosided`, `plastic`/`roughplastic`,
 //! `conductor`/`roughconductor`, `dielectric`/`thindielectric`/`roughdielectric`, `mask`,
-//! `blendbsdf`, with the shared
+//! `blendbsdf`, `null` (medium boundaries), with the shared
 //! `fresnel`, `microfacet` and `ior` vocabulary.
 //!
 //! Conventions, as Mitsuba 3: directions are unit vectors in the local shading frame
@@ -16,12 +16,14 @@ pub mod fresnel;
 pub mod ior;
 pub mod mask;
 pub mod microfacet;
+pub mod null;
 pub mod plastic;
 pub mod twosided;
 
 use crate::color::Rgb;
 use crate::error::{Diagnostics, Result};
 use crate::math::{Vec2, Vec3};
+use crate::media::Phase;
 use crate::scene_description::Plugin;
 use crate::textures::Texture;
 
@@ -47,6 +49,11 @@ pub enum Bsdf {
     RoughDielectric(RoughDielectric),
     Mask(Box<Mask>),
     Blend(Box<BlendBsdf>),
+    /// Mitsuba's `null` (see [`null`]).
+    Null,
+    /// Not a surface: the phase function of a medium, the "material" of volume gather points
+    /// ([`crate::media`]). Light from every direction, no cosine: eval is the phase value.
+    Phase(Phase),
 }
 
 impl Bsdf {
@@ -65,7 +72,10 @@ impl Bsdf {
             Bsdf::RoughDielectric(b) => b.eval(uv, to_view, to_light),
             Bsdf::Mask(b) => b.eval(uv, to_view, to_light),
             Bsdf::Blend(b) => b.eval(uv, to_view, to_light),
-            Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => Rgb::ZERO,
+            Bsdf::Phase(p) => Rgb::splat(p.eval(to_view, to_light)),
+            Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) | Bsdf::Null => {
+                Rgb::ZERO
+            }
         }
     }
 
@@ -74,6 +84,7 @@ impl Bsdf {
     pub fn is_delta_only(&self) -> bool {
         match self {
             Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => true,
+            Bsdf::Null => true,
             Bsdf::TwoSided(b) => b.front.is_delta_only() && b.back.is_delta_only(),
             Bsdf::Mask(b) => b.nested.is_delta_only(),
             Bsdf::Blend(b) => b.first.is_delta_only() && b.second.is_delta_only(),
@@ -98,6 +109,8 @@ impl Bsdf {
     pub fn has_transmission(&self) -> bool {
         match self {
             Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) | Bsdf::RoughDielectric(_) => true,
+            // Volume points receive light from every direction (no side test).
+            Bsdf::Phase(_) => true,
             Bsdf::Mask(b) => b.nested.has_transmission(),
             Bsdf::TwoSided(b) => b.front.has_transmission() || b.back.has_transmission(),
             Bsdf::Blend(b) => b.first.has_transmission() || b.second.has_transmission(),
@@ -119,10 +132,13 @@ impl Bsdf {
             Bsdf::TwoSided(b) => b.sample_delta(uv, to_view, u),
             Bsdf::Mask(b) => b.sample_delta(uv, to_view, u),
             Bsdf::Blend(b) => b.sample_delta(uv, to_view, u),
+            // Straight on, unchanged (the eye path takes it through `opacity` first).
+            Bsdf::Null => Some((-to_view, Rgb::ONE)),
             Bsdf::Diffuse(_)
             | Bsdf::RoughPlastic(_)
             | Bsdf::RoughConductor(_)
-            | Bsdf::RoughDielectric(_) => None,
+            | Bsdf::RoughDielectric(_)
+            | Bsdf::Phase(_) => None,
         }
     }
 
@@ -133,6 +149,7 @@ impl Bsdf {
             Bsdf::Mask(b) => b.opacity(uv),
             Bsdf::TwoSided(b) => b.opacity(uv),
             Bsdf::Blend(b) => b.opacity(uv),
+            Bsdf::Null => 0.0,
             _ => 1.0,
         }
     }
@@ -151,7 +168,9 @@ impl Bsdf {
             | Bsdf::RoughConductor(_)
             | Bsdf::Dielectric(_)
             | Bsdf::ThinDielectric(_)
-            | Bsdf::RoughDielectric(_) => Rgb::ZERO,
+            | Bsdf::RoughDielectric(_)
+            | Bsdf::Null
+            | Bsdf::Phase(_) => Rgb::ZERO,
         }
     }
 }
@@ -179,6 +198,7 @@ pub const PLUGINS: &[&str] = &[
     "roughdielectric",
     "mask",
     "blendbsdf",
+    "null",
 ];
 
 pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Bsdf> {
@@ -197,6 +217,7 @@ pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Bsdf> {
         "roughdielectric" => Bsdf::RoughDielectric(RoughDielectric::from_plugin(plugin, diag)?),
         "mask" => Bsdf::Mask(Box::new(Mask::from_plugin(plugin, diag)?)),
         "blendbsdf" => Bsdf::Blend(Box::new(BlendBsdf::from_plugin(plugin, diag)?)),
+        "null" => null::from_plugin(plugin)?,
         "bumpmap" | "normalmap" => {
             let nested = plugin
                 .child_tagged("bsdf")

@@ -131,7 +131,7 @@ struct Entry {
     /// Indirect lights: unclamped / clamped G of the representative (1 otherwise).
     clamp_ratio: f32,
     /// What the representative's shadow ray found (`None`: M·G was zero, no ray).
-    vis: Option<f32>,
+    vis: Option<Rgb>,
     /// The representative used (per-sample mode: with its path below the node).
     rep: RepPath,
     estimate: Rgb,
@@ -169,7 +169,7 @@ fn light_response(
     kind: LightType,
     index: u32,
     stats: &mut SampleStats,
-) -> (Rgb, f32, Option<f32>) {
+) -> (Rgb, f32, Option<Rgb>) {
     let (mg, ray, ratio) = light_unshadowed(scene, lights, sp, kind, index);
     let Some(ray) = ray else {
         return (Rgb::ZERO, ratio, None);
@@ -250,7 +250,7 @@ fn smoothed_estimate(
             let seen = match (s_rep == rep, e.vis, ray) {
                 (true, Some(vis), _) => vis,
                 (_, _, Some(ray)) => visible(scene, sp, ray, stats),
-                _ => 0.0,
+                _ => Rgb::ZERO,
             };
             sum += v * seen;
         } else {
@@ -266,7 +266,7 @@ fn smoothed_estimate(
     let seen = match (e.vis, best_ray) {
         (Some(vis), _) => vis,
         (None, Some(ray)) => visible(scene, sp, ray, stats),
-        (None, None) => 0.0,
+        (None, None) => Rgb::ZERO,
     };
     sum * seen
 }

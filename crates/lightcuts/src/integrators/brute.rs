@@ -31,16 +31,16 @@ pub fn response(
 }
 
 /// Casts one shadow ray from `sp` (as [`unshadowed`] built it), counting it: the fraction of
-/// light that arrives (0 blocked, 1 free; in between through media), see
-/// [`Scene::transmittance`].
+/// light that arrives per channel (0 blocked, 1 free; in between through media), see
+/// [`Scene::transmittance`]. The ray starts in `sp`'s medium.
 pub fn visible(
     scene: &Scene,
     sp: &ShadingPoint,
     (ray, t_max): (Ray, f32),
     stats: &mut SampleStats,
-) -> f32 {
+) -> Rgb {
     stats.shadow_rays += 1;
-    scene.transmittance(&ray, t_max, sp.time)
+    scene.transmittance(&ray, t_max, sp.time, sp.medium)
 }
 
 /// M · G of one light at unit intensity and the shadow ray (with its t_max) that would test

@@ -1,5 +1,6 @@
 //! The eye path: camera ray → delta surfaces → first non-specular surface (or out of the
-//! scene, into the environment).
+//! scene, into the environment), tracking the medium it travels in: every segment inside a
+//! medium leaves volume gather points ([`volume_points`]) and attenuates what lies beyond.
 
 use crate::color::Rgb;
 use crate::math::sampling::Rng;
@@ -28,6 +29,10 @@ pub struct ShadingPoint {
     /// Time instant (index into the scene's instants; 0 without motion): shadow rays test the
     /// geometry at this instant and only lights present then shine on it.
     pub time: u32,
+    /// The medium (index into `Scene::media.media`) shadow rays from here start in: for a
+    /// surface point the medium its eye ray arrived through (as Mitsuba's volpath), for a
+    /// volume point its own. `None`: vacuum.
+    pub medium: Option<u32>,
 }
 
 impl ShadingPoint {
@@ -42,15 +47,21 @@ impl ShadingPoint {
     }
 }
 
-/// What an eye sample found: emission seen along the way and the shading point, if any.
-#[derive(Clone, Copy, Debug, Default)]
+/// What an eye sample found: emission seen along the way, the shading point, if any, and the
+/// volume gather points sampled in the media the eye ray crossed (each weighted by
+/// T · σ_s / pdf times the path's throughput; a phase function as its material). Surface point
+/// and emission already carry the transmittance of the media in front of them.
+#[derive(Clone, Debug, Default)]
 pub struct EyeVertex {
     pub emitted: Rgb,
     pub shading: Option<ShadingPoint>,
+    pub volume: Vec<ShadingPoint>,
 }
 
 /// A ray's first surface: position, unit geometric and shading normals, uv, shape index.
 pub(crate) struct SurfaceHit {
+    /// Ray parameter of the hit (units of the ray's direction).
+    pub t: f32,
     pub p: Vec3,
     pub ng: Vec3,
     pub ns: Vec3,
@@ -66,12 +77,28 @@ pub(crate) fn surface(scene: &Scene, ray: &Ray, t_max: f32) -> Option<SurfaceHit
     let ns = mesh.shading_normal(tri, hit.b1, hit.b2);
     let uv = mesh.uv(tri, hit.b1, hit.b2);
     Some(SurfaceHit {
+        t: hit.t,
         p: ray.at(hit.t),
         ng,
         ns,
         uv,
         shape: hit.mesh as usize,
     })
+}
+
+/// The first surface along `r` other than `null` ones (`t` from `r`'s origin).
+fn surface_past_null(scene: &Scene, r: &Ray) -> Option<SurfaceHit> {
+    let (mut ray, mut t0) = (*r, 0.0);
+    for _ in 0..MAX_SPECULAR_CHAIN {
+        let mut s = surface(scene, &ray, f32::INFINITY)?;
+        if !crate::media::tracking::is_null(scene, s.shape) {
+            s.t += t0;
+            return Some(s);
+        }
+        t0 += s.t;
+        ray = Ray::new(offset_origin(s.p, s.ng, ray.d), ray.d);
+    }
+    None
 }
 
 /// Area emission seen from direction `to_view` at a hit (front side only, as Mitsuba).
@@ -93,7 +120,8 @@ fn escaped(scene: &Scene, dir: Vec3) -> Rgb {
 /// Follows an eye ray (unit direction) to its first non-specular surface.
 ///
 /// `time` is the sample's time instant: the geometry it sees and the instant its shading point
-/// carries.
+/// carries. The ray starts in the camera's medium; crossing medium transitions (through `null`
+/// or refracting surfaces) switches it.
 pub fn trace_eye(
     scene: &Scene,
     mut ray: Ray,
@@ -103,8 +131,20 @@ pub fn trace_eye(
 ) -> EyeVertex {
     let mut out = EyeVertex::default();
     let mut weight = Rgb::ONE;
+    let mut medium = scene.media.camera;
+    // Where the current segment really starts (the surface point, not the offset origin).
+    let mut from = ray.o;
     for _ in 0..MAX_SPECULAR_CHAIN {
-        let Some(s) = surface(scene, &ray, t_max) else {
+        let hit = surface(scene, &ray, t_max);
+        if medium.is_some() {
+            let seg = hit.as_ref().map_or(t_max, |s| (s.p - from).length());
+            let r = Ray::new(from, ray.d);
+            weight = volume_points(scene, medium, &r, seg, weight, time, rng, &mut out.volume);
+            if weight.is_black() {
+                break;
+            }
+        }
+        let Some(s) = hit else {
             out.emitted += weight * escaped(scene, ray.d);
             break;
         };
@@ -115,9 +155,12 @@ pub fn trace_eye(
         let opacity = bsdf.opacity(s.uv);
         if opacity < 1.0 {
             // A `mask` is chosen stochastically: through it with probability 1 − α, else shaded.
-            // Its eval already carries the factor α, which the 1/α here cancels.
+            // Its eval already carries the factor α, which the 1/α here cancels. `null`
+            // surfaces (α = 0) are always passed, switching the medium at its boundaries.
             if rng.next_f32() >= opacity {
+                medium = scene.media.after_crossing(s.shape, s.ng, ray.d, medium);
                 ray = Ray::new(offset_origin(s.p, s.ng, ray.d), ray.d);
+                from = s.p;
                 t_max = f32::INFINITY;
                 continue;
             }
@@ -134,7 +177,12 @@ pub fn trace_eye(
                 break;
             }
             let d = frame.to_world(wi).normalize();
+            if d.dot(s.ng) * ray.d.dot(s.ng) > 0.0 {
+                // Refracted: into the medium on the other side.
+                medium = scene.media.after_crossing(s.shape, s.ng, d, medium);
+            }
             ray = Ray::new(offset_origin(s.p, s.ng, d), d);
+            from = s.p;
             t_max = f32::INFINITY;
             continue;
         }
@@ -148,20 +196,64 @@ pub fn trace_eye(
             bsdf: bsdf_index,
             weight,
             time,
+            medium,
         };
         // Mixed BSDFs (smooth plastic's coat) also reflect emitters through their delta lobe.
         if let Some((wi, w)) = bsdf.sample_delta(s.uv, to_view, rng.next_2d()) {
             let d = frame.to_world(wi).normalize();
             let r = Ray::new(offset_origin(s.p, s.ng, d), d);
-            out.emitted += weight
-                * w
-                * match surface(scene, &r, f32::INFINITY) {
-                    Some(s2) => emission(scene, &s2, -d),
-                    None => escaped(scene, d),
-                };
+            let seen = match surface_past_null(scene, &r) {
+                // What lies between (media, null surfaces) as a shadow ray would find it.
+                Some(s2) => {
+                    emission(scene, &s2, -d) * scene.transmittance(&r, s2.t * 0.9999, time, medium)
+                }
+                None => escaped(scene, d) * scene.transmittance(&r, scene.ray_far(), time, medium),
+            };
+            out.emitted += weight * w * seen;
         }
         out.shading = Some(sp);
         break;
     }
     out
+}
+
+/// Volume gather points on the eye-ray segment (0, `t_end`) (unit `ray.d`) inside `medium`,
+/// `scene.media.samples` of them, pushed onto `out` with the path weight `weight` times their
+/// distance-sampling weight T(t)·σ_s/(n·pdf). Returns `weight` times the segment's
+/// transmittance, the throughput of whatever lies beyond (surface or environment).
+#[allow(clippy::too_many_arguments)]
+pub fn volume_points(
+    scene: &Scene,
+    medium: Option<u32>,
+    ray: &Ray,
+    t_end: f32,
+    weight: Rgb,
+    time: u32,
+    rng: &mut Rng,
+    out: &mut Vec<ShadingPoint>,
+) -> Rgb {
+    let Some(m) = scene.media.get(medium) else {
+        return weight;
+    };
+    let mut samples = Vec::new();
+    m.model
+        .sample_distances(t_end, scene.media.samples, rng, &mut samples);
+    let to_view_world = -ray.d;
+    // Any frame will do for a phase function; z towards the viewer.
+    let frame = Frame::from_normal(to_view_world);
+    for ds in samples {
+        out.push(ShadingPoint {
+            p: ray.at(ds.t),
+            ng: to_view_world,
+            frame,
+            uv: Vec2::ZERO,
+            to_view: Vec3::Z,
+            to_view_world,
+            bsdf: m.phase_bsdf,
+            weight: weight * ds.weight,
+            time,
+            medium,
+        });
+    }
+    weight * m.model.transmittance(t_end)
 }

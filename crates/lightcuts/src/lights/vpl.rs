@@ -27,6 +27,13 @@
 //! by eval · π / |cos θ_o| (reciprocity: eval(ω_i, ω_o) = f · |cos θ_o|). Russian roulette
 //! from the third vertex keeps the throughput's expectation.
 //!
+//! **Media.** Particles track the medium they travel in as eye rays do (starting in the
+//! camera's medium, the one the scene's lights are assumed to be in too), pass `null`
+//! surfaces, and their flux is attenuated by the transmittance of each segment, so that VPLs
+//! on surfaces carry the light that media let through. Particles do not scatter in media:
+//! light scattered by a medium and then reaching a surface or another medium point (every
+//! path with a medium vertex on the light side) is not represented.
+//!
 //! Deterministic for a seed: path i draws from its own stream, whatever the thread count.
 
 use std::f32::consts::{FRAC_1_PI, PI};
@@ -120,10 +127,17 @@ fn trace_path(
     let mut ray = Ray::new(er.origin, er.dir);
     let mut vertex = 1;
     let mut passes = 0;
+    let mut medium = scene.media.camera;
     while vertex <= last {
         let Some(hit) = surface(scene, &ray, f32::INFINITY) else {
             return;
         };
+        if let Some(m) = scene.media.get(medium) {
+            flux *= m.model.transmittance(hit.t * ray.d.length());
+            if flux.is_black() {
+                return;
+            }
+        }
         let bsdf = &scene.bsdfs[scene.shapes[hit.shape].bsdf];
         let opacity = bsdf.opacity(hit.uv);
         if opacity < 1.0 {
@@ -133,6 +147,7 @@ fn trace_path(
                 if passes > MAX_PASS_THROUGH {
                     return;
                 }
+                medium = scene.media.after_crossing(hit.shape, hit.ng, ray.d, medium);
                 ray = Ray::new(offset_origin(hit.p, hit.ng, ray.d), ray.d);
                 continue;
             }
@@ -182,6 +197,9 @@ fn trace_path(
             return;
         }
         let d = frame.to_world(wo).normalize();
+        if d.dot(hit.ng) * ray.d.dot(hit.ng) > 0.0 {
+            medium = scene.media.after_crossing(hit.shape, hit.ng, d, medium);
+        }
         ray = Ray::new(offset_origin(hit.p, hit.ng, d), d);
     }
 }

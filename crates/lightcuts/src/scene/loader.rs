@@ -52,9 +52,10 @@ pub fn load_str(xml: &str, base: &Path, opts: &LoadOptions, diag: &Diagnostics) 
 }
 
 /// Plugin tags that only matter through `<ref>`s from elsewhere.
-const REFERENCED_ONLY: &[&str] = &["bsdf", "texture", "spectrum"];
-/// Tags that later issues will handle (participating media).
-const NOT_YET: &[&str] = &["medium", "phase", "volume"];
+const REFERENCED_ONLY: &[&str] = &["bsdf", "texture", "spectrum", "medium"];
+/// Tags that later issues will handle (heterogeneous media's volume grids; phase functions
+/// outside a medium).
+const NOT_YET: &[&str] = &["phase", "volume"];
 
 struct Builder<'a> {
     diag: &'a Diagnostics,
@@ -64,6 +65,9 @@ struct Builder<'a> {
     bsdf_index: HashMap<*const Plugin, usize>,
     default_bsdf: Option<usize>,
     emitters: Vec<Emitter>,
+    media: crate::media::SceneMedia,
+    /// Media already built, by plugin (`None`: an unsupported type, treated as vacuum).
+    medium_index: HashMap<*const Plugin, Option<u32>>,
     /// Plugins we built from, checked afterwards for properties nobody read.
     consumed: Vec<&'a Plugin>,
 }
@@ -82,6 +86,11 @@ fn build<'a>(
         bsdf_index: HashMap::new(),
         default_bsdf: None,
         emitters: Vec::new(),
+        media: crate::media::SceneMedia {
+            samples: crate::media::DEFAULT_MEDIUM_SAMPLES,
+            ..Default::default()
+        },
+        medium_index: HashMap::new(),
         consumed: Vec::new(),
     };
     let mut sensor: Option<&'a Plugin> = None;
@@ -155,7 +164,7 @@ fn build<'a>(
             t if NOT_YET.contains(&t) => diag.warn_at(
                 &p.loc,
                 format!(
-                    "{}: participating media are not yet supported, ignored",
+                    "{}: only phase functions nested in a <medium> are supported, ignored",
                     p.describe()
                 ),
             )?,
@@ -177,6 +186,10 @@ fn build<'a>(
         }
     }
 
+    b.media.has_null = b
+        .shapes
+        .iter()
+        .any(|s| matches!(b.bsdfs[s.bsdf], Bsdf::Null));
     let accel = Accel::build(&b.meshes);
     let bounds = b
         .meshes
@@ -194,6 +207,7 @@ fn build<'a>(
         integrator,
         accel,
         bounds,
+        media: b.media,
     })
 }
 
@@ -227,18 +241,22 @@ impl<'a> Builder<'a> {
                 ep, index, self.diag,
             )?));
         }
-        for c in &p.children {
-            let t = c.plugin.tag.as_str();
-            if NOT_YET.contains(&t) {
-                self.diag.warn_at(
-                    &c.plugin.loc,
-                    format!(
-                        "{}: participating media are not yet supported, ignored",
-                        c.plugin.describe()
-                    ),
-                )?;
+        let (mut interior, mut exterior) = (None, None);
+        for c in p.children_tagged("medium") {
+            let m = self.medium(&c.plugin)?;
+            match c.name.as_deref() {
+                Some("interior") => interior = m,
+                Some("exterior") => exterior = m,
+                other => {
+                    return Err(c.plugin.error(format!(
+                        "a medium in a shape needs name=\"interior\" or name=\"exterior\", \
+                         found {}",
+                        other.map_or("no name".to_string(), |n| format!("name=\"{n}\""))
+                    )))
+                }
             }
         }
+        self.media.boundaries.push((interior, exterior));
         let name = match &p.id {
             Some(id) => id.clone(),
             None => format!("{} at {}", p.describe(), p.loc),
@@ -266,6 +284,38 @@ impl<'a> Builder<'a> {
         self.bsdfs.push(bsdf);
         self.bsdf_index.insert(key, i);
         Ok(i)
+    }
+
+    /// Builds (once per plugin, also through `<ref>`s) a `<medium>` and its phase function's
+    /// `Bsdf::Phase`; `None` for unsupported types (warned about).
+    fn medium(&mut self, p: &'a Plugin) -> Result<Option<u32>> {
+        let key = p as *const Plugin;
+        if let Some(&i) = self.medium_index.get(&key) {
+            return Ok(i);
+        }
+        let index = match crate::media::from_plugin(p, self.diag)? {
+            Some(model) => {
+                self.consumed.push(p);
+                if let Some(ph) = p.child_tagged("phase") {
+                    self.consumed.push(ph);
+                }
+                let phase_bsdf = self.bsdfs.len();
+                self.bsdfs.push(Bsdf::Phase(model.phase));
+                let name = match &p.id {
+                    Some(id) => id.clone(),
+                    None => format!("{} at {}", p.describe(), p.loc),
+                };
+                self.media.media.push(crate::media::Medium {
+                    name,
+                    model,
+                    phase_bsdf,
+                });
+                Some(self.media.media.len() as u32 - 1)
+            }
+            None => None,
+        };
+        self.medium_index.insert(key, index);
+        Ok(index)
     }
 
     fn default_bsdf(&mut self) -> usize {
@@ -359,6 +409,17 @@ impl<'a> Builder<'a> {
         }
         for ignored in ["shutter_open", "shutter_close", "srf"] {
             s.prop(ignored);
+        }
+        // As Mitsuba, a sensor holds at most one medium (conventionally name="exterior"):
+        // the one the camera is in.
+        let mut nested = s.children_tagged("medium");
+        if let Some(c) = nested.next() {
+            self.media.camera = self.medium(&c.plugin)?;
+        }
+        if let Some(c) = nested.next() {
+            return Err(c
+                .plugin
+                .error("only a single medium can be specified per sensor"));
         }
         let camera = sensors::from_plugin(s, width, height, self.diag)?;
         Ok((

@@ -63,6 +63,8 @@ pub struct Scene {
     pub integrator: IntegratorSpec,
     pub accel: Accel,
     pub bounds: Bounds3,
+    /// Participating media, the shapes that bound them and the camera's medium.
+    pub media: crate::media::SceneMedia,
 }
 
 impl Scene {
@@ -81,16 +83,26 @@ impl Scene {
     pub fn instants(&self) -> u32 {
         1
     }
-    /// The fraction of light that travels along `ray` up to `t_max` (units of `ray.d`) at time
-    /// instant `time`: 0 where geometry blocks it, 1 where nothing does; media (when present)
-    /// make it fractional. Every shadow ray goes through here.
-    pub fn transmittance(&self, ray: &crate::math::Ray, t_max: f32, time: u32) -> f32 {
+    /// The fraction of light (per channel) that travels along `ray` up to `t_max` (units of
+    /// `ray.d`) at time instant `time`, for a ray that starts in `medium` (index into
+    /// `media.media`): 0 where geometry blocks it, 1 where nothing does; media make it
+    /// fractional, `null` surfaces let it pass. Every shadow ray goes through here.
+    pub fn transmittance(
+        &self,
+        ray: &crate::math::Ray,
+        t_max: f32,
+        time: u32,
+        medium: Option<u32>,
+    ) -> crate::color::Rgb {
         let _ = time;
-        if self.accel.occluded(ray, t_max) {
-            0.0
-        } else {
-            1.0
+        if self.media.is_trivial() {
+            return if self.accel.occluded(ray, t_max) {
+                crate::color::Rgb::ZERO
+            } else {
+                crate::color::Rgb::ONE
+            };
         }
+        crate::media::tracking::transmittance(self, ray, t_max, medium)
     }
     /// A distance longer than any in the scene, for shadow rays towards directional lights.
     pub fn ray_far(&self) -> f32 {

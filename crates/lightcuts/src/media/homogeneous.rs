@@ -1,0 +1,181 @@
+//! Mitsuba's `homogeneous` medium: constant extinction σ_t = `scale` · `sigma_t` and
+//! single-scattering albedo (σ_s = albedo · σ_t), RGB, with a nested phase function.
+//!
+//! Distance sampling for gather points along eye rays
+//! ([`sample_distances`](Homogeneous::sample_distances)) draws from a mixture over the colour
+//! channels of exponentials truncated to the segment, so each channel's transmittance is
+//! followed where σ_t is coloured (as Mitsuba's spectral MIS does, here without the
+//! "scatter or pass" choice: the segment's end gets its transmittance deterministically).
+
+use crate::color::Rgb;
+use crate::error::{Diagnostics, Result};
+use crate::math::sampling::Rng;
+use crate::scene_description::Plugin;
+
+use super::phase::Phase;
+
+#[derive(Clone, Debug)]
+pub struct Homogeneous {
+    /// Extinction per unit length (scale already applied).
+    pub sigma_t: Rgb,
+    /// Scattering per unit length, albedo · σ_t.
+    pub sigma_s: Rgb,
+    pub phase: Phase,
+}
+
+/// One distance sampled on a segment: where, and T(s)·σ_s / (n · pdf(s)), the estimator's
+/// weight for the in-scattered radiance there.
+#[derive(Clone, Copy, Debug)]
+pub struct DistanceSample {
+    pub t: f32,
+    pub weight: Rgb,
+}
+
+impl Homogeneous {
+    /// `sigma_t` (float or rgb, default 1), `albedo` (float, rgb or spectrum, default 0.75),
+    /// `scale` (default 1), a nested `<phase>` (isotropic when absent). Textured (volume)
+    /// parameters are errors: they need a heterogeneous medium.
+    pub fn from_plugin(p: &Plugin, diag: &Diagnostics) -> Result<Homogeneous> {
+        let _ = diag;
+        for name in ["sigma_t", "albedo"] {
+            if p.children.iter().any(|c| c.name.as_deref() == Some(name)) {
+                return Err(p.error(format!(
+                    "\"{name}\" given as a volume: only constant values are supported \
+                     by the homogeneous medium"
+                )));
+            }
+        }
+        let scale = p.float("scale", 1.0)?;
+        let sigma_t = p.rgb_opt("sigma_t")?.unwrap_or(Rgb::ONE) * scale;
+        let albedo = p.rgb_opt("albedo")?.unwrap_or(Rgb::splat(0.75));
+        if !(sigma_t.0.iter().all(|v| *v >= 0.0 && v.is_finite())) {
+            return Err(p.error(format!(
+                "sigma_t · scale must be finite and non-negative, got {:?}",
+                sigma_t.0
+            )));
+        }
+        if !(albedo.0.iter().all(|v| (0.0..=1.0).contains(v))) {
+            return Err(p.error(format!("albedo must lie in [0, 1], got {:?}", albedo.0)));
+        }
+        // Mitsuba-only switches that do not change what is computed here.
+        p.prop("sample_emitters");
+        let phase = match p.child_tagged("phase") {
+            Some(ph) => Phase::from_plugin(ph)?,
+            None => Phase::Isotropic,
+        };
+        Ok(Homogeneous {
+            sigma_t,
+            sigma_s: albedo * sigma_t,
+            phase,
+        })
+    }
+
+    /// exp(−σ_t · d) per channel, for a distance `d` (infinite → 0 where σ_t > 0).
+    pub fn transmittance(&self, d: f32) -> Rgb {
+        self.sigma_t
+            .map(|s| if s > 0.0 { (-s * d).exp() } else { 1.0 })
+    }
+
+    /// `n` distances on [0, `d`] (`d` may be infinite) for estimating
+    /// ∫₀ᵈ T(s) σ_s L_s(s) ds ≈ Σ weightᵢ · L_s(sᵢ): stratified in the inverse CDF, each drawn
+    /// from the truncated exponential of one channel (uniform random offset over the
+    /// channels), weighted by the mixture density, which makes the sum unbiased. Channels with
+    /// σ_t = 0 scatter nothing and are left out.
+    pub fn sample_distances(&self, d: f32, n: u32, rng: &mut Rng, out: &mut Vec<DistanceSample>) {
+        let chans: Vec<usize> = (0..3).filter(|&c| self.sigma_t.0[c] > 0.0).collect();
+        if chans.is_empty() || n == 0 || !(d > 0.0) || self.sigma_s.is_black() {
+            return;
+        }
+        // 1 − exp(−σ d) per channel: the truncated exponential's normalisation.
+        let mass = self
+            .sigma_t
+            .map(|s| if s > 0.0 { -(-s * d).exp_m1() } else { 0.0 });
+        let pdf = |t: f32| {
+            chans
+                .iter()
+                .map(|&c| {
+                    let s = self.sigma_t.0[c];
+                    s * (-s * t).exp() / mass.0[c]
+                })
+                .sum::<f32>()
+                / chans.len() as f32
+        };
+        let offset = (rng.next_f32() * chans.len() as f32) as usize;
+        for i in 0..n {
+            let c = chans[(i as usize + offset) % chans.len()];
+            let u = (i as f32 + rng.next_f32()) / n as f32;
+            let s = self.sigma_t.0[c];
+            let t = (-(-u * mass.0[c]).ln_1p() / s).min(d);
+            let p = pdf(t);
+            if !(p > 0.0) || !t.is_finite() {
+                continue;
+            }
+            let weight = self.transmittance(t) * self.sigma_s * (1.0 / (n as f32 * p));
+            if weight.is_finite() && !weight.is_black() {
+                out.push(DistanceSample { t, weight });
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn medium(sigma_t: Rgb, albedo: f32) -> Homogeneous {
+        Homogeneous {
+            sigma_t,
+            sigma_s: sigma_t * albedo,
+            phase: Phase::Isotropic,
+        }
+    }
+
+    /// Σ weights estimates ∫₀ᵈ T σ_s ds = albedo (1 − e^{−σ_t d}) per channel.
+    #[test]
+    fn distance_sampling_is_unbiased_per_channel() {
+        for (sigma, d) in [
+            (Rgb::new(0.5, 0.5, 0.5), 3.0),
+            (Rgb::new(0.1, 1.0, 4.0), 2.0),
+            (Rgb::new(0.0, 2.0, 0.3), f32::INFINITY),
+            (Rgb::new(2.0, 0.2, 0.7), 0.5),
+        ] {
+            let m = medium(sigma, 0.8);
+            let mut rng = Rng::new(1, 7);
+            let mut sum = [0f64; 3];
+            let runs = 20_000;
+            let mut out = Vec::new();
+            for _ in 0..runs {
+                out.clear();
+                m.sample_distances(d, 3, &mut rng, &mut out);
+                for s in &out {
+                    assert!(s.t >= 0.0 && s.t <= d);
+                    for (acc, w) in sum.iter_mut().zip(s.weight.0) {
+                        *acc += w as f64;
+                    }
+                }
+            }
+            for (c, total) in sum.iter().enumerate() {
+                let want = if sigma.0[c] > 0.0 {
+                    0.8 * (1.0 - (-(sigma.0[c] as f64) * d as f64).exp())
+                } else {
+                    0.0
+                };
+                let got = total / runs as f64;
+                assert!(
+                    (got - want).abs() < 0.01 * want.max(0.01),
+                    "{sigma:?} d {d} channel {c}: {got} vs {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn transmittance_is_beer_lambert() {
+        let m = medium(Rgb::new(0.0, 1.0, 2.5), 0.5);
+        let t = m.transmittance(0.8);
+        assert_eq!(t.0[0], 1.0);
+        assert!((t.0[1] - (-0.8f32).exp()).abs() < 1e-6);
+        assert!((t.0[2] - (-2.0f32).exp()).abs() < 1e-6);
+        assert_eq!(m.transmittance(f32::INFINITY).0[2], 0.0);
+    }
+}
