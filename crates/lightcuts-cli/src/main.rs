@@ -517,6 +517,7 @@ fn cmd_info(a: InfoArgs) -> Result<()> {
         "film": { "width": scene.film.width, "height": scene.film.height, "window": [x, y, w, h] },
         "spp": scene.spp,
         "integrator": { "type": scene.integrator.kind, "max_depth": scene.integrator.max_depth },
+        "media": scene.media.media.iter().map(|m| m.name.clone()).collect::<Vec<_>>(),
         "warnings": diag.warnings().len(),
     });
     if a.json {
@@ -553,6 +554,19 @@ fn cmd_info(a: InfoArgs) -> Result<()> {
             "integrator   {} (max_depth {})",
             scene.integrator.kind, scene.integrator.max_depth
         );
+        if !scene.media.media.is_empty() {
+            let names: Vec<&str> = scene.media.media.iter().map(|m| m.name.as_str()).collect();
+            println!(
+                "media        {} ({}{})",
+                names.len(),
+                names.join(", "),
+                if scene.media.camera.is_some() {
+                    "; the camera is in one"
+                } else {
+                    ""
+                }
+            );
+        }
         println!("warnings     {}", diag.warnings().len());
     }
     Ok(())

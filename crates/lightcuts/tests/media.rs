@@ -279,13 +279,17 @@ fn unsupported_media_are_named_in_warnings_and_errors() {
 const SIZE: usize = 64;
 
 fn smoke_box() -> Scene {
+    smoke_scene("smoke-box")
+}
+
+fn smoke_scene(name: &str) -> Scene {
     let opts = LoadOptions {
         width: Some(SIZE),
         height: Some(SIZE),
         filter: Some(RFilter::Box),
         ..Default::default()
     };
-    let path = common::repo_root().join("scenes/smoke-box/scene.xml");
+    let path = common::repo_root().join(format!("scenes/{name}/scene.xml"));
     scene::load(&path, &opts, &Diagnostics::new(true)).unwrap_or_else(|e| panic!("{e}"))
 }
 
@@ -316,8 +320,8 @@ fn render_with(scene: &Scene, integrator: &dyn Integrator, spp: u32) -> Image {
     .image
 }
 
-fn reference() -> Image {
-    let path = common::repo_root().join("scenes/references/smoke-box-direct.exr");
+fn reference(name: &str) -> Image {
+    let path = common::repo_root().join(format!("scenes/references/{name}-direct.exr"));
     film::read_image(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
@@ -325,7 +329,7 @@ fn reference() -> Image {
 fn smoke_box_brute_and_lightcuts_match_mitsuba_volpath() {
     let scene = smoke_box();
     assert_eq!(scene.media.media.len(), 1);
-    let reference = reference();
+    let reference = reference("smoke-box");
     let lights = smoke_lights(&scene, 1024);
     let lc_img = common::render_lightcuts(&scene, &lights, 16);
     let c = film::compare_images(&lc_img, &reference).unwrap();
@@ -361,4 +365,77 @@ fn smoke_box_lightcuts_match_brute_over_the_same_lights() {
     eprintln!("lightcuts vs brute (same lights, same samples): {c:?}");
     assert!(c.mean_rel_error < 0.01, "{c:?}");
     assert!(c.brightness_bias.abs() < 0.005, "{c:?}");
+}
+
+/// Particles cross a slab of medium between a point light and a floor: with one bounce
+/// (max_depth 3) every VPL sits on the floor, and its power is the unattenuated one times
+/// e^{−σ_t·(slab thickness)/cos θ}. The ratio of total VPL power with and without the medium
+/// must match the quadrature of that factor over the floor, weighted by the light's
+/// irradiance cos θ / d².
+#[test]
+fn vpls_are_attenuated_by_the_media_particles_cross() {
+    let scene_with = |interior: &str| {
+        let xml = wrap(&format!(
+            r#"
+    <integrator type="path"><integer name="max_depth" value="3"/></integrator>
+    <shape type="rectangle"><transform name="to_world"><scale value="50"/><rotate x="1" angle="-90"/></transform></shape>
+    <shape type="cube">
+        <transform name="to_world"><scale x="50" y="0.5" z="50"/><translate y="1"/></transform>
+        <bsdf type="null"/>{interior}
+    </shape>
+    <emitter type="point"><point name="position" x="0" y="3" z="0"/><rgb name="intensity" value="1"/></emitter>"#
+        ));
+        load_xml(&xml)
+    };
+    let power = |s: &Scene| {
+        let l = lights::from_scene(
+            s,
+            &LightOptions {
+                vpl_paths: 50_000,
+                max_depth: 3,
+                ..Default::default()
+            },
+        );
+        assert!(l.indirect.iter().all(|v| v.position.y.abs() < 1e-3));
+        l.indirect
+            .iter()
+            .map(|v| v.intensity.r() as f64)
+            .sum::<f64>()
+    };
+    let sigma = 0.7f64;
+    let clear = power(&scene_with(""));
+    let smoky = power(&scene_with(&format!(
+        r#"<medium type="homogeneous" name="interior"><float name="sigma_t" value="{sigma}"/></medium>"#
+    )));
+    let (mut num, mut den) = (0.0f64, 0.0f64);
+    let n = 800;
+    for i in 0..n {
+        for j in 0..n {
+            let x = -50.0 + 100.0 * (i as f64 + 0.5) / n as f64;
+            let z = -50.0 + 100.0 * (j as f64 + 0.5) / n as f64;
+            let d2 = x * x + z * z + 9.0;
+            let cos = 3.0 / d2.sqrt();
+            let e = cos / d2;
+            den += e;
+            num += e * (-sigma / cos).exp();
+        }
+    }
+    let (got, want) = (smoky / clear, num / den);
+    assert!((got - want).abs() < 0.01 * want, "{got} vs {want}");
+}
+
+/// Fog as the camera's medium (everything, also escaping rays, is in it) lit by a spot beam,
+/// against Mitsuba 3 volpath. Most fog points lie outside the beam, so this needs many
+/// samples; one light makes them cheap.
+#[test]
+fn smoke_fog_matches_mitsuba_volpath() {
+    let scene = smoke_scene("smoke-fog");
+    assert!(scene.media.camera.is_some() && !scene.media.has_null);
+    let lights = smoke_lights(&scene, 1024);
+    assert_eq!(lights.len(), 1);
+    let img = render_with(&scene, &Brute { lights: &lights }, 1024);
+    let c = film::compare_images(&img, &reference("smoke-fog")).unwrap();
+    eprintln!("fog, brute vs Mitsuba volpath: {c:?}");
+    assert!(c.mean_rel_error < 0.03, "{c:?}");
+    assert!(c.brightness_bias.abs() < 0.02, "{c:?}");
 }
