@@ -3,7 +3,8 @@
 # scenes/smoke-fog: fog as the camera's medium) that
 # crates/lightcuts/tests/media.rs compares against: 64x64, box filter, two halves averaged
 # (scripts/mitsuba_reference.py --halves prints their noise). max_depth 2 = direct light on
-# surfaces and single scattering in the smoke.
+# surfaces and single scattering in the smoke. The last one is indirect light (max_depth 4)
+# through the smoke made a pure absorber (albedo 0), which our VPLs represent completely.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 PY="${PY:-$HOME/.cache/lightcuts-peers/venv/bin/python}"
@@ -15,3 +16,6 @@ for scene_spp in smoke-box:16384 smoke-fog:65536; do
         --halves --width 64 --height 64 --spp "$spp" "$root/scenes/$scene/scene.xml" \
         -o "$root/scenes/references/$scene-direct.exr"
 done
+"$PY" "$root/scripts/mitsuba_reference.py" --integrator volpath --max-depth 4 --box-filter \
+    --halves --width 64 --height 64 --spp 8192 -D albedo=0 "$root/scenes/smoke-box/scene.xml" \
+    -o "$root/scenes/references/smoke-box-absorbing-gi.exr"

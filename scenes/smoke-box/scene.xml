@@ -7,13 +7,15 @@
   extinction σ_t = 1.5 · (0.6, 0.75, 0.95) per unit (Mitsuba wants RGB values within [0, 1]) (bluish in transmission), albedo 0.8,
   Henyey-Greenstein phase g = 0.4. A white block stands behind the smoke.
 
-  Overridable: mitsuba -D max_depth=.. -D spp=.. -D res=.. scene.xml
+  Overridable: mitsuba -D max_depth=.. -D spp=.. -D res=.. -D albedo=.. scene.xml
   max_depth 2 = direct light only, including single scattering in the smoke (volpath).
 -->
 <scene version="3.0.0">
     <default name="max_depth" value="2"/>
     <default name="spp" value="64"/>
     <default name="res" value="128"/>
+    <!-- The smoke's single-scattering albedo; 0 makes it a pure absorber. -->
+    <default name="albedo" value="0.8"/>
 
     <integrator type="volpath">
         <integer name="max_depth" value="$max_depth"/>
@@ -53,7 +55,7 @@
 
     <medium type="homogeneous" id="smoke">
         <rgb name="sigma_t" value="0.6, 0.75, 0.95"/>
-        <float name="albedo" value="0.8"/>
+        <float name="albedo" value="$albedo"/>
         <float name="scale" value="1.5"/>
         <phase type="hg">
             <float name="g" value="0.4"/>

@@ -271,6 +271,23 @@ fn unsupported_media_are_named_in_warnings_and_errors() {
     );
     let err = load_err(&bad, &base);
     assert!(err.contains("albedo") && err.contains("<medium"), "{err}");
+    // Something else given as a side's medium is an error, not silently vacuum.
+    let not_a_medium = wrap(
+        r#"<bsdf type="diffuse" id="grey"/>
+    <shape type="cube"><bsdf type="null"/><ref name="interior" id="grey"/></shape>"#,
+    );
+    let err = load_err(&not_a_medium, &base);
+    assert!(err.contains("interior must be a <medium>"), "{err}");
+    // A medium in an emitter is not used: a warning says so.
+    let in_emitter = wrap(
+        r#"<emitter type="point"><point name="position" x="0" y="1" z="0"/>
+        <medium type="homogeneous" name="medium"/></emitter>"#,
+    );
+    let mut diag = Diagnostics::new(false);
+    diag.quiet = true;
+    scene::load_str(&in_emitter, &base, &LoadOptions::default(), &diag).unwrap();
+    let w = diag.warnings().join("\n");
+    assert!(w.contains("a medium in an emitter is ignored"), "{w}");
 }
 
 // ---------------------------------------------------------------------------------------
@@ -283,7 +300,15 @@ fn smoke_box() -> Scene {
 }
 
 fn smoke_scene(name: &str) -> Scene {
+    smoke_scene_with(name, &[])
+}
+
+fn smoke_scene_with(name: &str, defines: &[(&str, &str)]) -> Scene {
     let opts = LoadOptions {
+        defines: defines
+            .iter()
+            .map(|(a, b)| (a.to_string(), b.to_string()))
+            .collect(),
         width: Some(SIZE),
         height: Some(SIZE),
         filter: Some(RFilter::Box),
@@ -321,7 +346,7 @@ fn render_with(scene: &Scene, integrator: &dyn Integrator, spp: u32) -> Image {
 }
 
 fn reference(name: &str) -> Image {
-    let path = common::repo_root().join(format!("scenes/references/{name}-direct.exr"));
+    let path = common::repo_root().join(format!("scenes/references/{name}.exr"));
     film::read_image(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
@@ -329,7 +354,7 @@ fn reference(name: &str) -> Image {
 fn smoke_box_brute_and_lightcuts_match_mitsuba_volpath() {
     let scene = smoke_box();
     assert_eq!(scene.media.media.len(), 1);
-    let reference = reference("smoke-box");
+    let reference = reference("smoke-box-direct");
     let lights = smoke_lights(&scene, 1024);
     let lc_img = common::render_lightcuts(&scene, &lights, 16);
     let c = film::compare_images(&lc_img, &reference).unwrap();
@@ -434,8 +459,33 @@ fn smoke_fog_matches_mitsuba_volpath() {
     let lights = smoke_lights(&scene, 1024);
     assert_eq!(lights.len(), 1);
     let img = render_with(&scene, &Brute { lights: &lights }, 1024);
-    let c = film::compare_images(&img, &reference("smoke-fog")).unwrap();
+    let c = film::compare_images(&img, &reference("smoke-fog-direct")).unwrap();
     eprintln!("fog, brute vs Mitsuba volpath: {c:?}");
+    assert!(c.mean_rel_error < 0.03, "{c:?}");
+    assert!(c.brightness_bias.abs() < 0.02, "{c:?}");
+}
+
+/// Indirect light (max_depth 4, VPLs) through the smoke made a pure absorber (albedo 0), where
+/// attenuating the particles is the whole story, against Mitsuba 3 volpath at max_depth 4.
+/// (With a scattering medium our VPLs miss the light the medium scatters towards surfaces; see
+/// `lights/vpl.rs`.)
+#[test]
+fn absorbing_smoke_indirect_light_matches_mitsuba_volpath() {
+    let scene = smoke_scene_with("smoke-box", &[("albedo", "0")]);
+    assert!(scene.media.media[0].model.sigma_s.is_black());
+    let lights = lights::from_scene(
+        &scene,
+        &LightOptions {
+            area_samples: 1024,
+            vpl_paths: 100_000,
+            max_depth: 4,
+            ..Default::default()
+        },
+    );
+    assert!(lights.indirect.len() > 100_000, "{}", lights.indirect.len());
+    let img = common::render_lightcuts(&scene, &lights, 16);
+    let c = film::compare_images(&img, &reference("smoke-box-absorbing-gi")).unwrap();
+    eprintln!("absorbing smoke, GI, lightcuts vs Mitsuba volpath: {c:?}");
     assert!(c.mean_rel_error < 0.03, "{c:?}");
     assert!(c.brightness_bias.abs() < 0.02, "{c:?}");
 }

@@ -105,6 +105,7 @@ fn build<'a>(
             // A top-level area emitter with an id is a definition that shapes `<ref>`.
             "emitter" if p.kind == "area" && p.id.is_some() => {}
             "emitter" => {
+                warn_emitter_medium(p, diag)?;
                 // Skipped emitters were already warned about: no "unused property" noise.
                 if let Some(e) = emitters::from_plugin(p, diag)? {
                     let is_env = |e: &Emitter| matches!(e, Emitter::Environment(_));
@@ -236,12 +237,23 @@ impl<'a> Builder<'a> {
                 )?;
                 continue;
             }
+            warn_emitter_medium(ep, self.diag)?;
             emitter = Some(self.emitters.len());
             self.emitters.push(Emitter::Area(AreaEmitter::from_plugin(
                 ep, index, self.diag,
             )?));
         }
         let (mut interior, mut exterior) = (None, None);
+        for c in &p.children {
+            let side = matches!(c.name.as_deref(), Some("interior" | "exterior"));
+            if side && c.plugin.tag != "medium" {
+                return Err(c.plugin.error(format!(
+                    "{} must be a <medium>, found <{}>",
+                    c.name.as_deref().unwrap_or_default(),
+                    c.plugin.tag
+                )));
+            }
+        }
         for c in p.children_tagged("medium") {
             let m = self.medium(&c.plugin)?;
             match c.name.as_deref() {
@@ -433,6 +445,22 @@ impl<'a> Builder<'a> {
             spp,
         ))
     }
+}
+
+/// Media nested in emitters are not used: particles and shadow rays take the lights to be in
+/// the sensor's medium (see `lights/vpl.rs`).
+fn warn_emitter_medium(p: &Plugin, diag: &Diagnostics) -> Result<()> {
+    for c in p.children_tagged("medium") {
+        diag.warn_at(
+            &c.plugin.loc,
+            format!(
+                "{}: a medium in an emitter is ignored (lights are taken to be in the \
+                 sensor's medium)",
+                c.plugin.describe()
+            ),
+        )?;
+    }
+    Ok(())
 }
 
 fn positive(p: &Plugin, name: &str, v: i64) -> Result<usize> {
