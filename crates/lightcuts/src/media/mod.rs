@@ -109,3 +109,30 @@ pub fn from_plugin(p: &Plugin, diag: &Diagnostics) -> Result<Option<Homogeneous>
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vec3;
+
+    #[test]
+    fn crossings_switch_media_only_at_transitions() {
+        let m = SceneMedia {
+            // Shape 0: no media (e.g. a wall); 1: interior 0 only; 2: interior 1, exterior 0.
+            boundaries: vec![(None, None), (Some(0), None), (Some(1), Some(0))],
+            ..Default::default()
+        };
+        let (n, into, out) = (Vec3::Z, -Vec3::Z, Vec3::Z);
+        // Not a transition: whatever the ray was in, it stays in.
+        assert_eq!(m.after_crossing(0, n, into, Some(3)), Some(3));
+        assert_eq!(m.after_crossing(0, n, out, None), None);
+        // Against the normal: into the interior; along it: into the exterior (None if unset).
+        assert_eq!(m.after_crossing(1, n, into, None), Some(0));
+        assert_eq!(m.after_crossing(1, n, out, Some(0)), None);
+        assert_eq!(m.after_crossing(2, n, into, Some(0)), Some(1));
+        assert_eq!(m.after_crossing(2, n, out, Some(1)), Some(0));
+        // Shapes beyond the table (none in a scene without media) are not transitions.
+        assert_eq!(m.after_crossing(7, n, into, Some(2)), Some(2));
+        assert!(SceneMedia::default().is_trivial());
+    }
+}
