@@ -33,8 +33,9 @@ pub struct DistanceSample {
 
 impl Homogeneous {
     /// `sigma_t` (float or rgb, default 1), `albedo` (float, rgb or spectrum, default 0.75),
-    /// `scale` (default 1), a nested `<phase>` (isotropic when absent). Textured (volume)
-    /// parameters are errors: they need a heterogeneous medium.
+    /// `scale` (default 1), a nested `<phase>` (isotropic when absent). Mitsuba 0.6 files give
+    /// `sigma_s` and `sigma_a` instead (`sigmaS`, `sigmaA`): σ_t = σ_s + σ_a, albedo σ_s/σ_t.
+    /// Textured (volume) parameters are errors: they need a heterogeneous medium.
     pub fn from_plugin(p: &Plugin, diag: &Diagnostics) -> Result<Homogeneous> {
         let _ = diag;
         for name in ["sigma_t", "albedo"] {
@@ -46,8 +47,24 @@ impl Homogeneous {
             }
         }
         let scale = p.float("scale", 1.0)?;
-        let sigma_t = p.rgb_opt("sigma_t")?.unwrap_or(Rgb::ONE) * scale;
-        let albedo = p.rgb_opt("albedo")?.unwrap_or(Rgb::splat(0.75));
+        let (sigma_t, albedo) = if p.has("sigma_s") || p.has("sigma_a") {
+            if p.has("sigma_t") || p.has("albedo") {
+                return Err(p.error("give sigma_t and albedo, or sigma_s and sigma_a, not both"));
+            }
+            let s = p.rgb_opt("sigma_s")?.unwrap_or(Rgb::ZERO);
+            let a = p.rgb_opt("sigma_a")?.unwrap_or(Rgb::ZERO);
+            if !(s.0.iter().chain(&a.0).all(|v| *v >= 0.0 && v.is_finite())) {
+                return Err(p.error("sigma_s and sigma_a must be finite and non-negative"));
+            }
+            let t = s + a;
+            let albedo = Rgb([0, 1, 2].map(|c| if t.0[c] > 0.0 { s.0[c] / t.0[c] } else { 0.0 }));
+            (t * scale, albedo)
+        } else {
+            (
+                p.rgb_opt("sigma_t")?.unwrap_or(Rgb::ONE) * scale,
+                p.rgb_opt("albedo")?.unwrap_or(Rgb::splat(0.75)),
+            )
+        };
         if !(sigma_t.0.iter().all(|v| *v >= 0.0 && v.is_finite())) {
             return Err(p.error(format!(
                 "sigma_t · scale must be finite and non-negative, got {:?}",
@@ -167,6 +184,32 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn mitsuba_06_coefficients_convert() {
+        use crate::scene_description::Value;
+        use crate::textures::test_util::*;
+        let p = with(
+            with(
+                plugin("medium", "homogeneous"),
+                "sigma_s",
+                Value::Rgb(Rgb::new(0.0, 0.3, 1.0)),
+            ),
+            "sigma_a",
+            Value::Rgb(Rgb::new(0.5, 0.1, 1.0)),
+        );
+        let m = Homogeneous::from_plugin(
+            &with(p.clone(), "scale", Value::Float(2.0)),
+            &Diagnostics::new(true),
+        )
+        .unwrap();
+        assert_eq!(m.sigma_t, Rgb::new(1.0, 0.8, 4.0));
+        for (got, want) in m.sigma_s.0.iter().zip([0.0f32, 0.6, 2.0]) {
+            assert!((got - want).abs() < 1e-6, "{:?}", m.sigma_s);
+        }
+        let both = with(p, "albedo", Value::Float(0.5));
+        assert!(Homogeneous::from_plugin(&both, &Diagnostics::new(true)).is_err());
     }
 
     #[test]
