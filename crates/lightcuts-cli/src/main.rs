@@ -111,6 +111,10 @@ struct SceneArgs {
     /// Directional point lights that an environment map (`envmap`, `constant`) is split into.
     #[arg(long, default_value_t = lightcuts::lights::LightOptions::default().env_lights)]
     env_lights: usize,
+    /// Volume gather points sampled along each eye-ray segment inside a participating medium
+    /// (distance sampling ∝ transmittance; each is shaded like a surface point).
+    #[arg(long, default_value_t = lightcuts::media::DEFAULT_MEDIUM_SAMPLES)]
+    medium_samples: u32,
     /// Treat every warning (unknown plugin, unused property, ...) as an error.
     #[arg(long)]
     strict: bool,
@@ -261,6 +265,7 @@ fn load(
     if let Some(d) = a.max_depth {
         scene.integrator.max_depth = d;
     }
+    scene.media.samples = a.medium_samples;
     Ok((scene, diag))
 }
 
@@ -512,6 +517,7 @@ fn cmd_info(a: InfoArgs) -> Result<()> {
         "film": { "width": scene.film.width, "height": scene.film.height, "window": [x, y, w, h] },
         "spp": scene.spp,
         "integrator": { "type": scene.integrator.kind, "max_depth": scene.integrator.max_depth },
+        "media": scene.media.media.iter().map(|m| m.name.clone()).collect::<Vec<_>>(),
         "warnings": diag.warnings().len(),
     });
     if a.json {
@@ -548,6 +554,19 @@ fn cmd_info(a: InfoArgs) -> Result<()> {
             "integrator   {} (max_depth {})",
             scene.integrator.kind, scene.integrator.max_depth
         );
+        if !scene.media.media.is_empty() {
+            let names: Vec<&str> = scene.media.media.iter().map(|m| m.name.as_str()).collect();
+            println!(
+                "media        {} ({}{})",
+                names.len(),
+                names.join(", "),
+                if scene.media.camera.is_some() {
+                    "; the camera is in one"
+                } else {
+                    ""
+                }
+            );
+        }
         println!("warnings     {}", diag.warnings().len());
     }
     Ok(())

@@ -139,7 +139,7 @@ struct Entry {
     /// Indirect lights: unclamped / clamped G of the representative (1 otherwise).
     clamp_ratio: f32,
     /// What the representative's shadow ray found (`None`: M·G was zero, no ray).
-    vis: Option<f32>,
+    vis: Option<Rgb>,
     /// The representative used (per-sample mode: with its path below the node).
     rep: RepPath,
     estimate: Rgb,
@@ -177,7 +177,7 @@ fn light_response(
     kind: LightType,
     index: u32,
     stats: &mut SampleStats,
-) -> (Rgb, f32, Option<f32>) {
+) -> (Rgb, f32, Option<Rgb>) {
     let (mg, ray, ratio) = light_unshadowed(scene, lights, sp, kind, index);
     let Some(ray) = ray else {
         return (Rgb::ZERO, ratio, None);
