@@ -1,12 +1,14 @@
 //! Small geometric vocabulary shared by every stage: vectors (glam, f32), rays, boxes,
 //! transforms and orthonormal frames.
 
+mod animated_transform;
 mod bounds;
 pub mod distribution;
 mod frame;
 pub mod sampling;
 mod transform;
 
+pub use animated_transform::AnimatedTransform;
 pub use bounds::Bounds3;
 pub use frame::Frame;
 pub use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};

@@ -16,7 +16,7 @@ use std::rc::Rc;
 
 use crate::color::Rgb;
 use crate::error::{Error, Location, Result};
-use crate::math::{Transform, Vec3};
+use crate::math::{AnimatedTransform, Transform, Vec3};
 
 pub use parser::{parse_file, parse_str, ParseOptions};
 
@@ -31,6 +31,8 @@ pub enum Value {
     Rgb(Rgb),
     Vector(Vec3),
     Transform(Transform),
+    /// `<animation>`: keyframed transforms (Mitsuba 0.6), only where a plugin can move.
+    Animation(AnimatedTransform),
 }
 
 impl Value {
@@ -43,6 +45,7 @@ impl Value {
             Value::Rgb(_) => "rgb/spectrum",
             Value::Vector(_) => "point/vector",
             Value::Transform(_) => "transform",
+            Value::Animation(_) => "animation",
         }
     }
 }
@@ -207,14 +210,52 @@ impl Plugin {
         }
     }
 
-    /// A `<transform name=..>`; identity when absent.
+    /// A `<transform name=..>`; identity when absent. An `<animation>` here is an error:
+    /// plugins that can move read [`Plugin::animation`] first.
     pub fn transform(&self, name: &str) -> Result<Transform> {
         match self.prop(name) {
             None => Ok(Transform::IDENTITY),
             Some(p) => match &p.value {
                 Value::Transform(t) => Ok(*t),
+                Value::Animation(_) => Err(Error::scene(
+                    &p.loc,
+                    format!(
+                        "{}: property \"{}\" cannot be animated",
+                        self.describe(),
+                        p.name
+                    ),
+                )),
                 _ => Err(self.type_error(p, "a transform")),
             },
+        }
+    }
+
+    /// The `<animation name=..>` given for `name`, if that is what the file has (`None` for a
+    /// plain transform or none). Does not mark the property as used.
+    pub fn animation(&self, name: &str) -> Option<(&AnimatedTransform, &Location)> {
+        let p = self.props.iter().rev().find(|p| p.name == name)?;
+        match &p.value {
+            Value::Animation(a) => Some((a, &p.loc)),
+            _ => None,
+        }
+    }
+
+    /// A copy of this plugin with `name` set to the static transform `t` (a moving plugin is
+    /// built once per instant from such copies); see [`Plugin::adopt_used`].
+    pub fn with_transform(&self, name: &str, t: Transform) -> Plugin {
+        let mut p = self.clone();
+        for prop in p.props.iter_mut().filter(|q| q.name == name) {
+            prop.value = Value::Transform(t);
+        }
+        p
+    }
+
+    /// Marks as used here every property that `copy` (from [`Plugin::with_transform`]) used.
+    pub fn adopt_used(&self, copy: &Plugin) {
+        for (a, b) in self.props.iter().zip(&copy.props) {
+            if b.used.get() {
+                a.used.set(true);
+            }
         }
     }
 

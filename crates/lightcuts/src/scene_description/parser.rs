@@ -20,7 +20,7 @@ use super::upgrade::{self, Version};
 use super::{Child, Plugin, Property, Value};
 use crate::color::Rgb;
 use crate::error::{Diagnostics, Error, Location, Result};
-use crate::math::Transform;
+use crate::math::{AnimatedTransform, Transform};
 use glam::{DMat4, DVec3};
 use std::cell::Cell;
 use std::collections::HashMap;
@@ -705,6 +705,11 @@ impl<'a> Parser<'a> {
                 let t = self.transform(src, node, &e)?;
                 self.push_prop(parent, &e, Value::Transform(t))
             }
+            "animation" => {
+                e.check(&["name"], &["name"])?;
+                let a = self.animation(src, node, &e)?;
+                self.push_prop(parent, &e, Value::Animation(a))
+            }
             "ref" => {
                 self.no_children(src, node, &e)?;
                 e.check(&["id", "name"], &["id"])?;
@@ -874,6 +879,49 @@ impl<'a> Parser<'a> {
             return Err(e.err("transform has non-finite entries"));
         }
         Ok(Transform::new(f))
+    }
+
+    /// Mitsuba 0.6's `<animation name=..>`: `<transform time="t">` keyframes, times
+    /// strictly increasing.
+    fn animation(
+        &mut self,
+        src: &Source,
+        node: roxmltree::Node,
+        e: &Elem,
+    ) -> Result<AnimatedTransform> {
+        let mut keys = Vec::new();
+        for ch in node.children() {
+            if ch.is_text() && ch.text().is_some_and(|t| !t.trim().is_empty()) {
+                return Err(Error::scene(
+                    &src.loc(ch.range().start),
+                    format!("{}: unexpected text", e.describe()),
+                ));
+            }
+            if !ch.is_element() {
+                continue;
+            }
+            let k = self.read_elem(src, ch)?;
+            if k.tag != "transform" {
+                return Err(k.err("only <transform time=\"..\"> keyframes may appear inside <animation>"));
+            }
+            k.check(&["time"], &["time"])?;
+            let time = k.num(k.req("time")?)?;
+            if let Some(&(prev, _)) = keys.last() {
+                if !(time > prev) {
+                    return Err(k.err(format!(
+                        "keyframe times must increase: {time} follows {prev}"
+                    )));
+                }
+            }
+            let t = self.transform(src, ch, &k)?;
+            // Checked one by one so that a singular key is reported at its own line.
+            AnimatedTransform::new(&[(time, t)]).map_err(|m| k.err(m))?;
+            keys.push((time, t));
+        }
+        if keys.is_empty() {
+            return Err(e.err("an animation needs at least one <transform time=\"..\"> keyframe"));
+        }
+        AnimatedTransform::new(&keys).map_err(|m| e.err(m))
     }
 
     fn include(&mut self, src: &Source, e: &Elem, parent: &mut Plugin) -> Result<()> {
@@ -1572,6 +1620,67 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.contains("s.xml:2:"), "{e}");
+    }
+
+    #[test]
+    fn animations_parse_and_interpolate() {
+        // Mitsuba 0.6 spelling: `toWorld` is renamed by the upgrade.
+        let s = ok(r#"<scene version="0.6.0">
+              <shape type="sphere">
+                <animation name="toWorld">
+                  <transform time="0"><translate x="1"/></transform>
+                  <transform time="2"><rotate z="1" angle="90"/><translate x="1"/></transform>
+                </animation>
+              </shape>
+            </scene>"#);
+        let sh = first(&s);
+        let (a, loc) = sh.animation("to_world").expect("animated");
+        assert_eq!(loc.line, 3);
+        assert_eq!(a.time_range(), (0.0, 2.0));
+        let p = a.eval(1.0).point(Vec3::X);
+        let h = std::f32::consts::FRAC_1_SQRT_2;
+        // Halfway: turned 45° about z, then translated by x.
+        assert!(p.abs_diff_eq(Vec3::new(1.0 + h, h, 0.0), 1e-5), "{p}");
+        // A plugin that reads it as a plain transform cannot be animated.
+        let e = sh.transform("to_world").unwrap_err().to_string();
+        assert!(e.contains("cannot be animated") && e.contains("test.xml:3:"), "{e}");
+        // Mitsuba 3 spelling, one key.
+        let s = ok(&scene(
+            "<shape type=\"x\"><animation name=\"to_world\"><transform time=\"0.5\"><scale value=\"2\"/></transform></animation></shape>",
+        ));
+        let (a, _) = first(&s).animation("to_world").unwrap();
+        assert!(a.eval(9.0).vector(Vec3::X).abs_diff_eq(Vec3::new(2.0, 0.0, 0.0), 1e-6));
+    }
+
+    #[test]
+    fn malformed_animations_name_file_and_line() {
+        let anim = |keys: &str| {
+            scene(&format!(
+                "<shape type=\"x\"><animation name=\"to_world\">{keys}</animation></shape>"
+            ))
+        };
+        let e = err_at(&anim("\n<transform><translate x=\"1\"/></transform>"), 3);
+        assert!(e.contains("time"), "{e}");
+        let e = err_at(&anim("\n<transform time=\"soon\"/>"), 3);
+        assert!(e.contains("soon"), "{e}");
+        let e = err_at(
+            &anim("<transform time=\"1\"/>\n<transform time=\"1\"/>"),
+            3,
+        );
+        assert!(e.contains("increase"), "{e}");
+        let e = err_at(
+            &anim("<transform time=\"1\"/>\n<transform time=\"0.5\"/>"),
+            3,
+        );
+        assert!(e.contains("increase"), "{e}");
+        let e = err_at(&scene("<shape type=\"x\">\n<animation name=\"to_world\"/></shape>"), 3);
+        assert!(e.contains("at least one"), "{e}");
+        let e = err_at(&anim("\n<float name=\"a\" value=\"1\"/>"), 3);
+        assert!(e.contains("keyframe"), "{e}");
+        let e = err_at(&scene("<shape type=\"x\">\n<animation/></shape>"), 3);
+        assert!(e.contains("name"), "{e}");
+        let e = err_at(&anim("\n<transform time=\"0\"><scale value=\"0\"/></transform>"), 3);
+        assert!(e.contains("singular"), "{e}");
     }
 
     #[test]
