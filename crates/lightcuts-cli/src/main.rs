@@ -111,6 +111,10 @@ struct SceneArgs {
     /// Directional point lights that an environment map (`envmap`, `constant`) is split into.
     #[arg(long, default_value_t = lightcuts::lights::LightOptions::default().env_lights)]
     env_lights: usize,
+    /// Motion blur: time instants the shutter interval is split into (default: 256 when
+    /// something in the scene is animated, else 1).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    time_samples: Option<u32>,
     /// Treat every warning (unknown plugin, unused property, ...) as an error.
     #[arg(long)]
     strict: bool,
@@ -256,6 +260,7 @@ fn load(
         height,
         filter,
         crop,
+        time_samples: a.time_samples,
     };
     let mut scene = scene::load(&a.scene, &opts, &diag)?;
     if let Some(d) = a.max_depth {
@@ -511,6 +516,8 @@ fn cmd_info(a: InfoArgs) -> Result<()> {
         "point_lights": light_counts(&lights),
         "film": { "width": scene.film.width, "height": scene.film.height, "window": [x, y, w, h] },
         "spp": scene.spp,
+        "time_instants": scene.instant_times(),
+        "moving_triangles": scene.motion.triangle_count(),
         "integrator": { "type": scene.integrator.kind, "max_depth": scene.integrator.max_depth },
         "warnings": diag.warnings().len(),
     });
@@ -548,6 +555,14 @@ fn cmd_info(a: InfoArgs) -> Result<()> {
             "integrator   {} (max_depth {})",
             scene.integrator.kind, scene.integrator.max_depth
         );
+        let times = scene.instant_times();
+        if let (Some(first), Some(last)) = (times.first(), times.last()) {
+            println!(
+                "time         {} instants, t = {first} .. {last} ({} moving triangles in all)",
+                times.len(),
+                scene.motion.triangle_count()
+            );
+        }
         println!("warnings     {}", diag.warnings().len());
     }
     Ok(())

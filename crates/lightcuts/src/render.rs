@@ -170,6 +170,18 @@ pub fn render(
     })
 }
 
+/// The time instant of sample `s` of a pixel's `spp`: the samples are stratified over the
+/// `instants` (each gets spp / instants of them when that divides), a stratum per sample,
+/// rotated by `shift`.
+fn instant(s: u32, spp: u32, shift: u32, instants: u32, rng: &mut Rng) -> u32 {
+    if instants <= 1 {
+        return 0;
+    }
+    let stratum = (s + shift) % spp;
+    let u = (stratum as f64 + rng.next_f32() as f64) / spp as f64;
+    ((u * instants as f64) as u32).min(instants - 1)
+}
+
 fn render_tile(
     scene: &Scene,
     integrator: &dyn Integrator,
@@ -197,13 +209,20 @@ fn render_tile(
             let mut rng = Rng::new(seed_key ^ hash64(pixel_index), pixel_index);
             let mut px = SampleStats::default();
             let mut pixel_max = 0u64;
+            // Rotates the instants' strata per pixel, so that they do not follow the pixel's.
+            let time_shift = if scene.instants() > 1 {
+                rng.next_u32() % spp
+            } else {
+                0
+            };
             for s in 0..spp {
                 // Stratified over the pixel; a permutation decorrelates the lens sample.
                 let offset = stratified_2d(s % (gx * gy), gx, gy, rng.next_2d());
                 let lens = rng.next_2d();
                 let film_pos = Vec2::new(fx as f32, fy as f32) + offset;
-                let (ray, t_max) = scene.camera.generate_ray(film_pos, lens);
-                let eye = trace_eye(scene, ray, t_max, 0, &mut rng);
+                let time = instant(s, spp, time_shift, scene.instants(), &mut rng);
+                let (ray, t_max) = scene.camera.generate_ray_at(film_pos, lens, time);
+                let eye = trace_eye(scene, ray, t_max, time, &mut rng);
                 let mut value = eye.emitted;
                 if let Some(sp) = &eye.shading {
                     let mut ss = SampleStats::default();

@@ -25,6 +25,7 @@ fn load(path: &Path, defines: &[(&str, &str)], size: (usize, usize)) -> Scene {
         // The reference is box-filtered whatever the file says.
         filter: Some(RFilter::Box),
         crop: None,
+        time_samples: None,
     };
     scene::load(path, &opts, &Diagnostics::new(false)).unwrap_or_else(|e| panic!("{e}"))
 }

@@ -33,6 +33,7 @@ fn load(
         height: Some(size),
         filter: Some(RFilter::Box),
         crop,
+        time_samples: None,
     };
     scene::load(path, &opts, &Diagnostics::new(false)).unwrap_or_else(|e| panic!("{e}"))
 }

@@ -91,10 +91,16 @@ impl Accel {
     /// Builds over all triangles of `meshes`. Triangles with zero area, non-finite
     /// vertices or out-of-range indices can never be hit and are left out.
     pub fn build(meshes: &[TriangleMesh]) -> Accel {
+        Self::build_masked(meshes, |_| true)
+    }
+
+    /// [`Accel::build`] over the meshes `include` accepts (hits still name the index in
+    /// `meshes`): the static BVH leaves moving shapes out.
+    pub fn build_masked(meshes: &[TriangleMesh], include: impl Fn(usize) -> bool) -> Accel {
         let mut tris = Vec::new();
         let mut ids = Vec::new();
         let mut bounds = Bounds3::EMPTY;
-        for (m, mesh) in meshes.iter().enumerate() {
+        for (m, mesh) in meshes.iter().enumerate().filter(|(m, _)| include(*m)) {
             for (t, idx) in mesh.indices.iter().enumerate() {
                 let v = idx.map(|i| mesh.positions.get(i as usize).copied());
                 let [Some(a), Some(b), Some(c)] = v else {

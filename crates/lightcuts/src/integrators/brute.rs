@@ -2,7 +2,7 @@
 
 use super::{Integrator, SampleStats, ShadingPoint};
 use crate::color::Rgb;
-use crate::lights::{clamped_geometry, Geometry, OrientedLight, PointLights};
+use crate::lights::{clamped_geometry, Geometry, LightTimes, OrientedLight, PointLights};
 use crate::math::sampling::Rng;
 use crate::math::{Ray, Vec3};
 use crate::scene::Scene;
@@ -91,6 +91,14 @@ pub fn count_indirect(stats: &mut SampleStats, estimate: Rgb, clamp_ratio: f32) 
     stats.clamped += lum * (clamp_ratio - 1.0);
 }
 
+/// The lights of `list` present at instant `time` (`times` as in `PointLights::times`).
+fn present<'l, L>(list: &'l [L], times: &'l [u32], time: u32) -> impl Iterator<Item = &'l L> {
+    list.iter()
+        .enumerate()
+        .filter(move |(i, _)| LightTimes::present(times, *i, time))
+        .map(|(_, l)| l)
+}
+
 impl Integrator for Brute<'_> {
     fn name(&self) -> &'static str {
         "brute"
@@ -104,17 +112,19 @@ impl Integrator for Brute<'_> {
         stats: &mut SampleStats,
     ) -> Rgb {
         let mut sum = Rgb::ZERO;
-        for l in &self.lights.omni {
+        // Only the lights that exist at the sample's instant (all of them without motion).
+        let (ls, times, t) = (self.lights, &self.lights.times, sp.time);
+        for l in present(&ls.omni, &times.omni, t) {
             sum += response(scene, sp, l.geometry(sp.p), Some(l.position), stats) * l.intensity;
         }
-        for l in &self.lights.oriented {
+        for l in present(&ls.oriented, &times.oriented, t) {
             sum += response(scene, sp, l.geometry(sp.p), Some(l.position), stats) * l.intensity;
         }
-        for l in &self.lights.directional {
+        for l in present(&ls.directional, &times.directional, t) {
             sum += response(scene, sp, l.geometry(sp.p), None, stats) * l.intensity;
         }
         let min_d2 = self.lights.indirect_min_dist2;
-        for l in &self.lights.indirect {
+        for l in present(&ls.indirect, &times.indirect, t) {
             let (r, ratio) = indirect_response(scene, sp, l, min_d2, stats);
             let v = r * l.intensity;
             count_indirect(stats, v, ratio);

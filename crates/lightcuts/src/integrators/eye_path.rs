@@ -58,9 +58,9 @@ pub(crate) struct SurfaceHit {
     pub shape: usize,
 }
 
-pub(crate) fn surface(scene: &Scene, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
-    let hit = scene.accel.intersect(ray, t_max)?;
-    let mesh = &scene.meshes[hit.mesh as usize];
+/// `time`: the instant whose geometry the ray sees.
+pub(crate) fn surface(scene: &Scene, ray: &Ray, t_max: f32, time: u32) -> Option<SurfaceHit> {
+    let (hit, mesh) = scene.intersect_at(ray, t_max, time)?;
     let tri = hit.tri as usize;
     let ng = mesh.face_normal(tri).try_normalize()?;
     let ns = mesh.shading_normal(tri, hit.b1, hit.b2);
@@ -104,7 +104,7 @@ pub fn trace_eye(
     let mut out = EyeVertex::default();
     let mut weight = Rgb::ONE;
     for _ in 0..MAX_SPECULAR_CHAIN {
-        let Some(s) = surface(scene, &ray, t_max) else {
+        let Some(s) = surface(scene, &ray, t_max, time) else {
             out.emitted += weight * escaped(scene, ray.d);
             break;
         };
@@ -155,7 +155,7 @@ pub fn trace_eye(
             let r = Ray::new(offset_origin(s.p, s.ng, d), d);
             out.emitted += weight
                 * w
-                * match surface(scene, &r, f32::INFINITY) {
+                * match surface(scene, &r, f32::INFINITY, time) {
                     Some(s2) => emission(scene, &s2, -d),
                     None => escaped(scene, d),
                 };

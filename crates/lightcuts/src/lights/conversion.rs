@@ -7,11 +7,11 @@
 //! inverse the other), each carrying I = L_e · A / n. Environments become directional
 //! lights (`environment.rs`).
 
-use super::{DirectionalLight, OmniLight, OrientedLight, PointLights};
+use super::{DirectionalLight, LightTimes, OmniLight, OrientedLight, PointLights, ALWAYS};
 use crate::emitters::{AreaEmitter, Emitter};
 use crate::math::sampling::{radical_inverse_2, Rng};
 use crate::scene::Scene;
-use crate::shapes::{AreaSampler, SurfacePoint};
+use crate::shapes::{AreaSampler, SurfacePoint, TriangleMesh};
 
 #[derive(Clone, Debug)]
 pub struct LightOptions {
@@ -45,13 +45,109 @@ impl Default for LightOptions {
 /// removed stays ~1% in a Cornell box, large enough to remove the splotches next to VPLs.
 pub const DEFAULT_VPL_MIN_DISTANCE: f32 = 0.01;
 
+/// With motion, lights of moving emitters exist at one instant each: a moving point, spot or
+/// directional emitter becomes one light per instant at full intensity; an area emitter on a
+/// moving shape spreads its samples over the instants (about n/T each, at least one), each
+/// instant's samples carrying the emitter's full power. Their instants go to
+/// `PointLights::times`; lights of static emitters are present at every instant.
 pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
     let mut lights = PointLights::default();
     let mut areas = Vec::new();
     let mut o = super::Origins::default();
-    for e in &scene.emitters {
+    let moving = scene.motion.is_moving();
+    for (i, e0) in scene.emitters.iter().enumerate() {
         let (omni, dirs) = (lights.omni.len(), lights.directional.len());
-        match e {
+        let instants: Vec<u32> = if scene.emitter_moves(i) && !matches!(e0, Emitter::Area(_)) {
+            (0..scene.instants()).collect()
+        } else {
+            vec![ALWAYS]
+        };
+        for &k in &instants {
+            let e = if k == ALWAYS { e0 } else { scene.emitter_at(i, k) };
+            convert(e, opts, &mut lights, &mut areas);
+            if moving {
+                LightTimes::tag(&mut lights.times.omni, lights.omni.len(), k);
+                LightTimes::tag(&mut lights.times.directional, lights.directional.len(), k);
+            }
+        }
+        let (omni, dirs) = (lights.omni.len() - omni, lights.directional.len() - dirs);
+        match e0 {
+            Emitter::Point(_) => o.point += omni,
+            Emitter::Spot(_) => o.spot += omni,
+            Emitter::Directional(_) => o.directional += dirs,
+            Emitter::SunSky(_) => o.sun += dirs,
+            Emitter::Environment(env) if env.is_sky => o.sky += dirs,
+            Emitter::Environment(_) => o.env += dirs,
+            Emitter::Area(_) => {}
+        }
+    }
+    let powers: Vec<f64> = areas
+        .iter()
+        .map(|a| {
+            scene.meshes[a.shape].total_area() as f64
+                * a.radiance.mean().luminance().max(0.0) as f64
+        })
+        .collect();
+    let counts = allocate(&powers, opts.area_samples);
+    let t_count = scene.instants();
+    for (k, (a, n)) in areas.iter().zip(counts).enumerate() {
+        let seed = opts.seed ^ (k as u64).wrapping_mul(0x9e37_79b9);
+        if !scene.shape_moves(a.shape) {
+            sample_area(&scene.meshes[a.shape], a, n, seed, &mut lights.oriented);
+            if moving {
+                LightTimes::tag(&mut lights.times.oriented, lights.oriented.len(), ALWAYS);
+            }
+            continue;
+        }
+        let per_instant = if n == 0 {
+            0
+        } else {
+            (n as f64 / t_count as f64).round().max(1.0) as usize
+        };
+        for t in 0..t_count {
+            let mesh = scene.mesh_at(a.shape, t);
+            let seed = seed ^ (t as u64).wrapping_mul(0x2545_f491_4f6c_dd1d);
+            sample_area(mesh, a, per_instant, seed, &mut lights.oriented);
+            LightTimes::tag(&mut lights.times.oriented, lights.oriented.len(), t);
+        }
+    }
+    if moving {
+        lights.times.instants = t_count;
+    }
+    let (indirect, indirect_times) = super::vpl::trace_timed(
+        scene,
+        &super::vpl::VplOptions {
+            paths: opts.vpl_paths,
+            max_depth: opts.max_depth,
+            seed: opts.seed,
+        },
+        &lights.directional,
+        &lights.times.directional,
+    );
+    lights.indirect = indirect;
+    lights.times.indirect = indirect_times;
+    let diag = scene.bounds.diagonal().length();
+    let d_min = if diag.is_finite() {
+        opts.vpl_min_distance.max(0.0) * diag
+    } else {
+        0.0
+    };
+    lights.indirect_min_dist2 = d_min * d_min;
+    o.area = lights.oriented.len();
+    o.indirect = lights.indirect.len();
+    lights.origins = o;
+    lights
+}
+
+/// The lights of one (non-area) emitter; area emitters are collected into `areas`, sampled
+/// once their budget is known.
+fn convert<'s>(
+    e: &'s Emitter,
+    opts: &LightOptions,
+    lights: &mut PointLights,
+    areas: &mut Vec<&'s AreaEmitter>,
+) {
+    match e {
             Emitter::Point(p) => lights.omni.push(OmniLight {
                 position: p.position,
                 intensity: p.intensity,
@@ -78,54 +174,6 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
                 &mut lights.directional,
             ),
         }
-        let (omni, dirs) = (lights.omni.len() - omni, lights.directional.len() - dirs);
-        match e {
-            Emitter::Point(_) => o.point += omni,
-            Emitter::Spot(_) => o.spot += omni,
-            Emitter::Directional(_) => o.directional += dirs,
-            Emitter::SunSky(_) => o.sun += dirs,
-            Emitter::Environment(env) if env.is_sky => o.sky += dirs,
-            Emitter::Environment(_) => o.env += dirs,
-            Emitter::Area(_) => {}
-        }
-    }
-    let powers: Vec<f64> = areas
-        .iter()
-        .map(|a| {
-            scene.meshes[a.shape].total_area() as f64
-                * a.radiance.mean().luminance().max(0.0) as f64
-        })
-        .collect();
-    let counts = allocate(&powers, opts.area_samples);
-    for (k, (a, n)) in areas.iter().zip(counts).enumerate() {
-        sample_area(
-            scene,
-            a,
-            n,
-            opts.seed ^ (k as u64).wrapping_mul(0x9e37_79b9),
-            &mut lights.oriented,
-        );
-    }
-    lights.indirect = super::vpl::trace(
-        scene,
-        &super::vpl::VplOptions {
-            paths: opts.vpl_paths,
-            max_depth: opts.max_depth,
-            seed: opts.seed,
-        },
-        &lights.directional,
-    );
-    let diag = scene.bounds.diagonal().length();
-    let d_min = if diag.is_finite() {
-        opts.vpl_min_distance.max(0.0) * diag
-    } else {
-        0.0
-    };
-    lights.indirect_min_dist2 = d_min * d_min;
-    o.area = lights.oriented.len();
-    o.indirect = lights.indirect.len();
-    lights.origins = o;
-    lights
 }
 
 /// Splits `total` samples ∝ power (largest remainder), at least one per emitter with power.
@@ -158,8 +206,13 @@ fn allocate(powers: &[f64], total: usize) -> Vec<usize> {
     counts
 }
 
-fn sample_area(scene: &Scene, a: &AreaEmitter, n: usize, seed: u64, out: &mut Vec<OrientedLight>) {
-    let mesh = &scene.meshes[a.shape];
+fn sample_area(
+    mesh: &TriangleMesh,
+    a: &AreaEmitter,
+    n: usize,
+    seed: u64,
+    out: &mut Vec<OrientedLight>,
+) {
     let Some(sampler) = AreaSampler::new(mesh) else {
         return;
     };

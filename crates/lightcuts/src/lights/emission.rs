@@ -14,7 +14,7 @@ use crate::emitters::{AreaEmitter, Emitter, PointEmitter, SpotEmitter};
 use crate::math::sampling::{square_to_cosine_hemisphere, square_to_disk};
 use crate::math::{offset_origin, Bounds3, Frame, Vec2, Vec3};
 use crate::scene::Scene;
-use crate::shapes::{AreaSampler, SurfacePoint};
+use crate::shapes::{AreaSampler, SurfacePoint, TriangleMesh};
 
 /// One emitted particle: a ray (unit direction) and the flux it carries, radiance · cos over
 /// the pdf of (position, direction), so that its expectation is the emitter's power.
@@ -41,11 +41,21 @@ pub fn sources<'a>(
     scene: &'a Scene,
     distant: &[DirectionalLight],
 ) -> Vec<Box<dyn EmissionSampler + 'a>> {
+    sources_at(scene, distant, 0)
+}
+
+/// [`sources`] with the emitters and shapes of time instant `time` (`distant`: the
+/// directional lights present then).
+pub fn sources_at<'a>(
+    scene: &'a Scene,
+    distant: &[DirectionalLight],
+    time: u32,
+) -> Vec<Box<dyn EmissionSampler + 'a>> {
     let mut out: Vec<Box<dyn EmissionSampler>> = Vec::new();
-    for e in &scene.emitters {
-        match e {
+    for i in 0..scene.emitters.len() {
+        match scene.emitter_at(i, time) {
             Emitter::Area(a) => {
-                if let Some(s) = AreaSource::new(scene, a) {
+                if let Some(s) = AreaSource::new(scene.mesh_at(a.shape, time), a) {
                     out.push(Box::new(s));
                 }
             }
@@ -89,18 +99,18 @@ fn square_to_sphere(u: Vec2) -> Vec3 {
 /// An area emitter: position uniform by area, direction cosine-weighted about the front
 /// normal (Mitsuba's area lights emit from the front only): flux = L_e(uv) · π · A.
 struct AreaSource<'a> {
-    scene: &'a Scene,
+    mesh: &'a TriangleMesh,
     emitter: &'a AreaEmitter,
     sampler: AreaSampler,
     area: f32,
 }
 
 impl<'a> AreaSource<'a> {
-    fn new(scene: &'a Scene, emitter: &'a AreaEmitter) -> Option<Self> {
-        let sampler = AreaSampler::new(&scene.meshes[emitter.shape])?;
+    fn new(mesh: &'a TriangleMesh, emitter: &'a AreaEmitter) -> Option<Self> {
+        let sampler = AreaSampler::new(mesh)?;
         let area = sampler.total_area() as f32;
         Some(AreaSource {
-            scene,
+            mesh,
             emitter,
             sampler,
             area,
@@ -113,7 +123,7 @@ impl EmissionSampler for AreaSource<'_> {
         self.emitter.radiance.mean() * (PI * self.area)
     }
     fn sample(&self, u_pos: Vec2, u_dir: Vec2) -> Option<EmissionRay> {
-        let mesh = &self.scene.meshes[self.emitter.shape];
+        let mesh = self.mesh;
         let SurfacePoint {
             triangle: t,
             b1,

@@ -26,6 +26,43 @@ pub struct PointLights {
     pub indirect_min_dist2: f32,
     /// How many point lights came from each kind of emitter (for the stats).
     pub origins: Origins,
+    /// The instant each light exists at, for scenes with motion (empty lists otherwise).
+    pub times: LightTimes,
+}
+
+/// [`LightTimes`] entry of a light present at every instant (of a static emitter).
+pub const ALWAYS: u32 = u32::MAX;
+
+/// Time instants of the point lights (motion blur), in side arrays so that the light structs
+/// stay as they are and static scenes pay nothing. Each list is either empty (every light of
+/// that type is present at every instant) or parallel to its light list, holding the one
+/// instant a light of a moving emitter exists at, or [`ALWAYS`].
+#[derive(Clone, Debug, Default)]
+pub struct LightTimes {
+    /// Number of instants (0 or 1: no motion).
+    pub instants: u32,
+    pub omni: Vec<u32>,
+    pub oriented: Vec<u32>,
+    pub directional: Vec<u32>,
+    pub indirect: Vec<u32>,
+}
+
+impl LightTimes {
+    /// True when light `i` of a list with instants `times` shines at instant `time`.
+    #[inline]
+    pub fn present(times: &[u32], i: usize, time: u32) -> bool {
+        times.get(i).is_none_or(|&t| t == ALWAYS || t == time)
+    }
+    /// Appends to `times` the instant `time` for lights up to `len`, for a scene with motion.
+    pub fn tag(times: &mut Vec<u32>, len: usize, time: u32) {
+        times.resize(len, time);
+    }
+    pub fn bytes(&self) -> usize {
+        4 * (self.omni.capacity()
+            + self.oriented.capacity()
+            + self.directional.capacity()
+            + self.indirect.capacity())
+    }
 }
 
 /// Point-light counts by the emitter they came from (the types above mix them: directional
@@ -56,5 +93,6 @@ impl PointLights {
             + self.oriented.capacity() * size_of::<OrientedLight>()
             + self.directional.capacity() * size_of::<DirectionalLight>()
             + self.indirect.capacity() * size_of::<OrientedLight>()
+            + self.times.bytes()
     }
 }

@@ -33,8 +33,8 @@ use std::f32::consts::{FRAC_1_PI, PI};
 
 use rayon::prelude::*;
 
-use super::emission::{sources, EmissionSampler};
-use super::{DirectionalLight, OrientedLight};
+use super::emission::{sources_at, EmissionSampler};
+use super::{DirectionalLight, LightTimes, OrientedLight};
 use crate::color::Rgb;
 use crate::integrators::eye_path::surface;
 use crate::math::distribution::Distribution1D;
@@ -68,8 +68,51 @@ pub fn max_vertex(max_depth: i64) -> usize {
 /// Traces `opts.paths` particle paths and returns their VPLs.
 /// `distant`: the scene's directional point lights (directional emitters, sun, environment).
 pub fn trace(scene: &Scene, opts: &VplOptions, distant: &[DirectionalLight]) -> Vec<OrientedLight> {
+    trace_at(scene, opts, distant, 0)
+}
+
+/// [`trace`] for a scene with motion: the paths are shared out over the instants, each traced
+/// in the geometry and from the emitters of its instant, so that its VPLs exist at that
+/// instant only and each instant's VPLs carry the full indirect light. Returns the VPLs and
+/// their instants (an empty list without motion). `distant_times`: the instants of
+/// `distant` (as `PointLights::times`).
+pub fn trace_timed(
+    scene: &Scene,
+    opts: &VplOptions,
+    distant: &[DirectionalLight],
+    distant_times: &[u32],
+) -> (Vec<OrientedLight>, Vec<u32>) {
+    if !scene.motion.is_moving() {
+        return (trace(scene, opts, distant), Vec::new());
+    }
+    let count = scene.instants() as usize;
+    let (mut vpls, mut times) = (Vec::new(), Vec::new());
+    for k in 0..count {
+        let at_k: Vec<DirectionalLight> = (0..distant.len())
+            .filter(|&i| LightTimes::present(distant_times, i, k as u32))
+            .map(|i| distant[i])
+            .collect();
+        let opts_k = VplOptions {
+            paths: opts.paths / count + usize::from(k < opts.paths % count),
+            seed: opts.seed ^ hash64(k as u64 + 1),
+            ..*opts
+        };
+        let v = trace_at(scene, &opts_k, &at_k, k as u32);
+        times.resize(times.len() + v.len(), k as u32);
+        vpls.extend(v);
+    }
+    (vpls, times)
+}
+
+/// [`trace`] at time instant `time`.
+fn trace_at(
+    scene: &Scene,
+    opts: &VplOptions,
+    distant: &[DirectionalLight],
+    time: u32,
+) -> Vec<OrientedLight> {
     let last = max_vertex(opts.max_depth);
-    let srcs = sources(scene, distant);
+    let srcs = sources_at(scene, distant, time);
     let powers: Vec<f64> = srcs.iter().map(|s| s.power().luminance() as f64).collect();
     let Some(pick) = Distribution1D::new(&powers) else {
         return Vec::new();
@@ -90,7 +133,7 @@ pub fn trace(scene: &Scene, opts: &VplOptions, distant: &[DirectionalLight]) -> 
                 trace_path(
                     scene,
                     srcs[e].as_ref(),
-                    p_e * opts.paths as f32,
+                    (p_e * opts.paths as f32, time),
                     last,
                     &mut rng,
                     &mut out,
@@ -102,11 +145,12 @@ pub fn trace(scene: &Scene, opts: &VplOptions, distant: &[DirectionalLight]) -> 
     chunks.concat()
 }
 
-/// One particle path from `src`, its flux divided by `norm` (= p_emitter · paths).
+/// One particle path from `src` at instant `time`, its flux divided by `norm` (= p_emitter ·
+/// paths).
 fn trace_path(
     scene: &Scene,
     src: &dyn EmissionSampler,
-    norm: f32,
+    (norm, time): (f32, u32),
     last: usize,
     rng: &mut Rng,
     out: &mut Vec<OrientedLight>,
@@ -121,7 +165,7 @@ fn trace_path(
     let mut vertex = 1;
     let mut passes = 0;
     while vertex <= last {
-        let Some(hit) = surface(scene, &ray, f32::INFINITY) else {
+        let Some(hit) = surface(scene, &ray, f32::INFINITY, time) else {
             return;
         };
         let bsdf = &scene.bsdfs[scene.shapes[hit.shape].bsdf];

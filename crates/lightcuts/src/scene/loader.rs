@@ -5,13 +5,13 @@
 use std::collections::HashMap;
 use std::path::Path;
 
+use super::motion::{self, Pending};
 use super::{FilmSpec, IntegratorSpec, Scene, ShapeInfo};
 use crate::accel::Accel;
 use crate::bsdfs::{self, Bsdf};
 use crate::emitters::{self, AreaEmitter, Emitter};
 use crate::error::{Diagnostics, Error, Result};
 use crate::film::RFilter;
-use crate::math::Bounds3;
 use crate::scene_description::{self, ParseOptions, Plugin};
 use crate::sensors::{self, Camera};
 use crate::shapes::{self, TriangleMesh};
@@ -28,6 +28,9 @@ pub struct LoadOptions {
     pub filter: Option<RFilter>,
     /// Crop window override (x, y, width, height) in pixels of the (possibly resized) film.
     pub crop: Option<(usize, usize, usize, usize)>,
+    /// Time instants the shutter is split into (`--time-samples`); `None`: 256 when something
+    /// is animated, else 1.
+    pub time_samples: Option<u32>,
 }
 
 pub fn load(path: &Path, opts: &LoadOptions, diag: &Diagnostics) -> Result<Scene> {
@@ -66,6 +69,8 @@ struct Builder<'a> {
     emitters: Vec<Emitter>,
     /// Plugins we built from, checked afterwards for properties nobody read.
     consumed: Vec<&'a Plugin>,
+    /// What is animated (motion blur).
+    pending: Pending<'a>,
 }
 
 fn build<'a>(
@@ -83,6 +88,7 @@ fn build<'a>(
         default_bsdf: None,
         emitters: Vec::new(),
         consumed: Vec::new(),
+        pending: Pending::default(),
     };
     let mut sensor: Option<&'a Plugin> = None;
     let mut integrator = IntegratorSpec {
@@ -97,7 +103,7 @@ fn build<'a>(
             "emitter" if p.kind == "area" && p.id.is_some() => {}
             "emitter" => {
                 // Skipped emitters were already warned about: no "unused property" noise.
-                if let Some(e) = emitters::from_plugin(p, diag)? {
+                if let Some(e) = b.emitter(p)? {
                     let is_env = |e: &Emitter| matches!(e, Emitter::Environment(_));
                     if is_env(&e) && b.emitters.iter().any(is_env) {
                         // Mitsuba refuses such scenes too.
@@ -166,7 +172,19 @@ fn build<'a>(
         }
     }
     let sensor = sensor.ok_or_else(|| Error::scene(&root.loc, "the scene has no <sensor>"))?;
-    let (camera, film, spp) = b.sensor(sensor, opts)?;
+    let (mut camera, film, spp) = b.sensor(sensor, opts)?;
+    let shutter = motion::shutter(sensor)?;
+    let pending = std::mem::take(&mut b.pending);
+    let motion = motion::finish(
+        pending,
+        sensor,
+        shutter,
+        opts.time_samples,
+        &mut b.meshes,
+        &mut b.emitters,
+        &mut camera,
+        diag,
+    )?;
 
     for p in &b.consumed {
         for prop in p.unused_props() {
@@ -177,11 +195,11 @@ fn build<'a>(
         }
     }
 
-    let accel = Accel::build(&b.meshes);
+    let accel = Accel::build_masked(&b.meshes, |i| !motion.moves(i));
     let bounds = b
         .meshes
         .iter()
-        .fold(Bounds3::EMPTY, |acc, m| acc.union(m.bounds()));
+        .fold(motion.bounds(), |acc, m| acc.union(m.bounds()));
     Ok(Scene {
         source: source.to_path_buf(),
         meshes: b.meshes,
@@ -194,16 +212,30 @@ fn build<'a>(
         integrator,
         accel,
         bounds,
+        motion,
     })
 }
 
 impl<'a> Builder<'a> {
     fn shape(&mut self, p: &'a Plugin) -> Result<()> {
         self.consumed.push(p);
-        let Some(mesh) = shapes::load(p, self.diag)? else {
+        let index = self.meshes.len();
+        // A moving shape is loaded in object space and placed per instant later.
+        let loaded = match motion::animated(p, true) {
+            None => shapes::load(p, self.diag)?,
+            Some((copy, anim, _)) => {
+                let m = shapes::load(&copy, self.diag)?;
+                p.adopt_used(&copy);
+                if let (Some(a), Some(_)) = (anim, &m) {
+                    let outward = shapes::keeps_outward(&p.kind);
+                    self.pending.shapes.push((index, a, outward));
+                }
+                m
+            }
+        };
+        let Some(mesh) = loaded else {
             return Ok(());
         };
-        let index = self.meshes.len();
         let bsdf = match p.child_tagged("bsdf") {
             Some(bp) => self.bsdf(bp)?,
             None => self.default_bsdf(),
@@ -250,6 +282,20 @@ impl<'a> Builder<'a> {
             name,
         });
         Ok(())
+    }
+
+    /// A free-standing emitter; an animated one is built at its first key here and per
+    /// instant by `motion::finish`.
+    fn emitter(&mut self, p: &'a Plugin) -> Result<Option<Emitter>> {
+        let Some((copy, anim, _)) = motion::animated(p, false) else {
+            return emitters::from_plugin(p, self.diag);
+        };
+        let e = emitters::from_plugin(&copy, self.diag)?;
+        p.adopt_used(&copy);
+        if let (Some(a), Some(_)) = (anim, &e) {
+            self.pending.emitters.push((self.emitters.len(), p, a));
+        }
+        Ok(e)
     }
 
     fn bsdf(&mut self, p: &'a Plugin) -> Result<usize> {
@@ -357,10 +403,16 @@ impl<'a> Builder<'a> {
                 sm.prop(ignored);
             }
         }
-        for ignored in ["shutter_open", "shutter_close", "srf"] {
-            s.prop(ignored);
-        }
-        let camera = sensors::from_plugin(s, width, height, self.diag)?;
+        s.prop("srf");
+        let camera = match motion::animated(s, false) {
+            None => sensors::from_plugin(s, width, height, self.diag)?,
+            Some((copy, anim, _)) => {
+                let c = sensors::from_plugin(&copy, width, height, self.diag)?;
+                s.adopt_used(&copy);
+                self.pending.sensor = anim;
+                c
+            }
+        };
         Ok((
             camera,
             FilmSpec {

@@ -3,8 +3,10 @@
 //! description by [`load`] (see `loader.rs`).
 
 mod loader;
+pub mod motion;
 
 pub use loader::{load, load_str, LoadOptions};
+pub use motion::Motion;
 
 use std::path::PathBuf;
 
@@ -63,6 +65,8 @@ pub struct Scene {
     pub integrator: IntegratorSpec,
     pub accel: Accel,
     pub bounds: Bounds3,
+    /// Time instants and the moving geometry, emitters and camera (motion blur).
+    pub motion: Motion,
 }
 
 impl Scene {
@@ -79,14 +83,13 @@ impl Scene {
     /// Number of discrete time instants the shutter interval is split into (motion blur):
     /// shading points carry an instant index below this. 1 for a scene without motion.
     pub fn instants(&self) -> u32 {
-        1
+        self.motion.instants()
     }
     /// The fraction of light that travels along `ray` up to `t_max` (units of `ray.d`) at time
     /// instant `time`: 0 where geometry blocks it, 1 where nothing does; media (when present)
     /// make it fractional. Every shadow ray goes through here.
     pub fn transmittance(&self, ray: &crate::math::Ray, t_max: f32, time: u32) -> f32 {
-        let _ = time;
-        if self.accel.occluded(ray, t_max) {
+        if self.occluded_at(ray, t_max, time) {
             0.0
         } else {
             1.0

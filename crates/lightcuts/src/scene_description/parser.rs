@@ -859,16 +859,7 @@ impl<'a> Parser<'a> {
 
     fn transform(&mut self, src: &Source, node: roxmltree::Node, e: &Elem) -> Result<Transform> {
         let mut m = DMat4::IDENTITY;
-        for ch in node.children() {
-            if ch.is_text() && ch.text().is_some_and(|t| !t.trim().is_empty()) {
-                return Err(Error::scene(
-                    &src.loc(ch.range().start),
-                    format!("{}: unexpected text", e.describe()),
-                ));
-            }
-            if !ch.is_element() {
-                continue;
-            }
+        for ch in element_children(src, node, e)? {
             let op = self.read_elem(src, ch)?;
             self.no_children(src, ch, &op)?;
             // Each later element applies after the earlier ones: it multiplies on the left.
@@ -890,16 +881,7 @@ impl<'a> Parser<'a> {
         e: &Elem,
     ) -> Result<AnimatedTransform> {
         let mut keys = Vec::new();
-        for ch in node.children() {
-            if ch.is_text() && ch.text().is_some_and(|t| !t.trim().is_empty()) {
-                return Err(Error::scene(
-                    &src.loc(ch.range().start),
-                    format!("{}: unexpected text", e.describe()),
-                ));
-            }
-            if !ch.is_element() {
-                continue;
-            }
+        for ch in element_children(src, node, e)? {
             let k = self.read_elem(src, ch)?;
             if k.tag != "transform" {
                 return Err(k.err("only <transform time=\"..\"> keyframes may appear inside <animation>"));
@@ -983,6 +965,27 @@ impl<'a> Parser<'a> {
 }
 
 /// Where the first non-blank character of a text node is.
+/// The element children of `node` (`<transform>`, `<animation>`), which may hold no text.
+fn element_children<'d, 'i>(
+    src: &Source,
+    node: roxmltree::Node<'d, 'i>,
+    e: &Elem,
+) -> Result<Vec<roxmltree::Node<'d, 'i>>> {
+    let mut out = Vec::new();
+    for ch in node.children() {
+        if ch.is_text() && ch.text().is_some_and(|t| !t.trim().is_empty()) {
+            return Err(Error::scene(
+                &src.loc(ch.range().start),
+                format!("{}: unexpected text", e.describe()),
+            ));
+        }
+        if ch.is_element() {
+            out.push(ch);
+        }
+    }
+    Ok(out)
+}
+
 fn text_start(n: roxmltree::Node) -> usize {
     let t = n.text().unwrap_or("");
     n.range().start + (t.len() - t.trim_start().len())

@@ -7,6 +7,8 @@ use crate::scene_description::Plugin;
 #[derive(Clone, Debug)]
 pub struct Camera {
     pub to_world: Transform,
+    /// `to_world` at each time instant for an animated sensor; empty when it does not move.
+    pub motion: Vec<Transform>,
     /// tan(fov/2) along x and y.
     pub tan_half: Vec2,
     pub width: usize,
@@ -90,6 +92,7 @@ pub(super) fn from_plugin(p: &Plugin, width: usize, height: usize) -> Result<Cam
     p.prop("focus_distance");
     Ok(Camera {
         to_world: p.transform("to_world")?,
+        motion: Vec::new(),
         tan_half: Vec2::new(tan_x, tan_x / aspect),
         width,
         height,
@@ -104,6 +107,18 @@ impl Camera {
     /// The eye ray through continuous film position `pos` (pixels, top-left origin) and lens
     /// sample `lens` in [0,1)². Returns the world ray (unit direction) and its far limit.
     pub fn generate_ray(&self, pos: Vec2, lens: Vec2) -> (Ray, f32) {
+        self.ray_from(&self.to_world, pos, lens)
+    }
+
+    /// [`Camera::generate_ray`] at time instant `time` (a moving sensor's pose then).
+    pub fn generate_ray_at(&self, pos: Vec2, lens: Vec2, time: u32) -> (Ray, f32) {
+        match self.motion.get(time as usize) {
+            Some(to_world) => self.ray_from(to_world, pos, lens),
+            None => self.generate_ray(pos, lens),
+        }
+    }
+
+    fn ray_from(&self, to_world: &Transform, pos: Vec2, lens: Vec2) -> (Ray, f32) {
         let u = pos.x / self.width as f32;
         let v = pos.y / self.height as f32;
         let d_local = Vec3::new(
@@ -124,8 +139,8 @@ impl Camera {
         // Clip planes are distances along the optical axis, as in Mitsuba.
         let t_near = self.near_clip / cos_z;
         let t_far = self.far_clip / cos_z;
-        let o = self.to_world.point(o_local);
-        let d = self.to_world.vector(d_local * inv_len);
+        let o = to_world.point(o_local);
+        let d = to_world.vector(d_local * inv_len);
         let scale = d.length();
         let d = d / scale;
         (

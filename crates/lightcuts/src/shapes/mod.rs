@@ -53,6 +53,12 @@ pub fn load(plugin: &Plugin, diag: &Diagnostics) -> Result<Option<TriangleMesh>>
     Ok(Some(mesh))
 }
 
+/// True for the analytic shapes, whose normals stay outward under mirroring transforms (see
+/// `finish_analytic`); a moving shape is transformed per instant with the same rule.
+pub fn keeps_outward(kind: &str) -> bool {
+    matches!(kind, "rectangle" | "cube" | "sphere" | "disk" | "cylinder")
+}
+
 /// The `filename` of a file-based shape (already absolute: the XML parser resolves it).
 fn filename(plugin: &Plugin) -> Result<PathBuf> {
     match plugin.string_opt("filename")? {

@@ -58,6 +58,7 @@ pub fn load(
         height: size.map(|s| s.1),
         filter: None,
         crop: None,
+        time_samples: None,
     };
     scene::load(path, &opts, &diag).unwrap_or_else(|e| panic!("{e}"))
 }
