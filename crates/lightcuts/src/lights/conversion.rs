@@ -63,7 +63,11 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
             vec![ALWAYS]
         };
         for &k in &instants {
-            let e = if k == ALWAYS { e0 } else { scene.emitter_at(i, k) };
+            let e = if k == ALWAYS {
+                e0
+            } else {
+                scene.emitter_at(i, k)
+            };
             convert(e, opts, &mut lights, &mut areas);
             if moving {
                 LightTimes::tag(&mut lights.times.omni, lights.omni.len(), k);
@@ -148,32 +152,32 @@ fn convert<'s>(
     areas: &mut Vec<&'s AreaEmitter>,
 ) {
     match e {
-            Emitter::Point(p) => lights.omni.push(OmniLight {
-                position: p.position,
-                intensity: p.intensity,
-                spot: None,
-            }),
-            Emitter::Spot(s) => lights.omni.push(OmniLight {
-                position: s.position(),
-                intensity: s.intensity,
-                spot: Some((s.axis(), s.profile)),
-            }),
-            Emitter::Directional(d) => lights.directional.push(DirectionalLight {
-                direction: d.direction,
-                intensity: d.irradiance,
-            }),
-            Emitter::Area(a) => areas.push(a),
-            // The sky is an environment of its own (the loader adds it); the sun is here.
-            Emitter::SunSky(s) => lights
-                .directional
-                .extend(s.sun_lights(crate::emitters::sunsky::SUN_LIGHTS)),
-            Emitter::Environment(env) => super::environment::sample_environment(
-                env,
-                opts.env_lights,
-                opts.seed ^ 0xe471_e4f1,
-                &mut lights.directional,
-            ),
-        }
+        Emitter::Point(p) => lights.omni.push(OmniLight {
+            position: p.position,
+            intensity: p.intensity,
+            spot: None,
+        }),
+        Emitter::Spot(s) => lights.omni.push(OmniLight {
+            position: s.position(),
+            intensity: s.intensity,
+            spot: Some((s.axis(), s.profile)),
+        }),
+        Emitter::Directional(d) => lights.directional.push(DirectionalLight {
+            direction: d.direction,
+            intensity: d.irradiance,
+        }),
+        Emitter::Area(a) => areas.push(a),
+        // The sky is an environment of its own (the loader adds it); the sun is here.
+        Emitter::SunSky(s) => lights
+            .directional
+            .extend(s.sun_lights(crate::emitters::sunsky::SUN_LIGHTS)),
+        Emitter::Environment(env) => super::environment::sample_environment(
+            env,
+            opts.env_lights,
+            opts.seed ^ 0xe471_e4f1,
+            &mut lights.directional,
+        ),
+    }
 }
 
 /// Splits `total` samples ∝ power (largest remainder), at least one per emitter with power.

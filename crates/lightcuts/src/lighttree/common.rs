@@ -107,6 +107,17 @@ pub(crate) fn prims(lights: &PointLights, kind: LightType) -> Vec<Prim> {
     }
 }
 
+/// The instants of one type's lights (`PointLights::times`; empty without motion).
+pub(crate) fn times(lights: &PointLights, kind: LightType) -> &[u32] {
+    let t = &lights.times;
+    match kind {
+        LightType::Omni => &t.omni,
+        LightType::Oriented => &t.oriented,
+        LightType::Directional => &t.directional,
+        LightType::Indirect => &t.indirect,
+    }
+}
+
 /// Picks child `a`'s representative with probability w_a / (w_a + w_b), 50/50 only when
 /// both weights are zero.
 #[inline]

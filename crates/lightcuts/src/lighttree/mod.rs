@@ -10,6 +10,7 @@ mod agglomerative;
 mod common;
 #[cfg(test)]
 mod tests;
+mod time;
 mod topdown;
 
 use crate::color::Rgb;
@@ -52,7 +53,9 @@ pub struct LightNode {
     /// Positions of the lights below (omni, oriented), or their directions *towards the light*
     /// (unit vectors, directional lights).
     pub bounds: Bounds3,
-    /// Sum of the intensities below.
+    /// Sum of the intensities below. With motion, a light present at one of T instants counts
+    /// 1/T here (the mean over the instants, which the builders' metric uses); receivers at an
+    /// instant use [`LightTree::intensity_at`].
     pub intensity: Rgb,
     /// Oriented lights: unit axis of the cone bounding the light normals. Omni lights: axis of
     /// the cone bounding the spots' emission cones (zero when unbounded). Directional: zero.
@@ -60,7 +63,8 @@ pub struct LightNode {
     /// cos of the cone's half-angle β (oriented: 1 for one normal; omni: a spot's cos cutoff;
     /// -1 = unbounded, e.g. any isotropic light below; directional: 1).
     pub cone_cos: f32,
-    /// Index of the representative light in this type's list in `PointLights`.
+    /// Index of the representative light in this type's list in `PointLights` (with motion,
+    /// for the mean over instants; receivers use [`LightTree::rep_at`]).
     pub rep: u32,
     /// Index of the first child, or [`LEAF`].
     pub children: u32,
@@ -91,6 +95,9 @@ pub struct LightTree {
     pub kind: LightType,
     /// `nodes[0]` is the root; empty when the scene has no light of this type.
     pub nodes: Vec<LightNode>,
+    /// Per-instant sums and representatives of nodes with timed lights below (motion blur);
+    /// empty for a static tree.
+    time: time::TimeTables,
 }
 
 impl LightTree {
@@ -101,26 +108,30 @@ impl LightTree {
     /// (lights of static emitters are present at every instant). What a receiver at that
     /// instant sees of the cluster: its estimate and its error bound use this.
     pub fn intensity_at(&self, node: u32, time: u32) -> Rgb {
-        let _ = time; // every light is static until motion lands
-        self.nodes[node as usize].intensity
+        self.time
+            .intensity_at(node, time)
+            .unwrap_or(self.nodes[node as usize].intensity)
     }
     /// Upper bound on [`LightTree::intensity_at`] over all instants (for receivers, such as a
     /// gather cluster, that span several instants).
     pub fn intensity_max(&self, node: u32) -> Rgb {
-        self.nodes[node as usize].intensity
+        self.time
+            .intensity_max(node)
+            .unwrap_or(self.nodes[node as usize].intensity)
     }
     /// The representative of `node` for receivers at instant `time`: a light present then,
     /// chosen ∝ intensity among those (fixed at build time).
     pub fn rep_at(&self, node: u32, time: u32) -> u32 {
-        let _ = time;
-        self.nodes[node as usize].rep
+        self.time
+            .rep_at(node, time)
+            .unwrap_or(self.nodes[node as usize].rep)
     }
     /// [`LightNode::weight`] of the lights present at `time`.
     pub fn weight_at(&self, node: u32, time: u32) -> f32 {
         common::weight(self.intensity_at(node, time))
     }
     pub fn bytes(&self) -> usize {
-        self.nodes.len() * std::mem::size_of::<LightNode>()
+        self.nodes.len() * std::mem::size_of::<LightNode>() + self.time.bytes()
     }
     /// Sum of [`LightNode::size`] over all nodes (the quality measure the builders minimise),
     /// with c = `scene_diagonal` for the oriented tree and 0 for the others.
@@ -182,13 +193,34 @@ impl LightTrees {
             } else {
                 0.0
             };
-            let prims = common::prims(lights, kind);
+            let mut prims = common::prims(lights, kind);
+            let times = common::times(lights, kind);
+            // Lights present at one instant weigh 1/T in the build (their mean intensity).
+            let timed = !times.is_empty() && lights.times.instants > 1;
+            let true_intensity: Vec<Rgb> = if timed {
+                let inv = 1.0 / lights.times.instants as f32;
+                let keep = prims.iter().map(|p| p.intensity).collect();
+                for (p, &t) in prims.iter_mut().zip(times) {
+                    if t != crate::lights::ALWAYS {
+                        p.intensity = p.intensity * inv;
+                    }
+                }
+                keep
+            } else {
+                Vec::new()
+            };
             let mut rng = Rng::new(opts.seed, stream);
             let nodes = match opts.method {
                 BuildMethod::TopDown => topdown::build(prims, oriented, c, &mut rng),
                 BuildMethod::Agglomerative => agglomerative::build(prims, oriented, c, &mut rng),
             };
-            LightTree { kind, nodes }
+            let time = if timed {
+                let mut rng = Rng::new(opts.seed, stream ^ 0x7117);
+                time::TimeTables::build(&nodes, times, &true_intensity, &mut rng)
+            } else {
+                time::TimeTables::default()
+            };
+            LightTree { kind, nodes, time }
         };
         LightTrees {
             omni: tree(LightType::Omni, 0x11),

@@ -474,3 +474,173 @@ fn lighttree_agglomerative_beats_topdown_on_clustered_set() {
         );
     }
 }
+
+/// `random_lights` with each light of every type made present at one of `instants` instants
+/// (about 60%) or at all of them.
+fn random_timed_lights(n: usize, seed: u64, instants: u32) -> PointLights {
+    let mut lights = random_lights(n, seed, seed % 2 == 0);
+    let mut rng = Rng::new(seed, 99);
+    let mut draw = |len: usize| -> Vec<u32> {
+        (0..len)
+            .map(|_| {
+                if rng.next_f32() < 0.4 {
+                    crate::lights::ALWAYS
+                } else {
+                    rng.next_u32() % instants
+                }
+            })
+            .collect()
+    };
+    lights.times.omni = draw(lights.omni.len());
+    lights.times.oriented = draw(lights.oriented.len());
+    lights.times.directional = draw(lights.directional.len());
+    lights.times.indirect = draw(lights.indirect.len());
+    lights.times.instants = instants;
+    lights
+}
+
+/// Leaf ids below each node.
+fn leaves_below(tree: &LightTree) -> Vec<Vec<u32>> {
+    (0..tree.nodes.len())
+        .map(|start| {
+            let mut out = Vec::new();
+            let mut stack = vec![start as u32];
+            while let Some(n) = stack.pop() {
+                let node = &tree.nodes[n as usize];
+                if node.is_leaf() {
+                    out.push(node.rep);
+                } else {
+                    stack.extend([node.children, node.children + 1]);
+                }
+            }
+            out
+        })
+        .collect()
+}
+
+#[test]
+fn lighttree_timed_intensity_and_reps_match_the_lights_present() {
+    use crate::lights::LightTimes;
+    let instants = 6;
+    for method in METHODS {
+        for (seed, n) in [(1, 1), (2, 2), (3, 40), (4, 300)] {
+            let lights = random_timed_lights(n, seed, instants);
+            let trees = LightTrees::build(&lights, &opts(method, seed));
+            for tree in trees.iter() {
+                let kind = tree.kind;
+                let times = common::times(&lights, kind);
+                let below = leaves_below(tree);
+                for (node, ids) in below.iter().enumerate() {
+                    let node = node as u32;
+                    let mut max = [0f32; 3];
+                    for t in 0..instants {
+                        let present: Vec<u32> = ids
+                            .iter()
+                            .copied()
+                            .filter(|&i| LightTimes::present(times, i as usize, t))
+                            .collect();
+                        let sum = present.iter().fold(Rgb::ZERO, |s, &i| {
+                            s + light_data(&lights, kind, i as usize).2
+                        });
+                        let got = tree.intensity_at(node, t);
+                        assert!(
+                            close(got, sum, 1e-5),
+                            "{kind:?} node {node} t {t}: {got:?} vs {sum:?}"
+                        );
+                        for k in 0..3 {
+                            max[k] = max[k].max(sum.0[k]);
+                        }
+                        let rep = tree.rep_at(node, t);
+                        assert!(ids.contains(&rep), "{kind:?} node {node}: rep not below");
+                        if common::weight(sum) > 0.0 {
+                            assert!(
+                                present.contains(&rep),
+                                "{kind:?} node {node} t {t}: rep absent"
+                            );
+                        }
+                    }
+                    let m = tree.intensity_max(node);
+                    assert!(
+                        close(m, Rgb::new(max[0], max[1], max[2]), 1e-5),
+                        "{m:?} vs {max:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn lighttree_static_trees_have_no_time_tables() {
+    let lights = random_lights(200, 3, false);
+    let trees = LightTrees::build(&lights, &opts(BuildMethod::Agglomerative, 0));
+    for t in trees.iter() {
+        assert_eq!(t.bytes(), t.nodes.len() * std::mem::size_of::<LightNode>());
+    }
+    // Timed trees: at most one entry per timed light and level (plus the node slots).
+    let timed = random_timed_lights(200, 3, 16);
+    let trees = LightTrees::build(&timed, &opts(BuildMethod::Agglomerative, 0));
+    for t in trees.iter() {
+        let extra = t.bytes() - t.nodes.len() * std::mem::size_of::<LightNode>();
+        let timed_count = common::times(&timed, t.kind)
+            .iter()
+            .filter(|&&x| x != crate::lights::ALWAYS)
+            .count();
+        assert!(extra > 0);
+        assert!(
+            extra <= t.nodes.len() * 40 + timed_count * depth(t) * 20,
+            "{extra}"
+        );
+    }
+}
+
+/// Per-instant representatives over many seeds ∝ the intensity of the lights present then
+/// (3-sigma binomial band): light 0 static, 1 at instant 0, 2 at instant 1, 3 static.
+#[test]
+fn lighttree_timed_reps_are_proportional_to_intensity_present() {
+    let intensity = [1.0f32, 3.0, 2.0, 0.5];
+    let times = [crate::lights::ALWAYS, 0, 1, crate::lights::ALWAYS];
+    let positions = [
+        Vec3::ZERO,
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(0.0, 3.0, 0.5),
+        Vec3::new(2.0, 2.0, 0.0),
+    ];
+    let mut lights = PointLights::default();
+    for k in 0..4 {
+        lights.omni.push(OmniLight {
+            position: positions[k],
+            intensity: Rgb::splat(intensity[k]),
+            spot: None,
+        });
+    }
+    lights.times.omni = times.to_vec();
+    lights.times.instants = 2;
+    for method in METHODS {
+        let trials = 5000;
+        let mut counts = [[0usize; 4]; 2];
+        for seed in 0..trials {
+            let trees = LightTrees::build(&lights, &opts(method, seed));
+            for (t, c) in counts.iter_mut().enumerate() {
+                c[trees.omni.rep_at(0, t as u32) as usize] += 1;
+            }
+        }
+        for (t, c) in counts.iter().enumerate() {
+            let present = |k: usize| times[k] == crate::lights::ALWAYS || times[k] == t as u32;
+            let total: f32 = (0..4).filter(|&k| present(k)).map(|k| intensity[k]).sum();
+            for k in 0..4 {
+                let p = if present(k) {
+                    (intensity[k] / total) as f64
+                } else {
+                    0.0
+                };
+                let f = c[k] as f64 / trials as f64;
+                let sigma = (p * (1.0 - p) / trials as f64).sqrt();
+                assert!(
+                    (f - p).abs() <= 3.0 * sigma + 1e-9,
+                    "{method:?} t {t}: light {k} picked {f:.4}, expected {p:.4}"
+                );
+            }
+        }
+    }
+}

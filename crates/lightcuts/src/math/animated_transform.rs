@@ -118,7 +118,11 @@ fn polar(a: DMat3) -> Option<(DQuat, DMat3)> {
     let mut r = a;
     for _ in 0..100 {
         let next = (r + r.inverse().transpose()) * 0.5;
-        let diff = (next - r).to_cols_array().iter().map(|x| x.abs()).fold(0.0, f64::max);
+        let diff = (next - r)
+            .to_cols_array()
+            .iter()
+            .map(|x| x.abs())
+            .fold(0.0, f64::max);
         r = next;
         if diff < 1e-14 {
             break;
@@ -196,10 +200,15 @@ mod tests {
             ),
         ])
         .unwrap();
-        assert!(a.eval(1.25).point(Vec3::ZERO).abs_diff_eq(Vec3::new(1.0, 0.0, 0.0), 1e-6));
+        assert!(a
+            .eval(1.25)
+            .point(Vec3::ZERO)
+            .abs_diff_eq(Vec3::new(1.0, 0.0, 0.0), 1e-6));
         // Halfway between the last two keys: scale 2.
         let m = a.eval(3.0);
-        assert!(m.vector(Vec3::X).abs_diff_eq(Vec3::new(2.0, 0.0, 0.0), 1e-5));
+        assert!(m
+            .vector(Vec3::X)
+            .abs_diff_eq(Vec3::new(2.0, 0.0, 0.0), 1e-5));
         assert!(!a.is_constant());
     }
 

@@ -46,7 +46,11 @@ impl Motion {
     }
     /// Triangles of the moving shapes summed over all instants.
     pub fn triangle_count(&self) -> usize {
-        self.meshes.iter().flatten().map(|m| m.triangle_count()).sum()
+        self.meshes
+            .iter()
+            .flatten()
+            .map(|m| m.triangle_count())
+            .sum()
     }
     /// True when shape `shape` moves (for the static BVH, which leaves it out).
     pub fn moves(&self, shape: usize) -> bool {
@@ -130,7 +134,10 @@ impl Scene {
 /// `shutterOpen` and `shutterOpenTime` (a duration; upgraded to `shutter_open_time`).
 pub fn shutter(s: &Plugin) -> Result<(f32, f32)> {
     let open = s.float("shutter_open", 0.0)?;
-    let close = match (s.float_opt("shutter_close")?, s.float_opt("shutter_open_time")?) {
+    let close = match (
+        s.float_opt("shutter_close")?,
+        s.float_opt("shutter_open_time")?,
+    ) {
         (Some(c), _) => c,
         (None, Some(d)) => open + d,
         (None, None) => open,
@@ -157,7 +164,11 @@ pub(crate) fn animated<'p>(
     } else {
         a.eval(a.time_range().0)
     };
-    Some((p.with_transform("to_world", t), moving.then(|| a.clone()), loc))
+    Some((
+        p.with_transform("to_world", t),
+        moving.then(|| a.clone()),
+        loc,
+    ))
 }
 
 /// What moves, collected while the scene is built, turned into a [`Motion`] by [`finish`].

@@ -884,7 +884,9 @@ impl<'a> Parser<'a> {
         for ch in element_children(src, node, e)? {
             let k = self.read_elem(src, ch)?;
             if k.tag != "transform" {
-                return Err(k.err("only <transform time=\"..\"> keyframes may appear inside <animation>"));
+                return Err(
+                    k.err("only <transform time=\"..\"> keyframes may appear inside <animation>")
+                );
             }
             k.check(&["time"], &["time"])?;
             let time = k.num(k.req("time")?)?;
@@ -1646,13 +1648,19 @@ mod tests {
         assert!(p.abs_diff_eq(Vec3::new(1.0 + h, h, 0.0), 1e-5), "{p}");
         // A plugin that reads it as a plain transform cannot be animated.
         let e = sh.transform("to_world").unwrap_err().to_string();
-        assert!(e.contains("cannot be animated") && e.contains("test.xml:3:"), "{e}");
+        assert!(
+            e.contains("cannot be animated") && e.contains("test.xml:3:"),
+            "{e}"
+        );
         // Mitsuba 3 spelling, one key.
         let s = ok(&scene(
             "<shape type=\"x\"><animation name=\"to_world\"><transform time=\"0.5\"><scale value=\"2\"/></transform></animation></shape>",
         ));
         let (a, _) = first(&s).animation("to_world").unwrap();
-        assert!(a.eval(9.0).vector(Vec3::X).abs_diff_eq(Vec3::new(2.0, 0.0, 0.0), 1e-6));
+        assert!(a
+            .eval(9.0)
+            .vector(Vec3::X)
+            .abs_diff_eq(Vec3::new(2.0, 0.0, 0.0), 1e-6));
     }
 
     #[test]
@@ -1666,23 +1674,26 @@ mod tests {
         assert!(e.contains("time"), "{e}");
         let e = err_at(&anim("\n<transform time=\"soon\"/>"), 3);
         assert!(e.contains("soon"), "{e}");
-        let e = err_at(
-            &anim("<transform time=\"1\"/>\n<transform time=\"1\"/>"),
-            3,
-        );
+        let e = err_at(&anim("<transform time=\"1\"/>\n<transform time=\"1\"/>"), 3);
         assert!(e.contains("increase"), "{e}");
         let e = err_at(
             &anim("<transform time=\"1\"/>\n<transform time=\"0.5\"/>"),
             3,
         );
         assert!(e.contains("increase"), "{e}");
-        let e = err_at(&scene("<shape type=\"x\">\n<animation name=\"to_world\"/></shape>"), 3);
+        let e = err_at(
+            &scene("<shape type=\"x\">\n<animation name=\"to_world\"/></shape>"),
+            3,
+        );
         assert!(e.contains("at least one"), "{e}");
         let e = err_at(&anim("\n<float name=\"a\" value=\"1\"/>"), 3);
         assert!(e.contains("keyframe"), "{e}");
         let e = err_at(&scene("<shape type=\"x\">\n<animation/></shape>"), 3);
         assert!(e.contains("name"), "{e}");
-        let e = err_at(&anim("\n<transform time=\"0\"><scale value=\"0\"/></transform>"), 3);
+        let e = err_at(
+            &anim("\n<transform time=\"0\"><scale value=\"0\"/></transform>"),
+            3,
+        );
         assert!(e.contains("singular"), "{e}");
     }
 
