@@ -188,6 +188,16 @@ fn build<'a>(
 
     for p in &b.consumed {
         for prop in p.unused_props() {
+            if matches!(prop.value, scene_description::Value::Animation(_)) {
+                return Err(Error::scene(
+                    &prop.loc,
+                    format!(
+                        "{}: property \"{}\" cannot be animated",
+                        p.describe(),
+                        prop.name
+                    ),
+                ));
+            }
             diag.warn_at(
                 &prop.loc,
                 format!("{}: property \"{}\" is not used", p.describe(), prop.name),
