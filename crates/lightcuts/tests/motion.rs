@@ -15,11 +15,11 @@ use std::sync::atomic::AtomicBool;
 
 use lightcuts::cuts::CutOptions;
 use lightcuts::film::{self, Image};
-use lightcuts::integrators::{Brute, Lightcuts};
+use lightcuts::integrators::{Brute, Integrator, Lightcuts};
 use lightcuts::lights::{self, LightOptions, PointLights, ALWAYS};
 use lightcuts::lighttree::{BuildOptions, LightTrees};
 use lightcuts::math::{Ray, Vec3};
-use lightcuts::render::{self, RenderOptions};
+use lightcuts::render::{self, RenderOptions, RenderOutput};
 use lightcuts::scene::{self, LoadOptions, Scene};
 use lightcuts::{Diagnostics, Rgb};
 
@@ -108,8 +108,7 @@ fn point_lights(scene: &Scene) -> PointLights {
     )
 }
 
-fn render_brute(scene: &Scene, spp: u32, seed: u64) -> Image {
-    let lights = point_lights(scene);
+fn run(scene: &Scene, integrator: &dyn Integrator, spp: u32, seed: u64) -> RenderOutput {
     let opts = RenderOptions {
         spp,
         seed,
@@ -117,13 +116,17 @@ fn render_brute(scene: &Scene, spp: u32, seed: u64) -> Image {
     };
     render::render(
         scene,
-        &Brute { lights: &lights },
+        integrator,
         &opts,
         &|_, _| {},
         &AtomicBool::new(false),
     )
     .unwrap()
-    .image
+}
+
+fn render_brute(scene: &Scene, spp: u32, seed: u64) -> Image {
+    let lights = point_lights(scene);
+    run(scene, &Brute { lights: &lights }, spp, seed).image
 }
 
 fn mean_of(images: &[Image]) -> Image {
@@ -296,34 +299,14 @@ fn lightcuts_match_brute_force_with_motion() {
         &lights,
         &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
     );
-    let opts = RenderOptions {
-        spp: 16,
-        seed: 3,
-        threads: 0,
-    };
-    let cancel = AtomicBool::new(false);
-    let brute = render::render(
-        &scene,
-        &Brute { lights: &lights },
-        &opts,
-        &|_, _| {},
-        &cancel,
-    )
-    .unwrap();
-    let brute2 = render::render(
-        &scene,
-        &Brute { lights: &lights },
-        &RenderOptions { seed: 4, ..opts },
-        &|_, _| {},
-        &cancel,
-    )
-    .unwrap();
+    let brute = run(&scene, &Brute { lights: &lights }, 16, 3);
+    let brute2 = run(&scene, &Brute { lights: &lights }, 16, 4);
     let lc = Lightcuts {
         lights: &lights,
         trees: &trees,
         options: CutOptions::default(),
     };
-    let out = render::render(&scene, &lc, &opts, &|_, _| {}, &cancel).unwrap();
+    let out = run(&scene, &lc, 16, 3);
     let s = film::compare_images(&out.image, &brute.image).unwrap();
     let noise = film::compare_images(&brute2.image, &brute.image).unwrap();
     eprintln!(
