@@ -425,6 +425,11 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
                 "clamped_fraction": s.clamped_fraction,
             },
             "triangles": scene.triangle_count(),
+            "time": {
+                "instants": scene.instants(),
+                "times": scene.instant_times(),
+                "moving_triangles": scene.motion.triangle_count(),
+            },
             "peak_rss_bytes": lightcuts::stats::peak_rss_bytes(),
             "warnings": diag.warnings(),
         });

@@ -249,6 +249,34 @@ fn info_counts_point_lights_of_the_bundled_cornell_box() {
 }
 
 #[test]
+fn time_samples_set_the_instants_of_the_bundled_motion_scene() {
+    let p = repo().join("scenes/motion-wheel/scene.xml");
+    let info = |extra: &[&str]| {
+        let mut args = vec![
+            "info",
+            p.to_str().unwrap(),
+            "--json",
+            "--area-samples",
+            "64",
+        ];
+        args.extend_from_slice(extra);
+        let o = lightcuts(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let j = info(&["--time-samples", "8"]);
+    let times = j["time_instants"].as_array().unwrap();
+    assert_eq!(times.len(), 8);
+    assert_eq!(times[0].as_f64().unwrap(), 1.0 / 16.0);
+    // One copy of each moving point and spot light per instant, plus the 192 static ones.
+    assert_eq!(j["point_lights"]["omni"], 192 + 2 * 8);
+    // Animated: 256 instants unless told otherwise.
+    assert_eq!(info(&[])["time_instants"].as_array().unwrap().len(), 256);
+    let o = lightcuts(&["info", p.to_str().unwrap(), "--time-samples", "0"]);
+    assert!(!o.status.success());
+}
+
+#[test]
 fn sigint_writes_a_partial_file_and_leaves_the_output_alone() {
     let d = tmpdir("sigint");
     let scene = d.join("room.xml");
