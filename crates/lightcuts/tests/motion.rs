@@ -408,3 +408,53 @@ fn moving_sensor_and_old_shutter_names() {
         r1.o
     );
 }
+
+/// Indirect light with motion: each particle path is traced at one instant, so each
+/// instant's VPLs carry that instant's full indirect light, as the VPLs of the static scene
+/// at that instant do (summed intensity within the particle noise).
+#[test]
+fn vpls_are_traced_per_instant() {
+    let indirect = |scene: &Scene, paths: usize| {
+        lights::from_scene(
+            scene,
+            &LightOptions {
+                area_samples: 16,
+                vpl_paths: paths,
+                max_depth: 3,
+                ..Default::default()
+            },
+        )
+    };
+    let lum = |ls: &[lightcuts::lights::OrientedLight]| -> f64 {
+        ls.iter().map(|l| l.intensity.luminance() as f64).sum()
+    };
+    let xml = scene_xml(&box_anim(), &light_anim(), 0);
+    let scene = load(&write("vpl.xml", &xml), Some(2));
+    let paths = 40_000;
+    let moving = indirect(&scene, paths);
+    assert_eq!(moving.times.indirect.len(), moving.indirect.len());
+    for (k, &t) in [0.25f32, 0.75].iter().enumerate() {
+        let at_k: Vec<_> = (0..moving.indirect.len())
+            .filter(|&i| moving.times.indirect[i] == k as u32)
+            .map(|i| moving.indirect[i])
+            .collect();
+        let xml = scene_xml(
+            &at(BOX_KEYS, "<scale value=\"0.3\"/>", 0.3, t),
+            &at(LIGHT_KEYS, "", 1.2, t),
+            0,
+        );
+        let fixed = indirect(
+            &load(&write(&format!("vpl-{k}.xml"), &xml), None),
+            paths / 2,
+        );
+        assert!(fixed.times.indirect.is_empty());
+        let (a, b) = (lum(&at_k), lum(&fixed.indirect));
+        eprintln!(
+            "instant {k}: {} VPLs, luminance {a:.4}; static: {} VPLs, {b:.4}",
+            at_k.len(),
+            fixed.indirect.len()
+        );
+        assert!(at_k.len() > 1000);
+        assert!((a / b - 1.0).abs() < 0.05, "instant {k}: {a} vs {b}");
+    }
+}
