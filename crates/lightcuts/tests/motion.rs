@@ -458,3 +458,48 @@ fn vpls_are_traced_per_instant() {
         assert!((a / b - 1.0).abs() < 0.05, "instant {k}: {a} vs {b}");
     }
 }
+
+/// A moving spot and a moving directional emitter: one light per instant, each with the pose
+/// of its instant; static lights stay present at every instant.
+#[test]
+fn spot_and_directional_emitters_move_per_instant() {
+    let extra = r#"<emitter type="spot"><animation name="to_world">
+        <transform time="0"><lookat origin="0, 2, 0" target="-1, 0, 0"/></transform>
+        <transform time="1"><lookat origin="0, 2, 0" target="1, 0, 0"/></transform>
+      </animation><float name="cutoff_angle" value="30"/></emitter>
+      <emitter type="directional"><animation name="to_world">
+        <transform time="0"><rotate x="1" angle="90"/></transform>
+        <transform time="1"><rotate x="1" angle="90"/><rotate z="1" angle="60"/></transform>
+      </animation></emitter>"#;
+    let xml = scene_xml(&box_anim(), &at(LIGHT_KEYS, "", 1.2, 0.5), 3)
+        .replace("</scene>", &format!("{extra}\n</scene>"));
+    let scene = load(&write("spot.xml", &xml), Some(2));
+    let lights = point_lights(&scene);
+    // Static point (1) + 3 static + spot at 2 instants, in emitter order.
+    assert_eq!(lights.omni.len(), 1 + 3 + 2);
+    assert_eq!(
+        lights.times.omni,
+        vec![ALWAYS, ALWAYS, ALWAYS, ALWAYS, 0, 1]
+    );
+    let (a0, a1) = (
+        lights.omni[4].spot.unwrap().0,
+        lights.omni[5].spot.unwrap().0,
+    );
+    // The spot turns from aiming left-down to right-down, symmetrically.
+    assert!(
+        a0.x < -0.1 && a1.x > 0.1 && (a0.x + a1.x).abs() < 1e-4,
+        "{a0} {a1}"
+    );
+    assert_eq!(lights.directional.len(), 2);
+    assert_eq!(lights.times.directional, vec![0, 1]);
+    let (d0, d1) = (
+        lights.directional[0].direction,
+        lights.directional[1].direction,
+    );
+    // Instants at t = 0.25 and 0.75: rotated 15° and 45° about z from -y.
+    let angle = d0.angle_between(d1).to_degrees();
+    assert!((angle - 30.0).abs() < 0.01, "{angle}");
+    // Each instant's root representative is that instant's directional light.
+    let trees = LightTrees::build(&lights, &BuildOptions::agglomerative(5.0));
+    assert!(trees.directional.rep_at(0, 0) == 0 && trees.directional.rep_at(0, 1) == 1);
+}
