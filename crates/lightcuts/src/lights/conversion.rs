@@ -57,16 +57,14 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
     let moving = scene.motion.is_moving();
     for (i, e0) in scene.emitters.iter().enumerate() {
         let (omni, dirs) = (lights.omni.len(), lights.directional.len());
-        let instants: Vec<u32> = if scene.emitter_moves(i) && !matches!(e0, Emitter::Area(_)) {
-            (0..scene.instants()).collect()
-        } else {
-            vec![ALWAYS]
-        };
-        for &k in &instants {
-            let e = if k == ALWAYS {
-                e0
-            } else {
+        // Area emitters are sampled below; others convert once, or once per instant.
+        let per_instant = scene.emitter_moves(i) && !matches!(e0, Emitter::Area(_));
+        let copies = if per_instant { scene.instants() } else { 1 };
+        for k in (0..copies).map(|k| if per_instant { k } else { ALWAYS }) {
+            let e = if per_instant {
                 scene.emitter_at(i, k)
+            } else {
+                e0
             };
             convert(e, opts, &mut lights, &mut areas);
             if moving {
