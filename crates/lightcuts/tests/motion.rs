@@ -242,7 +242,7 @@ fn shadow_rays_see_the_geometry_of_their_instant() {
     assert!((hit.t - 1.4).abs() < 1e-3, "{}", hit.t);
     let (hit, _) = scene.intersect_at(&ray, 10.0, 3).unwrap();
     assert!((hit.t - 2.0).abs() < 1e-3, "{}", hit.t);
-    assert!(scene.shape_moves(hit.mesh as usize) == false);
+    assert!(!scene.shape_moves(hit.mesh as usize));
     // The moving light: one omni light per instant, at its instant's position.
     let lights = point_lights(&scene);
     assert_eq!(lights.omni.len(), 4);

@@ -202,7 +202,7 @@ impl LightTrees {
                 let keep = prims.iter().map(|p| p.intensity).collect();
                 for (p, &t) in prims.iter_mut().zip(times) {
                     if t != crate::lights::ALWAYS {
-                        p.intensity = p.intensity * inv;
+                        p.intensity *= Rgb::splat(inv);
                     }
                 }
                 keep

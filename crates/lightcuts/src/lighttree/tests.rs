@@ -547,8 +547,8 @@ fn lighttree_timed_intensity_and_reps_match_the_lights_present() {
                             close(got, sum, 1e-5),
                             "{kind:?} node {node} t {t}: {got:?} vs {sum:?}"
                         );
-                        for k in 0..3 {
-                            max[k] = max[k].max(sum.0[k]);
+                        for (m, v) in max.iter_mut().zip(sum.0) {
+                            *m = m.max(v);
                         }
                         let rep = tree.rep_at(node, t);
                         assert!(ids.contains(&rep), "{kind:?} node {node}: rep not below");

@@ -173,12 +173,10 @@ fn build<'a>(
     }
     let sensor = sensor.ok_or_else(|| Error::scene(&root.loc, "the scene has no <sensor>"))?;
     let (mut camera, film, spp) = b.sensor(sensor, opts)?;
-    let shutter = motion::shutter(sensor)?;
     let pending = std::mem::take(&mut b.pending);
     let motion = motion::finish(
         pending,
         sensor,
-        shutter,
         opts.time_samples,
         &mut b.meshes,
         &mut b.emitters,

@@ -153,10 +153,10 @@ pub fn shutter(s: &Plugin) -> Result<(f32, f32)> {
 /// The animation of `p`'s `to_world`, if it has one: the copy of `p` to build from now (with
 /// the animation replaced by the transform at its first key, or by the identity for shapes,
 /// which are moved per instant later), and the animation when it really moves.
-pub(crate) fn animated<'p>(
-    p: &'p Plugin,
+pub(crate) fn animated(
+    p: &Plugin,
     identity: bool,
-) -> Option<(Plugin, Option<AnimatedTransform>, &'p Location)> {
+) -> Option<(Plugin, Option<AnimatedTransform>, &Location)> {
     let (a, loc) = p.animation("to_world")?;
     let moving = !a.is_constant();
     let t = if identity && moving {
@@ -188,13 +188,12 @@ impl Pending<'_> {
     }
 }
 
-/// Chooses the instants and moves everything that is animated to them: meshes (for moving
+/// Chooses the instants (from `sensor`'s shutter) and moves everything that is animated to them: meshes (for moving
 /// shapes, `meshes[shape]` holds the object-space mesh on entry and the first instant's on
 /// return), emitters and camera.
 pub(crate) fn finish(
     pending: Pending,
     sensor: &Plugin,
-    shutter: (f32, f32),
     time_samples: Option<u32>,
     meshes: &mut [TriangleMesh],
     emitters: &mut [Emitter],
@@ -204,7 +203,7 @@ pub(crate) fn finish(
     if time_samples == Some(0) {
         return Err(Error::Other("--time-samples must be at least 1".into()));
     }
-    let (open, close) = shutter;
+    let (open, close) = shutter(sensor)?;
     let mut count = time_samples.unwrap_or(DEFAULT_TIME_SAMPLES);
     if !pending.any() {
         if count > 1 && time_samples.is_some() {
