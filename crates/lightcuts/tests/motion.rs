@@ -357,6 +357,15 @@ fn bad_animations_name_file_and_line() {
         ..Default::default()
     };
     assert!(scene::load(&path, &opts, &Diagnostics::new(false)).is_err());
+    let opts = LoadOptions {
+        time_samples: Some(u32::MAX),
+        ..Default::default()
+    };
+    let e = match scene::load(&path, &opts, &Diagnostics::new(false)) {
+        Ok(_) => panic!("4G instants accepted"),
+        Err(e) => e.to_string(),
+    };
+    assert!(e.contains("--time-samples"), "{e}");
 }
 
 #[test]

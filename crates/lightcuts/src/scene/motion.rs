@@ -19,6 +19,8 @@ use crate::shapes::TriangleMesh;
 
 /// Instants used when the scene moves and `--time-samples` is not given.
 pub const DEFAULT_TIME_SAMPLES: u32 = 256;
+/// Most instants accepted: every moving mesh is stored once per instant.
+pub const MAX_TIME_SAMPLES: u32 = 1 << 16;
 
 /// The scene's instants and what moves (see the module notes). Empty without motion.
 #[derive(Default)]
@@ -200,8 +202,10 @@ pub(crate) fn finish(
     camera: &mut Camera,
     diag: &Diagnostics,
 ) -> Result<Motion> {
-    if time_samples == Some(0) {
-        return Err(Error::Other("--time-samples must be at least 1".into()));
+    if let Some(n) = time_samples.filter(|n| !(1..=MAX_TIME_SAMPLES).contains(n)) {
+        return Err(Error::Other(format!(
+            "--time-samples must be between 1 and {MAX_TIME_SAMPLES}, got {n}"
+        )));
     }
     let (open, close) = shutter(sensor)?;
     let mut count = time_samples.unwrap_or(DEFAULT_TIME_SAMPLES);
