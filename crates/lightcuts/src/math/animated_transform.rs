@@ -48,6 +48,7 @@ impl AnimatedTransform {
             }
             let m = t.m.as_dmat4();
             let (rotation, stretch) = polar(DMat3::from_mat4(m))
+                .filter(|(r, s)| r.is_finite() && s.is_finite() && m.w_axis.is_finite())
                 .ok_or_else(|| format!("keyframe {i} (time {time}) is singular"))?;
             out.push(Key {
                 time: *time,
@@ -230,5 +231,10 @@ mod tests {
         assert!(AnimatedTransform::new(&[(f64::NAN, i)]).is_err());
         let flat = Transform::new(Mat4::from_scale(Vec3::new(1.0, 0.0, 1.0)));
         assert!(AnimatedTransform::new(&[(0.0, flat)]).is_err());
+        // Ill-conditioned: the iteration would overflow rather than converge.
+        let wild = Transform::new(Mat4::from_scale(Vec3::new(1e30, 1e-30, 1.0)));
+        if let Ok(a) = AnimatedTransform::new(&[(0.0, wild)]) {
+            assert!(a.eval(0.0).m.is_finite());
+        }
     }
 }
