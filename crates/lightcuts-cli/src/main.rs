@@ -115,6 +115,10 @@ struct SceneArgs {
     /// (distance sampling ∝ transmittance; each is shaded like a surface point).
     #[arg(long, default_value_t = lightcuts::media::DEFAULT_MEDIUM_SAMPLES)]
     medium_samples: u32,
+    /// Motion blur: time instants the shutter interval is split into (default: 256 when
+    /// something in the scene is animated, else 1).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    time_samples: Option<u32>,
     /// Treat every warning (unknown plugin, unused property, ...) as an error.
     #[arg(long)]
     strict: bool,
@@ -260,6 +264,7 @@ fn load(
         height,
         filter,
         crop,
+        time_samples: a.time_samples,
     };
     let mut scene = scene::load(&a.scene, &opts, &diag)?;
     if let Some(d) = a.max_depth {
@@ -425,6 +430,11 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
                 "clamped_fraction": s.clamped_fraction,
             },
             "triangles": scene.triangle_count(),
+            "time": {
+                "instants": scene.instants(),
+                "times": scene.instant_times(),
+                "moving_triangles": scene.motion.triangle_count(),
+            },
             "peak_rss_bytes": lightcuts::stats::peak_rss_bytes(),
             "warnings": diag.warnings(),
         });
@@ -516,6 +526,8 @@ fn cmd_info(a: InfoArgs) -> Result<()> {
         "point_lights": light_counts(&lights),
         "film": { "width": scene.film.width, "height": scene.film.height, "window": [x, y, w, h] },
         "spp": scene.spp,
+        "time_instants": scene.instant_times(),
+        "moving_triangles": scene.motion.triangle_count(),
         "integrator": { "type": scene.integrator.kind, "max_depth": scene.integrator.max_depth },
         "media": scene.media.media.iter().map(|m| m.name.clone()).collect::<Vec<_>>(),
         "warnings": diag.warnings().len(),
@@ -565,6 +577,14 @@ fn cmd_info(a: InfoArgs) -> Result<()> {
                 } else {
                     ""
                 }
+            );
+        }
+        let times = scene.instant_times();
+        if let (Some(first), Some(last)) = (times.first(), times.last()) {
+            println!(
+                "time         {} instants, t = {first} .. {last} ({} moving triangles in all)",
+                times.len(),
+                scene.motion.triangle_count()
             );
         }
         println!("warnings     {}", diag.warnings().len());

@@ -69,9 +69,9 @@ pub(crate) struct SurfaceHit {
     pub shape: usize,
 }
 
-pub(crate) fn surface(scene: &Scene, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
-    let hit = scene.accel.intersect(ray, t_max)?;
-    let mesh = &scene.meshes[hit.mesh as usize];
+/// `time`: the instant whose geometry the ray sees.
+pub(crate) fn surface(scene: &Scene, ray: &Ray, t_max: f32, time: u32) -> Option<SurfaceHit> {
+    let (hit, mesh) = scene.intersect_at(ray, t_max, time)?;
     let tri = hit.tri as usize;
     let ng = mesh.face_normal(tri).try_normalize()?;
     let ns = mesh.shading_normal(tri, hit.b1, hit.b2);
@@ -87,10 +87,10 @@ pub(crate) fn surface(scene: &Scene, ray: &Ray, t_max: f32) -> Option<SurfaceHit
 }
 
 /// The first surface along `r` other than `null` ones (`t` from `r`'s origin).
-fn surface_past_null(scene: &Scene, r: &Ray) -> Option<SurfaceHit> {
+fn surface_past_null(scene: &Scene, r: &Ray, time: u32) -> Option<SurfaceHit> {
     let (mut ray, mut t0) = (*r, 0.0);
     for _ in 0..MAX_SPECULAR_CHAIN {
-        let mut s = surface(scene, &ray, f32::INFINITY)?;
+        let mut s = surface(scene, &ray, f32::INFINITY, time)?;
         if !crate::media::tracking::is_null(scene, s.shape) {
             s.t += t0;
             return Some(s);
@@ -135,7 +135,7 @@ pub fn trace_eye(
     // Where the current segment really starts (the surface point, not the offset origin).
     let mut from = ray.o;
     for _ in 0..MAX_SPECULAR_CHAIN {
-        let hit = surface(scene, &ray, t_max);
+        let hit = surface(scene, &ray, t_max, time);
         if medium.is_some() {
             let seg = hit.as_ref().map_or(t_max, |s| (s.p - from).length());
             let r = Ray::new(from, ray.d);
@@ -202,7 +202,7 @@ pub fn trace_eye(
         if let Some((wi, w)) = bsdf.sample_delta(s.uv, to_view, rng.next_2d()) {
             let d = frame.to_world(wi).normalize();
             let r = Ray::new(offset_origin(s.p, s.ng, d), d);
-            let seen = match surface_past_null(scene, &r) {
+            let seen = match surface_past_null(scene, &r, time) {
                 // What lies between (media, null surfaces) as a shadow ray would find it.
                 Some(s2) => {
                     emission(scene, &s2, -d) * scene.transmittance(&r, s2.t * 0.9999, time, medium)

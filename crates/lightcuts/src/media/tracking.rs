@@ -18,7 +18,7 @@ pub fn is_null(scene: &Scene, shape: usize) -> bool {
 /// `medium`: 0 where a surface other than `null` is in the way, else the product of
 /// exp(−σ_t · length) over the medium segments between the null surfaces it crosses (each
 /// crossing of a medium transition switches the medium, as Mitsuba).
-pub fn transmittance(scene: &Scene, ray: &Ray, t_max: f32, medium: Option<u32>) -> Rgb {
+pub fn transmittance(scene: &Scene, ray: &Ray, t_max: f32, time: u32, medium: Option<u32>) -> Rgb {
     let media = &scene.media;
     // Attenuation in medium `m` between two points.
     let segment = |m: Option<u32>, a: Vec3, b: Vec3| {
@@ -28,7 +28,7 @@ pub fn transmittance(scene: &Scene, ray: &Ray, t_max: f32, medium: Option<u32>) 
     };
     if !media.has_null {
         // Every surface blocks: one occlusion query, then the start medium all the way.
-        if scene.accel.occluded(ray, t_max) {
+        if scene.occluded_at(ray, t_max, time) {
             return Rgb::ZERO;
         }
         return segment(medium, ray.o, ray.at(t_max));
@@ -40,7 +40,7 @@ pub fn transmittance(scene: &Scene, ray: &Ray, t_max: f32, medium: Option<u32>) 
     let mut last = ray.o;
     let (mut ray, mut t_left, mut medium, mut tr) = (*ray, t_max, medium, Rgb::ONE);
     for _ in 0..MAX_CROSSINGS {
-        let Some(hit) = scene.accel.intersect(&ray, t_left) else {
+        let Some((hit, mesh)) = scene.intersect_at(&ray, t_left, time) else {
             return tr * segment(medium, last, end);
         };
         let shape = hit.mesh as usize;
@@ -53,7 +53,7 @@ pub fn transmittance(scene: &Scene, ray: &Ray, t_max: f32, medium: Option<u32>) 
         if tr.is_black() {
             return Rgb::ZERO;
         }
-        let Some(ng) = scene.meshes[shape]
+        let Some(ng) = mesh
             .face_normal(hit.tri as usize)
             .try_normalize()
         else {

@@ -3,8 +3,10 @@
 //! description by [`load`] (see `loader.rs`).
 
 mod loader;
+pub mod motion;
 
 pub use loader::{load, load_str, LoadOptions};
+pub use motion::Motion;
 
 use std::path::PathBuf;
 
@@ -65,6 +67,8 @@ pub struct Scene {
     pub bounds: Bounds3,
     /// Participating media, the shapes that bound them and the camera's medium.
     pub media: crate::media::SceneMedia,
+    /// Time instants and the moving geometry, emitters and camera (motion blur).
+    pub motion: Motion,
 }
 
 impl Scene {
@@ -81,7 +85,7 @@ impl Scene {
     /// Number of discrete time instants the shutter interval is split into (motion blur):
     /// shading points carry an instant index below this. 1 for a scene without motion.
     pub fn instants(&self) -> u32 {
-        1
+        self.motion.instants()
     }
     /// The fraction of light (per channel) that travels along `ray` up to `t_max` (units of
     /// `ray.d`) at time instant `time`, for a ray that starts in `medium` (index into
@@ -94,15 +98,14 @@ impl Scene {
         time: u32,
         medium: Option<u32>,
     ) -> crate::color::Rgb {
-        let _ = time;
         if self.media.is_trivial() {
-            return if self.accel.occluded(ray, t_max) {
+            return if self.occluded_at(ray, t_max, time) {
                 crate::color::Rgb::ZERO
             } else {
                 crate::color::Rgb::ONE
             };
         }
-        crate::media::tracking::transmittance(self, ray, t_max, medium)
+        crate::media::tracking::transmittance(self, ray, t_max, time, medium)
     }
     /// A distance longer than any in the scene, for shadow rays towards directional lights.
     pub fn ray_far(&self) -> f32 {
