@@ -10,9 +10,9 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use lightcuts::cuts::{CutOptions, Representatives};
+use lightcuts::cuts::{CutOptions, ProductOptions, RefineRule, Representatives};
 use lightcuts::film::{self, RFilter};
-use lightcuts::integrators::{Brute, Integrator, Lightcuts};
+use lightcuts::integrators::{Brute, Integrator, Lightcuts, Mdlc};
 use lightcuts::lights::{self, LightOptions, PointLights};
 use lightcuts::lighttree::{BuildMethod, BuildOptions, LightTrees};
 use lightcuts::render::{self, RenderOptions};
@@ -51,6 +51,19 @@ enum IntegratorKind {
     Brute,
     /// Lightcuts: clusters of lights with bounded error (--max-error, --max-cut).
     Lightcuts,
+    /// Multidimensional Lightcuts: per pixel, its --spp gather points (sub-pixel, lens, time)
+    /// in a gather tree, one product cut over gather × light clusters (--max-error, --max-cut).
+    Mdlc,
+    /// The exact sum over every pair of mdlc's gather points and the lights (its reference).
+    MdlcBrute,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum RefineKind {
+    /// The cluster that looks larger from the other (size over distance, normal spread).
+    Angular,
+    /// Always the light tree while possible (for comparison).
+    AlwaysLight,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -167,6 +180,9 @@ struct RenderArgs {
     /// the lights this many levels down, each with its own shadow ray (0 = as other cuts).
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(0..=4))]
     max_cut_shadow_depth: u8,
+    /// mdlc: which tree a pair of clusters is refined in.
+    #[arg(long, value_enum, default_value = "angular")]
+    refine: RefineKind,
     /// Write the false-colour cut-size picture (with a colour bar) as PNG.
     #[arg(long, value_name = "CUT.png")]
     cut_image: Option<PathBuf>,
@@ -290,51 +306,72 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
     let lights = lights::from_scene(&scene, &light_options(&a.scene, a.seed, &scene));
     let load_seconds = load_start.elapsed().as_secs_f64();
     let mut tree_info = serde_json::Value::Null;
-    let trees;
-    let integrator: Box<dyn Integrator + '_> = match a.integrator {
-        IntegratorKind::Brute => Box::new(Brute { lights: &lights }),
-        IntegratorKind::Lightcuts => {
-            if a.max_error.is_nan() || a.max_error <= 0.0 || a.max_cut == 0 {
-                return Err(Error::Other(
-                    "--max-error must be > 0 and --max-cut at least 1".into(),
-                ));
-            }
-            let method = match a.light_tree {
-                TreeKind::Agglomerative => BuildMethod::Agglomerative,
-                TreeKind::Topdown => BuildMethod::TopDown,
-            };
-            let build_opts = BuildOptions {
-                method,
-                seed: a.seed,
-                scene_diagonal: scene.bounds.diagonal().length(),
-            };
-            let (c0, t0) = (lightcuts::stats::cpu_seconds(), std::time::Instant::now());
-            trees = LightTrees::build(&lights, &build_opts);
-            let nodes: usize = trees.iter().map(|t| t.nodes.len()).sum();
-            tree_info = json!({
+    let needs_trees = matches!(
+        a.integrator,
+        IntegratorKind::Lightcuts | IntegratorKind::Mdlc
+    );
+    if needs_trees && (a.max_error.is_nan() || a.max_error <= 0.0 || a.max_cut == 0) {
+        return Err(Error::Other(
+            "--max-error must be > 0 and --max-cut at least 1".into(),
+        ));
+    }
+    let trees = if needs_trees {
+        let method = match a.light_tree {
+            TreeKind::Agglomerative => BuildMethod::Agglomerative,
+            TreeKind::Topdown => BuildMethod::TopDown,
+        };
+        let build_opts = BuildOptions {
+            method,
+            seed: a.seed,
+            scene_diagonal: scene.bounds.diagonal().length(),
+        };
+        let (c0, t0) = (lightcuts::stats::cpu_seconds(), std::time::Instant::now());
+        let trees = LightTrees::build(&lights, &build_opts);
+        let nodes: usize = trees.iter().map(|t| t.nodes.len()).sum();
+        tree_info = json!({
                 "method": method,
                 "build_wall_seconds": t0.elapsed().as_secs_f64(),
                 "build_cpu_seconds": lightcuts::stats::cpu_seconds() - c0,
                 "nodes": nodes,
                 "bytes": trees.bytes(),
                 "bytes_per_node": std::mem::size_of::<lightcuts::lighttree::LightNode>(),
-            });
-            Box::new(Lightcuts {
-                lights: &lights,
-                trees: &trees,
-                options: CutOptions {
-                    max_error: a.max_error,
-                    max_cut: a.max_cut,
-                    representatives: match a.representatives {
-                        RepKind::Fixed => Representatives::Fixed,
-                        RepKind::PerSample => Representatives::PerSample,
-                        RepKind::Auto => Representatives::Auto,
-                    },
-                    estimate_depth: a.estimate_depth,
-                    max_cut_shadow_depth: a.max_cut_shadow_depth,
-                },
-            })
+        });
+        trees
+    } else {
+        LightTrees::build(&PointLights::default(), &BuildOptions::agglomerative(1.0))
+    };
+    let mdlc = Mdlc {
+        lights: &lights,
+        trees: &trees,
+        options: ProductOptions {
+            max_error: a.max_error,
+            max_cut: a.max_cut,
+            rule: match a.refine {
+                RefineKind::Angular => RefineRule::Angular,
+                RefineKind::AlwaysLight => RefineRule::AlwaysLight,
+            },
+        },
+        exact: matches!(a.integrator, IntegratorKind::MdlcBrute),
+    };
+    let integrator: Box<dyn Integrator + '_> = match a.integrator {
+        IntegratorKind::Brute | IntegratorKind::Mdlc | IntegratorKind::MdlcBrute => {
+            Box::new(Brute { lights: &lights })
         }
+        IntegratorKind::Lightcuts => Box::new(Lightcuts {
+            lights: &lights,
+            trees: &trees,
+            options: CutOptions {
+                max_error: a.max_error,
+                max_cut: a.max_cut,
+                representatives: match a.representatives {
+                    RepKind::Fixed => Representatives::Fixed,
+                    RepKind::PerSample => Representatives::PerSample,
+                    RepKind::Auto => Representatives::Auto,
+                },
+                estimate_depth: a.estimate_depth,
+                max_cut_shadow_depth: a.max_cut_shadow_depth,
+            },
+        }),
     };
     let opts = RenderOptions {
         spp: a.spp.unwrap_or(scene.spp),
@@ -352,13 +389,26 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     };
-    let out = render::render(
-        &scene,
-        integrator.as_ref(),
-        &opts,
-        &progress,
-        &interrupt::CANCEL,
-    )?;
+    let per_pixel = matches!(
+        a.integrator,
+        IntegratorKind::Mdlc | IntegratorKind::MdlcBrute
+    );
+    let out = if per_pixel {
+        render::render_pixels(&scene, &mdlc, &opts, &progress, &interrupt::CANCEL)?
+    } else {
+        render::render(
+            &scene,
+            integrator.as_ref(),
+            &opts,
+            &progress,
+            &interrupt::CANCEL,
+        )?
+    };
+    let integrator_name = if per_pixel {
+        mdlc.name()
+    } else {
+        integrator.name()
+    };
     bar.finish_and_clear();
     if interrupt::requested() {
         // Never over the requested output: finished tiles go to OUT.partial.EXT.
@@ -392,7 +442,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
         let j = json!({
             "scene": scene.source,
             "output": a.output,
-            "integrator": integrator.name(),
+            "integrator": integrator_name,
             "width": out.image.width,
             "height": out.image.height,
             "spp": opts.spp,

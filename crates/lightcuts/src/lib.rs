@@ -7,7 +7,8 @@
 //!
 //! ```text
 //! scene_description (Mitsuba XML) → scene (shapes, bsdfs, textures, emitters, sensors, accel)
-//!   → lights (omni / oriented / directional point lights) → integrators → film (EXR, PNG)
+//!   → lights (omni / oriented / directional point lights) → light trees → cuts (per point;
+//!   per pixel over gather trees, `gather`) → integrators → film (EXR, PNG)
 //! ```
 
 // `!(x > 0.0)` is deliberate throughout: it is also true for NaN, which must be rejected too.
@@ -21,6 +22,7 @@ pub mod emitters;
 pub mod error;
 pub mod files;
 pub mod film;
+pub mod gather;
 pub mod generate;
 pub mod integrators;
 pub mod lights;

@@ -9,7 +9,8 @@ use rayon::prelude::*;
 use crate::color::Rgb;
 use crate::error::{Error, Result};
 use crate::film::{Film, Image, TileFilm};
-use crate::integrators::{trace_eye, Integrator, SampleStats};
+use crate::integrators::mdlc::MdlcStats;
+use crate::integrators::{trace_eye, Integrator, Mdlc, SampleStats};
 use crate::math::sampling::{grid_for, hash64, stratified_2d, Rng};
 use crate::math::Vec2;
 use crate::scene::Scene;
@@ -34,6 +35,9 @@ pub struct RenderStats {
     pub samples: u64,
     pub shadow_rays: u64,
     pub shading_points: u64,
+    /// Multidimensional lightcuts (`render_pixels`): gather points, pairs, cut sizes, phases.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mdlc: Option<MdlcStats>,
     pub avg_cut_size: f64,
     pub max_cut_size: u64,
     pub frac_max_cut_hit: f64,
@@ -79,21 +83,10 @@ pub fn render(
     progress: &(dyn Fn(usize, usize) + Sync),
     cancel: &AtomicBool,
 ) -> Result<RenderOutput> {
-    let start = Instant::now();
-    let cpu0 = stats::cpu_seconds();
+    let (start, cpu0, pool, tiles) = begin(scene, opts)?;
     let (wx, wy, ww, wh) = scene.film.window();
-    let mut tiles = Vec::new();
-    for ty in (0..wh).step_by(TILE) {
-        for tx in (0..ww).step_by(TILE) {
-            tiles.push((tx, ty, TILE.min(ww - tx), TILE.min(wh - ty)));
-        }
-    }
     let film = Film::new(ww, wh, scene.film.filter);
     let done = AtomicUsize::new(0);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.threads)
-        .build()
-        .map_err(|e| Error::Other(format!("cannot start the thread pool: {e}")))?;
     let threads = pool.current_num_threads();
     let spp = opts.spp.max(1);
     let results: Vec<Option<TileResult>> = pool.install(|| {
@@ -153,21 +146,43 @@ pub fn render(
         total.avg_cut_size = cut_sum as f64 / total.shading_points as f64;
         total.frac_max_cut_hit = max_hits as f64 / total.shading_points as f64;
     }
+    let aovs = [
+        ("shadow_rays", shadow),
+        ("cut_size", cuts),
+        ("max_cut_hit", maxcut),
+    ];
+    Ok(finish(
+        (ww, wh),
+        &film.develop(),
+        aovs,
+        total,
+        (start, cpu0),
+    ))
+}
+
+/// The output image (RGB and the AOV channels) and the totals, with what is derived from
+/// the sums and the clocks filled in.
+fn finish<const N: usize>(
+    (ww, wh): (usize, usize),
+    rgb: &[Rgb],
+    aovs: [(&str, Vec<f32>); N],
+    mut total: RenderStats,
+    (start, cpu0): (Instant, f64),
+) -> RenderOutput {
     let unclamped = total.indirect_luminance + total.clamped_luminance;
     if unclamped > 0.0 {
         total.clamped_fraction = total.clamped_luminance / unclamped;
     }
-    let rgb = film.develop();
-    let mut image = Image::from_rgb(ww, wh, &rgb);
-    image.add_channel("shadow_rays", shadow);
-    image.add_channel("cut_size", cuts);
-    image.add_channel("max_cut_hit", maxcut);
+    let mut image = Image::from_rgb(ww, wh, rgb);
+    for (name, data) in aovs {
+        image.add_channel(name, data);
+    }
     total.wall_seconds = start.elapsed().as_secs_f64();
     total.cpu_seconds = stats::cpu_seconds() - cpu0;
-    Ok(RenderOutput {
+    RenderOutput {
         image,
         stats: total,
-    })
+    }
 }
 
 fn render_tile(
@@ -250,4 +265,159 @@ fn render_tile(
         cut_sum,
         max_hits,
     }
+}
+
+type Tile = (usize, usize, usize, usize);
+
+/// Start of a render: wall clock, CPU seconds, the thread pool and the window's tiles.
+fn begin(
+    scene: &Scene,
+    opts: &RenderOptions,
+) -> Result<(Instant, f64, rayon::ThreadPool, Vec<Tile>)> {
+    let (start, cpu0) = (Instant::now(), stats::cpu_seconds());
+    let (_, _, ww, wh) = scene.film.window();
+    Ok((start, cpu0, thread_pool(opts.threads)?, tiles(ww, wh)))
+}
+
+/// The window's tiles (x, y, width, height), row by row.
+fn tiles(ww: usize, wh: usize) -> Vec<Tile> {
+    let mut tiles = Vec::new();
+    for ty in (0..wh).step_by(TILE) {
+        for tx in (0..ww).step_by(TILE) {
+            tiles.push((tx, ty, TILE.min(ww - tx), TILE.min(wh - ty)));
+        }
+    }
+    tiles
+}
+
+fn thread_pool(threads: usize) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::Other(format!("cannot start the thread pool: {e}")))
+}
+
+/// One tile of a per-pixel render: values, AOVs and totals.
+struct PixelTile {
+    x0: usize,
+    y0: usize,
+    w: usize,
+    rgb: Vec<Rgb>,
+    shadow_rays: Vec<f32>,
+    cut_size: Vec<f32>,
+    max_cut: Vec<f32>,
+    gather_points: Vec<f32>,
+    stats: RenderStats,
+    mdlc: MdlcStats,
+}
+
+/// Renders the film window pixel by pixel with Multidimensional Lightcuts: each pixel's
+/// gather points, gather tree and product cut live only while that pixel is computed. The
+/// pixel value is Σ strength ⊙ radiance (the filter is applied through the gather points'
+/// strengths, not by splatting). AOVs per pixel: `shadow_rays`, `cut_size` (pair nodes),
+/// `max_cut_hit` (0/1), `gather_points`. Same seeding as [`render`]: per pixel, whatever the
+/// thread count.
+pub fn render_pixels(
+    scene: &Scene,
+    mdlc: &Mdlc,
+    opts: &RenderOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    cancel: &AtomicBool,
+) -> Result<RenderOutput> {
+    let (start, cpu0, pool, tiles) = begin(scene, opts)?;
+    let (wx, wy, ww, wh) = scene.film.window();
+    let done = AtomicUsize::new(0);
+    let threads = pool.current_num_threads();
+    let spp = opts.spp.max(1);
+    let seed_key = hash64(opts.seed);
+    let results: Vec<Option<PixelTile>> = pool.install(|| {
+        tiles
+            .par_iter()
+            .map(|&(tx, ty, tw, th)| {
+                if cancel.load(Ordering::Relaxed) {
+                    return None;
+                }
+                let mut t = PixelTile {
+                    x0: tx,
+                    y0: ty,
+                    w: tw,
+                    rgb: vec![Rgb::ZERO; tw * th],
+                    shadow_rays: vec![0.0; tw * th],
+                    cut_size: vec![0.0; tw * th],
+                    max_cut: vec![0.0; tw * th],
+                    gather_points: vec![0.0; tw * th],
+                    stats: RenderStats::default(),
+                    mdlc: MdlcStats::default(),
+                };
+                for y in 0..th {
+                    for x in 0..tw {
+                        let (fx, fy) = (wx + tx + x, wy + ty + y);
+                        let pixel_index = (fy * scene.film.width + fx) as u64;
+                        let mut rng = Rng::new(seed_key ^ hash64(pixel_index), pixel_index);
+                        let (mut value, ps) = mdlc.pixel(scene, fx, fy, spp, &mut rng);
+                        if !value.is_finite() {
+                            t.stats.nonfinite_samples += 1;
+                            value = Rgb::ZERO;
+                        }
+                        let i = y * tw + x;
+                        t.rgb[i] = value;
+                        t.shadow_rays[i] = ps.sample.shadow_rays as f32;
+                        t.cut_size[i] = ps.cut_size as f32;
+                        t.max_cut[i] = ps.max_cut_hit as u8 as f32;
+                        t.gather_points[i] = ps.gather_points as f32;
+                        t.stats.pixels += 1;
+                        t.stats.samples += spp as u64;
+                        t.stats.shadow_rays += ps.sample.shadow_rays;
+                        t.stats.shading_points += ps.gather_points;
+                        t.stats.max_cut_size = t.stats.max_cut_size.max(ps.cut_size);
+                        t.stats.indirect_luminance += ps.sample.indirect as f64;
+                        t.stats.clamped_luminance += ps.sample.clamped as f64;
+                        t.mdlc.add(&ps);
+                    }
+                }
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, tiles.len());
+                Some(t)
+            })
+            .collect()
+    });
+    let n = ww * wh;
+    let mut rgb = vec![Rgb::ZERO; n];
+    let mut aovs = [vec![0f32; n], vec![0f32; n], vec![0f32; n], vec![0f32; n]];
+    let mut total = RenderStats {
+        threads,
+        ..Default::default()
+    };
+    let mut m = MdlcStats::default();
+    for t in results.iter().flatten() {
+        let tile_aovs = [&t.shadow_rays, &t.cut_size, &t.max_cut, &t.gather_points];
+        for (j, v) in t.rgb.iter().enumerate() {
+            let i = (t.y0 + j / t.w) * ww + t.x0 + j % t.w;
+            rgb[i] = *v;
+            for (a, src) in aovs.iter_mut().zip(tile_aovs) {
+                a[i] = src[j];
+            }
+        }
+        let s = &t.stats;
+        total.pixels += s.pixels;
+        total.samples += s.samples;
+        total.shadow_rays += s.shadow_rays;
+        total.shading_points += s.shading_points;
+        total.max_cut_size = total.max_cut_size.max(s.max_cut_size);
+        total.nonfinite_samples += s.nonfinite_samples;
+        total.indirect_luminance += s.indirect_luminance;
+        total.clamped_luminance += s.clamped_luminance;
+        m.merge(&t.mdlc);
+    }
+    m.finish(total.pixels);
+    total.avg_cut_size = m.avg_cut_size;
+    total.frac_max_cut_hit = m.frac_max_cut_hit;
+    total.mdlc = Some(m);
+    let [shadow, cuts, maxcut, gathers] = aovs;
+    let aovs = [
+        ("shadow_rays", shadow),
+        ("cut_size", cuts),
+        ("max_cut_hit", maxcut),
+        ("gather_points", gathers),
+    ];
+    Ok(finish((ww, wh), &rgb, aovs, total, (start, cpu0)))
 }

@@ -6,5 +6,7 @@
 
 pub mod bounds;
 mod cut;
+pub mod product;
 
 pub use cut::{lightcut, CutOptions, CutResult, Representatives};
+pub use product::{product_cut, ProductOptions, ProductResult, RefineRule};

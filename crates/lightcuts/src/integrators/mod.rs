@@ -8,10 +8,12 @@
 pub mod brute;
 pub mod eye_path;
 pub mod lightcuts;
+pub mod mdlc;
 
 pub use brute::Brute;
 pub use eye_path::{trace_eye, EyeVertex, ShadingPoint};
 pub use lightcuts::Lightcuts;
+pub use mdlc::Mdlc;
 
 use crate::color::Rgb;
 use crate::math::sampling::Rng;

@@ -1,0 +1,461 @@
+//! The product-graph cut of Multidimensional Lightcuts (§5): one cut per pixel over pairs
+//! (gather node, light node). The graph is never built: a pair is refined by splitting either
+//! its gather node or its light node, from the roots (gather root, each light tree's root).
+//!
+//! Estimate of a pair: S_G ⊙ M·G·V(g_rep, l_rep) ⊙ I_L(t), t the gather representative's
+//! instant and l_rep the light node's representative for that instant (`rep_at`), so only
+//! same-instant pairs interact; one shadow ray, reused by the child pair that keeps both
+//! representatives. The gather representative is drawn per pair (∝ strength, by descending
+//! the gather tree): with one fixed per gather node, every light cluster paired with it
+//! would share its visibility, and a pixel across a shadow edge would carry that one point's
+//! error in hundreds of pairs at once (measured: 4.9% mean error against the exact pairs on a
+//! 1000-light room at 16 spp); drawn per pair, those errors are independent and average out. Bound: luminance of S_G ⊙ I_L ⊙ M_ub times G_ub over both clusters:
+//! distances from the origin to the Minkowski difference box L_box − G_box, the receivers'
+//! cosine over the gather cluster's normal cone against that box, the light's own cone.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::bounds::{clamped_oriented_bound, cos_bound, geometric_bound, to_local_box};
+use crate::bsdfs::Bsdf;
+use crate::color::Rgb;
+use crate::gather::tree::max_rgb;
+use crate::gather::{GatherNode, GatherTree};
+use crate::integrators::brute::{count_indirect, indirect_response, response};
+use crate::integrators::{SampleStats, ShadingPoint};
+use crate::lights::PointLights;
+use crate::lighttree::{LightNode, LightTree, LightTrees, LightType};
+use crate::math::sampling::Rng;
+use crate::math::{Bounds3, Vec3};
+use crate::scene::Scene;
+
+/// Which tree a pair is refined in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RefineRule {
+    /// The cluster that looks larger from the other: box diagonal over the distance between
+    /// the boxes, plus the angular spread of its normals (gather) or light normals (oriented
+    /// lights); directional lights: the spread of their directions. A gather node whose bound
+    /// uses the direction-free glossy maximum is split first (only that tightens it).
+    Angular,
+    /// Always the light side while it is not a leaf (the gather side only then): what a
+    /// per-gather-point lightcut would do, for comparison.
+    AlwaysLight,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct ProductOptions {
+    /// Refine while the largest pair bound exceeds this fraction of the pixel's total.
+    pub max_error: f32,
+    /// Most pair nodes in a cut.
+    pub max_cut: usize,
+    pub rule: RefineRule,
+}
+
+impl Default for ProductOptions {
+    fn default() -> Self {
+        ProductOptions {
+            max_error: 0.02,
+            max_cut: 1000,
+            rule: RefineRule::Angular,
+        }
+    }
+}
+
+/// Gather nodes with at most this many points bound their material point by point
+/// (`Bsdf::eval_bound` in each point's frame); larger ones use the node's cone and maxima.
+const POINTWISE_MATERIAL: u32 = 8;
+
+/// Upper bound on the receiver cosine max(0, n · ω) for normals n in the cone (axis,
+/// cos α) and directions ω in the box `dirs`: cos(max(0, θ_min − α)), θ_min the smallest
+/// angle between the axis and the box ([`cos_bound`]).
+fn receiver_cos(axis: Vec3, cos_alpha: f32, dirs: &Bounds3) -> f32 {
+    if cos_alpha <= -1.0 {
+        return 1.0;
+    }
+    let c = cos_bound(axis, dirs).clamp(-1.0, 1.0);
+    let ca = cos_alpha.min(1.0);
+    if c >= ca {
+        return 1.0;
+    }
+    let v = c * ca + (1.0 - c * c).max(0.0).sqrt() * (1.0 - ca * ca).max(0.0).sqrt();
+    (v + 1e-6).clamp(0.0, 1.0)
+}
+
+/// S_G ⊙ max_g M_ub,g over the gather node's points, for light directions in `dirs` (world
+/// vectors from gather points towards lights, not normalised). The maximum, not the
+/// strength-weighted sum: the estimate S_G · M(g_rep) must be within the bound too.
+fn material_bound(bsdfs: &[Bsdf], gt: &GatherTree, gn: &GatherNode, dirs: &Bounds3) -> Rgb {
+    if gn.count <= POINTWISE_MATERIAL {
+        let range = gn.start as usize..(gn.start + gn.count) as usize;
+        let m = gt.points[range].iter().fold(Rgb::ZERO, |acc, g| {
+            let local = to_local_box(&g.sp.frame, dirs);
+            max_rgb(
+                acc,
+                bsdfs[g.sp.bsdf].eval_bound(g.sp.uv, g.sp.to_view, &local),
+            )
+        });
+        return gn.strength * m;
+    }
+    let mut m = gn.glossy_max;
+    if !gn.diffuse_max.is_black() {
+        let c = receiver_cos(gn.normal_axis, gn.normal_cos, dirs);
+        m = max_rgb(m, gn.diffuse_max * c);
+    }
+    gn.strength * m
+}
+
+/// The box of vectors from a gather cluster to a light cluster (L_box − G_box); for
+/// directional lights, their box of directions.
+fn pair_directions(kind: LightType, gn: &GatherNode, ln: &LightNode) -> Bounds3 {
+    match kind {
+        LightType::Directional => ln.bounds,
+        _ if ln.bounds.is_empty() || gn.bounds.is_empty() => Bounds3::EMPTY,
+        _ => Bounds3 {
+            min: ln.bounds.min - gn.bounds.max,
+            max: ln.bounds.max - gn.bounds.min,
+        },
+    }
+}
+
+/// Upper bound (luminance) on Σ_g Σ_l S_g M G I_l over every gather point below `g` and
+/// every light below `l`, with visibility bounded by 1; 0 for a pair of leaves (exact).
+/// `min_dist2` is the VPL clamp ([`PointLights::indirect_min_dist2`]).
+pub fn pair_bound(
+    bsdfs: &[Bsdf],
+    min_dist2: f32,
+    gt: &GatherTree,
+    g: u32,
+    lt: &LightTree,
+    l: u32,
+) -> f32 {
+    let gn = &gt.nodes[g as usize];
+    let ln = &lt.nodes[l as usize];
+    if gn.is_leaf() && ln.is_leaf() {
+        return 0.0;
+    }
+    let kind = lt.kind;
+    let dirs = pair_directions(kind, gn, ln);
+    // The light-side bounds are written for one receiver x and a light box B (x − B, B − x):
+    // the difference box seen from the origin is the same over both clusters.
+    let g_ub = match kind {
+        LightType::Directional => 1.0,
+        _ => {
+            let diff = LightNode {
+                bounds: dirs,
+                ..*ln
+            };
+            match kind {
+                LightType::Indirect => clamped_oriented_bound(&diff, Vec3::ZERO, min_dist2),
+                _ => geometric_bound(kind, &diff, Vec3::ZERO),
+            }
+        }
+    };
+    if g_ub == 0.0 {
+        return 0.0;
+    }
+    // A gather cluster spanning several instants meets every instant's lights.
+    let intensity = if gn.time_min == gn.time_max {
+        lt.intensity_at(l, gn.time_min)
+    } else {
+        lt.intensity_max(l)
+    };
+    let b = (material_bound(bsdfs, gt, gn, &dirs) * intensity).luminance() * g_ub;
+    // Unbounded (boxes overlap, G_ub infinite): must be refined.
+    if b.is_nan() {
+        f32::INFINITY
+    } else {
+        b
+    }
+}
+
+/// Angle of a cone of half-angle cos⁻¹(c) (π for an unbounded one).
+fn cone_angle(c: f32) -> f32 {
+    c.clamp(-1.0, 1.0).acos()
+}
+
+/// True to refine the pair in the gather tree, false in the light tree (see [`RefineRule`]).
+fn refine_gather(rule: RefineRule, kind: LightType, gn: &GatherNode, ln: &LightNode) -> bool {
+    if gn.is_leaf() {
+        return false;
+    }
+    if ln.is_leaf() {
+        return true;
+    }
+    match rule {
+        RefineRule::AlwaysLight => false,
+        RefineRule::Angular => {
+            if gn.glossy && gn.count > POINTWISE_MATERIAL {
+                return true;
+            }
+            let normals = if gn.diffuse_max.is_black() {
+                0.0
+            } else {
+                cone_angle(gn.normal_cos)
+            };
+            if kind == LightType::Directional {
+                // Positions do not matter to distant light: normals against directions.
+                return normals > ln.bounds.diagonal().length();
+            }
+            let d = pair_directions(kind, gn, ln)
+                .distance_squared(Vec3::ZERO)
+                .sqrt();
+            let (dg, dl) = (gn.bounds.diagonal().length(), ln.bounds.diagonal().length());
+            if !(d > 0.0) {
+                return dg > dl;
+            }
+            let light_cone = if kind.is_oriented() {
+                cone_angle(ln.cone_cos)
+            } else {
+                0.0
+            };
+            dg / d + normals > dl / d + light_cone
+        }
+    }
+}
+
+/// M·G·V at unit intensity of light `index` at `sp`, and the VPL clamp ratio (1 otherwise).
+fn pair_response(
+    scene: &Scene,
+    lights: &PointLights,
+    sp: &ShadingPoint,
+    kind: LightType,
+    index: u32,
+    stats: &mut SampleStats,
+) -> (Rgb, f32) {
+    let i = index as usize;
+    match kind {
+        LightType::Omni => {
+            let l = &lights.omni[i];
+            (
+                response(scene, sp, l.geometry(sp.p), Some(l.position), stats),
+                1.0,
+            )
+        }
+        LightType::Oriented => {
+            let l = &lights.oriented[i];
+            (
+                response(scene, sp, l.geometry(sp.p), Some(l.position), stats),
+                1.0,
+            )
+        }
+        LightType::Directional => {
+            let l = &lights.directional[i];
+            (response(scene, sp, l.geometry(sp.p), None, stats), 1.0)
+        }
+        LightType::Indirect => indirect_response(
+            scene,
+            sp,
+            &lights.indirect[i],
+            lights.indirect_min_dist2,
+            stats,
+        ),
+    }
+}
+
+/// A pair node of the cut.
+#[derive(Clone, Copy, Debug)]
+struct Pair {
+    kind: LightType,
+    g: u32,
+    l: u32,
+    /// Representatives: gather point index and light index.
+    g_rep: u32,
+    l_rep: u32,
+    /// M·G·V of the representatives at unit intensity, and the VPL clamp ratio.
+    response: Rgb,
+    clamp_ratio: f32,
+    estimate: Rgb,
+    bound: f32,
+    live: bool,
+}
+
+/// Heap key of a pair: its bound's bits (ordered as the values, bounds being positive, +inf
+/// included), then the earlier pair first.
+fn heap_key(bound: f32, index: usize) -> (u32, Reverse<u32>) {
+    (bound.to_bits(), Reverse(index as u32))
+}
+
+/// What one pixel's product cut found.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ProductResult {
+    pub value: Rgb,
+    /// Pair nodes in the final cut.
+    pub size: usize,
+    /// Pair nodes whose estimate was computed (the final cut and every refined one).
+    pub evaluated: usize,
+    /// Sum of the final cut's pair bounds (luminance): |value − exact| ≤ this.
+    pub bound_sum: f32,
+    pub max_cut_hit: bool,
+}
+
+/// A gather point below `n` drawn ∝ strength (luminance), by descending the tree.
+fn draw_gather(gt: &GatherTree, mut n: u32, rng: &mut Rng) -> u32 {
+    loop {
+        let nd = &gt.nodes[n as usize];
+        if nd.is_leaf() {
+            return nd.start;
+        }
+        let (a, b) = (
+            &gt.nodes[nd.children as usize],
+            &gt.nodes[nd.children as usize + 1],
+        );
+        let (wa, wb) = (
+            a.strength.luminance().max(0.0),
+            b.strength.luminance().max(0.0),
+        );
+        let p_a = if wa + wb > 0.0 { wa / (wa + wb) } else { 0.5 };
+        n = nd.children + (rng.next_f32() >= p_a) as u32;
+    }
+}
+
+struct Cutter<'a> {
+    scene: &'a Scene,
+    lights: &'a PointLights,
+    trees: &'a LightTrees,
+    gt: &'a GatherTree,
+}
+
+impl Cutter<'_> {
+    /// A pair node's estimate and bound. The child pair holding both of the parent's
+    /// representatives keeps them and their response (no new shadow ray); the other draws a
+    /// gather representative of its own, so that sibling light clusters do not share one.
+    fn pair(
+        &self,
+        kind: LightType,
+        g: u32,
+        l: u32,
+        parent: Option<&Pair>,
+        rng: &mut Rng,
+        stats: &mut SampleStats,
+    ) -> Pair {
+        let lt = self.trees.get(kind);
+        let gn = &self.gt.nodes[g as usize];
+        let keeps = |p: &Pair| {
+            (gn.start..gn.start + gn.count).contains(&p.g_rep)
+                && lt.rep_at(l, self.gt.points[p.g_rep as usize].sp.time) == p.l_rep
+        };
+        let g_rep = match parent {
+            Some(p) if keeps(p) => p.g_rep,
+            _ => draw_gather(self.gt, g, rng),
+        };
+        let gp = &self.gt.points[g_rep as usize];
+        let t = gp.sp.time;
+        let l_rep = lt.rep_at(l, t);
+        let (response, clamp_ratio) = match parent {
+            Some(p) if p.g_rep == g_rep && p.l_rep == l_rep => (p.response, p.clamp_ratio),
+            _ => pair_response(self.scene, self.lights, &gp.sp, kind, l_rep, stats),
+        };
+        Pair {
+            kind,
+            g,
+            l,
+            g_rep,
+            l_rep,
+            response,
+            clamp_ratio,
+            estimate: gn.strength * response * lt.intensity_at(l, t),
+            bound: pair_bound(
+                &self.scene.bsdfs,
+                self.lights.indirect_min_dist2,
+                self.gt,
+                g,
+                lt,
+                l,
+            ),
+            live: true,
+        }
+    }
+}
+
+/// The product cut of one pixel over its gather tree `gt` and every light tree.
+pub fn product_cut(
+    scene: &Scene,
+    lights: &PointLights,
+    trees: &LightTrees,
+    gt: &GatherTree,
+    opts: &ProductOptions,
+    rng: &mut Rng,
+    stats: &mut SampleStats,
+) -> ProductResult {
+    let c = Cutter {
+        scene,
+        lights,
+        trees,
+        gt,
+    };
+    c.cut(opts, rng, stats).0
+}
+
+impl Cutter<'_> {
+    /// The cut, also returning every pair node it evaluated (`live` marks the final cut).
+    fn cut(
+        &self,
+        opts: &ProductOptions,
+        rng: &mut Rng,
+        stats: &mut SampleStats,
+    ) -> (ProductResult, Vec<Pair>) {
+        let (gt, trees) = (self.gt, self.trees);
+        let mut out = ProductResult::default();
+        if gt.nodes.is_empty() {
+            return (out, Vec::new());
+        }
+        let mut cut: Vec<Pair> = Vec::with_capacity(256);
+        let mut heap = BinaryHeap::with_capacity(256);
+        let mut total = Rgb::ZERO;
+        let push = |p: Pair, cut: &mut Vec<Pair>, heap: &mut BinaryHeap<_>| {
+            if p.bound > 0.0 {
+                heap.push(heap_key(p.bound, cut.len()));
+            }
+            cut.push(p);
+        };
+        for kind in LightType::ALL {
+            if trees.get(kind).root().is_none() {
+                continue;
+            }
+            let p = self.pair(kind, 0, 0, None, rng, stats);
+            total += p.estimate;
+            push(p, &mut cut, &mut heap);
+        }
+        let mut size = cut.len();
+        while let Some((bits, Reverse(idx))) = heap.pop() {
+            if f32::from_bits(bits) <= opts.max_error * total.luminance() {
+                break;
+            }
+            if size >= opts.max_cut {
+                out.max_cut_hit = true;
+                break;
+            }
+            let parent = cut[idx as usize];
+            let lt = trees.get(parent.kind);
+            let gn = &gt.nodes[parent.g as usize];
+            let ln = &lt.nodes[parent.l as usize];
+            let children = if refine_gather(opts.rule, parent.kind, gn, ln) {
+                [(gn.children, parent.l), (gn.children + 1, parent.l)]
+            } else {
+                [(parent.g, ln.children), (parent.g, ln.children + 1)]
+            };
+            total = total - parent.estimate;
+            for (g, l) in children {
+                let p = self.pair(parent.kind, g, l, Some(&parent), rng, stats);
+                total += p.estimate;
+                push(p, &mut cut, &mut heap);
+            }
+            cut[idx as usize].live = false;
+            size += 1;
+        }
+        // Re-sum the live pairs: the running total drifts with each subtraction.
+        for p in cut.iter().filter(|p| p.live) {
+            out.value += p.estimate;
+            out.bound_sum += p.bound;
+            if p.kind == LightType::Indirect {
+                count_indirect(stats, p.estimate, p.clamp_ratio);
+            }
+        }
+        out.size = size;
+        out.evaluated = cut.len();
+        (out, cut)
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,173 @@
+//! Tests of the product cut on real scenes: every pair node's error within its bound.
+use super::*;
+use crate::gather::gather_points;
+use crate::generate::{write_room_file, LightKind, RoomOptions};
+use crate::lighttree::BuildOptions;
+use crate::math::sampling::{hash64, Rng};
+
+/// A scene loaded at `size`, its point lights (`area_samples` per area budget) and trees.
+fn load(
+    path: &std::path::Path,
+    size: (usize, usize),
+    area_samples: usize,
+) -> (Scene, PointLights, LightTrees) {
+    let opts = crate::scene::LoadOptions {
+        width: Some(size.0),
+        height: Some(size.1),
+        ..Default::default()
+    };
+    let scene = crate::scene::load(path, &opts, &crate::Diagnostics::new(false)).unwrap();
+    let lights = crate::lights::from_scene(
+        &scene,
+        &crate::lights::LightOptions {
+            area_samples,
+            ..Default::default()
+        },
+    );
+    let diagonal = scene.bounds.diagonal().length();
+    let trees = LightTrees::build(&lights, &BuildOptions::agglomerative(diagonal));
+    (scene, lights, trees)
+}
+
+fn mixed_room(n: usize) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("lc-mdlc-{n}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("room.xml");
+    let opts = RoomOptions {
+        lights: n,
+        kind: LightKind::Mixed,
+        ..Default::default()
+    };
+    write_room_file(&path, &opts).unwrap();
+    path
+}
+
+/// Exact Σ over the gather points below `g` and the lights below `l` of S_g M G V I_l.
+fn exact(c: &Cutter, kind: LightType, g: u32, l: u32) -> Rgb {
+    let lt = c.trees.get(kind);
+    let gn = &c.gt.nodes[g as usize];
+    let mut leaves = vec![];
+    let mut stack = vec![l];
+    while let Some(k) = stack.pop() {
+        let n = &lt.nodes[k as usize];
+        if n.is_leaf() {
+            leaves.push(k);
+        } else {
+            stack.extend([n.children, n.children + 1]);
+        }
+    }
+    let mut sum = Rgb::ZERO;
+    for gp in &c.gt.points[gn.start as usize..(gn.start + gn.count) as usize] {
+        for &k in &leaves {
+            let mut st = SampleStats::default();
+            let rep = lt.rep_at(k, gp.sp.time);
+            let (r, _) = pair_response(c.scene, c.lights, &gp.sp, kind, rep, &mut st);
+            sum += gp.strength * r * lt.intensity_at(k, gp.sp.time);
+        }
+    }
+    sum
+}
+
+/// Runs `f` on pixel (fx, fy)'s cut (16 gather points, default options, the renderer's
+/// per-pixel seed): the cutter and every pair evaluated.
+fn with_pixel_cut(
+    (scene, lights, trees): &(Scene, PointLights, LightTrees),
+    (fx, fy): (usize, usize),
+    f: impl FnOnce(&Cutter, &ProductResult, &[Pair]),
+) {
+    let pixel = (fy * scene.film.width + fx) as u64;
+    let mut rng = Rng::new(hash64(0) ^ hash64(pixel), pixel);
+    let gather = gather_points(scene, fx, fy, 16, &mut rng);
+    let gt = GatherTree::build(
+        gather.points,
+        &scene.bsdfs,
+        scene.bounds.diagonal().length(),
+    );
+    let c = Cutter {
+        scene,
+        lights,
+        trees,
+        gt: &gt,
+    };
+    let mut st = SampleStats::default();
+    let (res, pairs) = c.cut(&ProductOptions::default(), &mut rng, &mut st);
+    f(&c, &res, &pairs);
+}
+
+#[test]
+fn every_pair_error_is_within_its_bound() {
+    let scene = load(&mixed_room(300), (48, 36), 512);
+    let mut checked = 0;
+    for k in 0..40usize {
+        let px = ((k * 7) % 48, (k * 11) % 36);
+        with_pixel_cut(&scene, px, |c, _, pairs| {
+            for p in pairs {
+                let ex = exact(c, p.kind, p.g, p.l).luminance();
+                // Visibility ≤ 1 and M·G·I ≤ the bound for both the estimate and the truth.
+                let err = (p.estimate.luminance() - ex).abs();
+                assert!(
+                    err <= p.bound * (1.0 + 1e-4) + 1e-9,
+                    "pixel {px:?} {:?} g {} ({} pts) l {}: estimate {} exact {ex} bound {}",
+                    p.kind,
+                    p.g,
+                    c.gt.nodes[p.g as usize].count,
+                    p.l,
+                    p.estimate.luminance(),
+                    p.bound
+                );
+                checked += 1;
+            }
+        });
+    }
+    assert!(checked > 1000, "{checked}");
+}
+
+/// Where a pixel's error comes from (by hand: `MDLC_DIAG=scene.xml,x,y cargo test --release
+/// -p lightcuts --lib mdlc_pixel_diagnostics -- --ignored --nocapture`; 48×36, 1024 area
+/// samples): the final cut's pairs by |error|.
+#[test]
+#[ignore]
+fn mdlc_pixel_diagnostics() {
+    let arg = std::env::var("MDLC_DIAG").unwrap_or_default();
+    let parts: Vec<&str> = arg.split(',').collect();
+    let Some(path) = parts.first().filter(|p| !p.is_empty()) else {
+        println!("set MDLC_DIAG=scene.xml,x,y");
+        return;
+    };
+    let px = (parts[1].parse().unwrap(), parts[2].parse().unwrap());
+    let scene = load(std::path::Path::new(path), (48, 36), 1024);
+    with_pixel_cut(&scene, px, |c, res, pairs| {
+        let mut rows: Vec<(f32, &Pair)> = pairs
+            .iter()
+            .filter(|p| p.live)
+            .map(|p| {
+                (
+                    p.estimate.luminance() - exact(c, p.kind, p.g, p.l).luminance(),
+                    p,
+                )
+            })
+            .collect();
+        let err: f32 = rows.iter().map(|r| r.0).sum();
+        println!(
+            "estimate {} error {err} bound_sum {} size {}",
+            res.value.luminance(),
+            res.bound_sum,
+            res.size
+        );
+        for (i, g) in c.gt.points.iter().enumerate() {
+            println!(
+                "point {i}: p {:?} n {:?} bsdf {}",
+                g.sp.p, g.sp.frame.n, g.sp.bsdf
+            );
+        }
+        rows.sort_by(|a, b| b.0.abs().total_cmp(&a.0.abs()));
+        for (d, p) in rows.iter().take(25) {
+            let n = c.gt.nodes[p.g as usize].count;
+            let m = c.trees.get(p.kind).nodes[p.l as usize].count;
+            println!(
+                "{:?} g {} ({n} pts, rep {}) l {} ({m} lights): est {:.3e} err {d:+.3e} bound {:.3e}",
+                p.kind, p.g, p.g_rep, p.l, p.estimate.luminance(), p.bound
+            );
+        }
+    });
+}

@@ -1,0 +1,236 @@
+//! The gather tree of one pixel: a binary tree over its gather points, split top-down at the
+//! middle of the widest dimension of (position, c · normal), c the scene diagonal — the light
+//! tree's metric α² + c²(1 − cos β)² for gather clusters, where a few hundred points make a
+//! simple top-down build good enough and cheap. Each node keeps what the pair bounds of
+//! `cuts::product` need: summed strength, box, the cone of normals of its diffuse points and
+//! their largest albedo/π, the largest material value of its other points over all
+//! directions, and the instants present. Representatives are drawn per pair by the cut
+//! (∝ strength, descending the tree; see `cuts::product`).
+
+use std::f32::consts::FRAC_1_PI;
+
+use super::GatherPoint;
+use crate::bsdfs::Bsdf;
+use crate::color::Rgb;
+use crate::lighttree::LEAF;
+use crate::math::{Bounds3, Vec2, Vec3};
+
+/// One node; children of an interior node are adjacent (`nodes[children]`, `+ 1`) and its
+/// points are `points[start .. start + count]` of the tree's (reordered) point list.
+#[derive(Clone, Copy, Debug)]
+pub struct GatherNode {
+    pub bounds: Bounds3,
+    /// Σ strength of the points below.
+    pub strength: Rgb,
+    /// Cone (unit axis, cos half-angle; -1 = unbounded) holding the normals that the diffuse
+    /// points' cosine is taken about (flipped for the back of a `twosided`).
+    pub normal_axis: Vec3,
+    pub normal_cos: f32,
+    /// Largest albedo/π over the diffuse points: M ≤ this × max(0, cos) there.
+    pub diffuse_max: Rgb,
+    /// Largest M over every direction for the other (glossy) points.
+    pub glossy_max: Rgb,
+    /// True when some point below is not diffuse.
+    pub glossy: bool,
+    /// Smallest and largest time instant below.
+    pub time_min: u32,
+    pub time_max: u32,
+    pub children: u32,
+    pub start: u32,
+    pub count: u32,
+}
+
+impl GatherNode {
+    pub fn is_leaf(&self) -> bool {
+        self.children == LEAF
+    }
+}
+
+pub struct GatherTree {
+    /// The pixel's gather points, in tree order.
+    pub points: Vec<GatherPoint>,
+    /// `nodes[0]` is the root; empty without gather points.
+    pub nodes: Vec<GatherNode>,
+}
+
+/// Where a diffuse point's M is bounded by k · max(0, n · ω): (k = albedo/π, n), or `None`
+/// for a point whose BSDF is not (two-sided) diffuse. Follows `Diffuse::eval` (zero when the
+/// viewer is below) and `TwoSided::eval` (mirrors both directions).
+fn diffuse_form(bsdf: &Bsdf, uv: Vec2, to_view_z: f32, n: Vec3) -> Option<(Rgb, Vec3)> {
+    match bsdf {
+        Bsdf::Diffuse(d) if to_view_z > 0.0 => Some((d.reflectance.eval(uv) * FRAC_1_PI, n)),
+        Bsdf::Diffuse(_) => Some((Rgb::ZERO, n)),
+        Bsdf::TwoSided(t) if to_view_z > 0.0 => diffuse_form(&t.front, uv, to_view_z, n),
+        Bsdf::TwoSided(t) if to_view_z < 0.0 => diffuse_form(&t.back, uv, -to_view_z, -n),
+        _ => None,
+    }
+}
+
+/// Componentwise max.
+pub(crate) fn max_rgb(a: Rgb, b: Rgb) -> Rgb {
+    Rgb::new(a.r().max(b.r()), a.g().max(b.g()), a.b().max(b.b()))
+}
+
+/// Every direction: the material bound over it is the BSDF's largest value.
+const ALL_DIRECTIONS: Bounds3 = Bounds3 {
+    min: Vec3::splat(-1.0),
+    max: Vec3::splat(1.0),
+};
+
+impl GatherTree {
+    /// Builds the tree; `scale` is the weight of normals against positions (the scene
+    /// diagonal).
+    pub fn build(points: Vec<GatherPoint>, bsdfs: &[Bsdf], scale: f32) -> Self {
+        let mut tree = GatherTree {
+            points,
+            nodes: Vec::new(),
+        };
+        let n = tree.points.len();
+        if n == 0 {
+            return tree;
+        }
+        let scale = if scale.is_finite() && scale > 0.0 {
+            scale
+        } else {
+            1.0
+        };
+        // Per point: the material data the node bounds are made of.
+        let forms: Vec<(Option<(Rgb, Vec3)>, Rgb)> = tree
+            .points
+            .iter()
+            .map(|g| {
+                let bsdf = &bsdfs[g.sp.bsdf];
+                match diffuse_form(bsdf, g.sp.uv, g.sp.to_view.z, g.sp.frame.n) {
+                    Some(f) => (Some(f), Rgb::ZERO),
+                    None => (
+                        None,
+                        bsdf.eval_bound(g.sp.uv, g.sp.to_view, &ALL_DIRECTIONS),
+                    ),
+                }
+            })
+            .collect();
+        let mut order: Vec<u32> = (0..n as u32).collect();
+        tree.nodes.push(tree.leaf_placeholder());
+        // (node, start, count) still to split.
+        let mut stack = vec![(0usize, 0usize, n)];
+        while let Some((node, start, count)) = stack.pop() {
+            let idx = &mut order[start..start + count];
+            if count > 1 {
+                let key = |i: u32, axis: usize| {
+                    let sp = &tree.points[i as usize].sp;
+                    if axis < 3 {
+                        sp.p[axis]
+                    } else {
+                        sp.frame.n[axis - 3] * scale
+                    }
+                };
+                let (axis, lo, hi) = (0..6)
+                    .map(|a| {
+                        let (lo, hi) = idx.iter().fold((f32::MAX, f32::MIN), |(lo, hi), &i| {
+                            let k = key(i, a);
+                            (lo.min(k), hi.max(k))
+                        });
+                        (a, lo, hi)
+                    })
+                    .fold(
+                        (0, 0.0, -1.0f32),
+                        |b, c| if c.2 - c.1 > b.2 - b.1 { c } else { b },
+                    );
+                idx.sort_unstable_by(|&a, &b| key(a, axis).total_cmp(&key(b, axis)));
+                // At the middle of the widest extent, not the median: a few points on another
+                // surface (an edge pixel) get a cluster of their own instead of joining, and
+                // representing, the others. The median where that would leave a side empty.
+                let mid = 0.5 * (lo + hi);
+                let mut half = idx.partition_point(|&i| key(i, axis) < mid);
+                if half == 0 || half == count {
+                    half = count / 2;
+                }
+                let c = tree.nodes.len();
+                tree.nodes.push(tree.leaf_placeholder());
+                tree.nodes.push(tree.leaf_placeholder());
+                tree.nodes[node].children = c as u32;
+                stack.push((c, start, half));
+                stack.push((c + 1, start + half, count - half));
+            }
+            tree.nodes[node].start = start as u32;
+            tree.nodes[node].count = count as u32;
+        }
+        // Points in tree order, so that every node's points are contiguous.
+        let points: Vec<GatherPoint> = order.iter().map(|&i| tree.points[i as usize]).collect();
+        let forms: Vec<_> = order.iter().map(|&i| forms[i as usize]).collect();
+        tree.points = points;
+        // Children come after their parent: fill bottom-up.
+        for k in (0..tree.nodes.len()).rev() {
+            let nd = tree.nodes[k];
+            let range = nd.start as usize..(nd.start + nd.count) as usize;
+            let mut out = tree.summary(range.clone(), &forms[range]);
+            out.children = nd.children;
+            out.start = nd.start;
+            out.count = nd.count;
+            tree.nodes[k] = out;
+        }
+        tree
+    }
+
+    fn leaf_placeholder(&self) -> GatherNode {
+        GatherNode {
+            bounds: Bounds3::EMPTY,
+            strength: Rgb::ZERO,
+            normal_axis: Vec3::Z,
+            normal_cos: 1.0,
+            diffuse_max: Rgb::ZERO,
+            glossy_max: Rgb::ZERO,
+            glossy: false,
+            time_min: 0,
+            time_max: 0,
+            children: LEAF,
+            start: 0,
+            count: 0,
+        }
+    }
+
+    /// A node's summary over its points (computed directly: N is a few hundred).
+    fn summary(
+        &self,
+        range: std::ops::Range<usize>,
+        forms: &[(Option<(Rgb, Vec3)>, Rgb)],
+    ) -> GatherNode {
+        let pts = &self.points[range];
+        let mut nd = self.leaf_placeholder();
+        nd.time_min = u32::MAX;
+        let mut normal_sum = Vec3::ZERO;
+        let mut first_normal = None;
+        for (g, (form, glossy)) in pts.iter().zip(forms) {
+            nd.bounds = nd.bounds.union_point(g.sp.p);
+            nd.strength += g.strength;
+            nd.time_min = nd.time_min.min(g.sp.time);
+            nd.time_max = nd.time_max.max(g.sp.time);
+            match form {
+                Some((k, n)) => {
+                    nd.diffuse_max = max_rgb(nd.diffuse_max, *k);
+                    normal_sum += *n;
+                    first_normal.get_or_insert(*n);
+                }
+                None => {
+                    nd.glossy = true;
+                    nd.glossy_max = max_rgb(nd.glossy_max, *glossy);
+                }
+            }
+        }
+        if let Some(n0) = first_normal {
+            let axis = normal_sum.try_normalize().unwrap_or(n0);
+            let c = forms
+                .iter()
+                .filter_map(|f| f.0.map(|(_, n)| axis.dot(n)))
+                .fold(1.0f32, f32::min);
+            nd.normal_axis = axis;
+            // Rounding margin: the cone must hold every normal.
+            nd.normal_cos = if c < -0.999 {
+                -1.0
+            } else {
+                (c - 1e-6).max(-1.0)
+            };
+        }
+        nd
+    }
+}
