@@ -173,7 +173,8 @@ struct RenderArgs {
     representatives: RepKind,
     /// Lightcuts, fixed representatives: a cluster's unshadowed light is estimated from the
     /// representatives of its nodes this many levels down (up to 2^N of them, no extra shadow
-    /// rays); 0 = its representative alone (Lightcuts 2005).
+    /// rays); 0 = its representative alone (Lightcuts 2005). mdlc: the final pairs, on both
+    /// sides, at most 2.
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(0..=4))]
     estimate_depth: u8,
     /// Lightcuts: where a cut stops at --max-cut (in shadow), its clusters are estimated from
@@ -350,6 +351,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
                 RefineKind::Angular => RefineRule::Angular,
                 RefineKind::AlwaysLight => RefineRule::AlwaysLight,
             },
+            estimate_depth: a.estimate_depth,
         },
         exact: matches!(a.integrator, IntegratorKind::MdlcBrute),
     };

@@ -21,12 +21,12 @@ use crate::bsdfs::Bsdf;
 use crate::color::Rgb;
 use crate::gather::tree::max_rgb;
 use crate::gather::{GatherNode, GatherTree};
-use crate::integrators::brute::{count_indirect, indirect_response, response};
+use crate::integrators::brute::{count_indirect, unshadowed, visible};
 use crate::integrators::{SampleStats, ShadingPoint};
-use crate::lights::PointLights;
+use crate::lights::{clamped_geometry, PointLights};
 use crate::lighttree::{LightNode, LightTree, LightTrees, LightType};
 use crate::math::sampling::Rng;
-use crate::math::{Bounds3, Vec3};
+use crate::math::{Bounds3, Ray, Vec3};
 use crate::scene::Scene;
 
 /// Which tree a pair is refined in.
@@ -49,6 +49,9 @@ pub struct ProductOptions {
     /// Most pair nodes in a cut.
     pub max_cut: usize,
     pub rule: RefineRule,
+    /// Levels below each final pair, on both sides, whose unshadowed light estimates it
+    /// (0: the pair's representatives alone, as in the 2006 paper); see `Cutter::smoothed`.
+    pub estimate_depth: u8,
 }
 
 impl Default for ProductOptions {
@@ -57,6 +60,7 @@ impl Default for ProductOptions {
             max_error: 0.02,
             max_cut: 1000,
             rule: RefineRule::Angular,
+            estimate_depth: 2,
         }
     }
 }
@@ -213,7 +217,40 @@ fn refine_gather(rule: RefineRule, kind: LightType, gn: &GatherNode, ln: &LightN
     }
 }
 
-/// M·G·V at unit intensity of light `index` at `sp`, and the VPL clamp ratio (1 otherwise).
+/// M·G at unit intensity of light `index` at `sp` without its shadow ray, the ray that
+/// would test it, and the VPL clamp ratio (unclamped / clamped G; 1 otherwise); `None` where
+/// M·G is zero.
+fn pair_unshadowed(
+    scene: &Scene,
+    lights: &PointLights,
+    sp: &ShadingPoint,
+    kind: LightType,
+    index: u32,
+) -> Option<(Rgb, (Ray, f32), f32)> {
+    let i = index as usize;
+    let (geom, pos, ratio) = match kind {
+        LightType::Omni => (
+            lights.omni[i].geometry(sp.p),
+            Some(lights.omni[i].position),
+            1.0,
+        ),
+        LightType::Oriented => {
+            let l = &lights.oriented[i];
+            (l.geometry(sp.p), Some(l.position), 1.0)
+        }
+        LightType::Directional => (lights.directional[i].geometry(sp.p), None, 1.0),
+        LightType::Indirect => {
+            let l = &lights.indirect[i];
+            let (g, unclamped) = clamped_geometry(l, sp.p, lights.indirect_min_dist2)?;
+            (Some(g), Some(l.position), unclamped / g.g)
+        }
+    };
+    let (mg, ray) = unshadowed(scene, sp, geom, pos)?;
+    Some((mg, ray, ratio))
+}
+
+/// [`pair_unshadowed`] with its shadow ray cast: (M·G·V, clamp ratio, what the ray found;
+/// `None` where no ray was needed).
 fn pair_response(
     scene: &Scene,
     lights: &PointLights,
@@ -221,35 +258,39 @@ fn pair_response(
     kind: LightType,
     index: u32,
     stats: &mut SampleStats,
-) -> (Rgb, f32) {
-    let i = index as usize;
-    match kind {
-        LightType::Omni => {
-            let l = &lights.omni[i];
-            (
-                response(scene, sp, l.geometry(sp.p), Some(l.position), stats),
-                1.0,
-            )
+) -> (Rgb, f32, Option<f32>) {
+    match pair_unshadowed(scene, lights, sp, kind, index) {
+        Some((mg, ray, ratio)) => {
+            let v = visible(scene, sp, ray, stats);
+            (mg * v, ratio, Some(v))
         }
-        LightType::Oriented => {
-            let l = &lights.oriented[i];
-            (
-                response(scene, sp, l.geometry(sp.p), Some(l.position), stats),
-                1.0,
-            )
-        }
-        LightType::Directional => {
-            let l = &lights.directional[i];
-            (response(scene, sp, l.geometry(sp.p), None, stats), 1.0)
-        }
-        LightType::Indirect => indirect_response(
-            scene,
-            sp,
-            &lights.indirect[i],
-            lights.indirect_min_dist2,
-            stats,
-        ),
+        None => (Rgb::ZERO, 1.0, None),
     }
+}
+
+/// The nodes `depth` (≤ 2) levels below `node` (a leaf met earlier stands for itself), for
+/// either tree: `children(n)` is the first child of an interior node.
+fn nodes_below(node: u32, depth: u8, children: impl Fn(u32) -> Option<u32>) -> ([u32; 4], usize) {
+    let (mut subs, mut n) = ([node; 4], 1);
+    for _ in 0..depth.min(2) {
+        let mut next = [0u32; 4];
+        let mut m = 0;
+        for &s in &subs[..n] {
+            match children(s) {
+                Some(c) => {
+                    next[m] = c;
+                    next[m + 1] = c + 1;
+                    m += 2;
+                }
+                None => {
+                    next[m] = s;
+                    m += 1;
+                }
+            }
+        }
+        (subs, n) = (next, m);
+    }
+    (subs, n)
 }
 
 /// A pair node of the cut.
@@ -261,9 +302,11 @@ struct Pair {
     /// Representatives: gather point index and light index.
     g_rep: u32,
     l_rep: u32,
-    /// M·G·V of the representatives at unit intensity, and the VPL clamp ratio.
+    /// M·G·V of the representatives at unit intensity, the VPL clamp ratio, and what their
+    /// shadow ray found (`None`: M·G was zero, no ray).
     response: Rgb,
     clamp_ratio: f32,
+    vis: Option<f32>,
     estimate: Rgb,
     bound: f32,
     live: bool,
@@ -341,8 +384,8 @@ impl Cutter<'_> {
         let gp = &self.gt.points[g_rep as usize];
         let t = gp.sp.time;
         let l_rep = lt.rep_at(l, t);
-        let (response, clamp_ratio) = match parent {
-            Some(p) if p.g_rep == g_rep && p.l_rep == l_rep => (p.response, p.clamp_ratio),
+        let (response, clamp_ratio, vis) = match parent {
+            Some(p) if p.g_rep == g_rep && p.l_rep == l_rep => (p.response, p.clamp_ratio, p.vis),
             _ => pair_response(self.scene, self.lights, &gp.sp, kind, l_rep, stats),
         };
         Pair {
@@ -353,6 +396,7 @@ impl Cutter<'_> {
             l_rep,
             response,
             clamp_ratio,
+            vis,
             estimate: gn.strength * response * lt.intensity_at(l, t),
             bound: pair_bound(
                 &self.scene.bsdfs,
@@ -387,6 +431,60 @@ pub fn product_cut(
 }
 
 impl Cutter<'_> {
+    /// The final estimate of a pair of the cut: the visibility its representatives' shadow
+    /// ray found times the unshadowed S·M·G·I summed over the (gather, light) node pairs
+    /// `depth` levels below it on each side (up to 4 × 4), each with its own representatives
+    /// (the pair's own where they lie below). The single pair representative leaves the
+    /// cosine, distance and material variation across both clusters to one point pair; these
+    /// M·G evaluations (no rays) average it. Each term is at most its share of the pair's
+    /// bound, so the estimate stays within [0, bound]. Where the pair's representatives got no
+    /// ray (M·G zero), the brightest term gets one.
+    fn smoothed(&self, p: &Pair, depth: u8, rng: &mut Rng, stats: &mut SampleStats) -> Rgb {
+        let lt = self.trees.get(p.kind);
+        let gt = self.gt;
+        let g_children = |n: u32| {
+            let nd = &gt.nodes[n as usize];
+            (!nd.is_leaf()).then_some(nd.children)
+        };
+        let l_children = |n: u32| {
+            let nd = &lt.nodes[n as usize];
+            (!nd.is_leaf()).then_some(nd.children)
+        };
+        let (gs, ng) = nodes_below(p.g, depth, g_children);
+        let (ls, nl) = nodes_below(p.l, depth, l_children);
+        let mut total = Rgb::ZERO;
+        for &g in &gs[..ng] {
+            let mut sum = Rgb::ZERO;
+            let (mut best, mut best_ray) = (0.0f32, None);
+            let gn = &gt.nodes[g as usize];
+            let g_rep = if (gn.start..gn.start + gn.count).contains(&p.g_rep) {
+                p.g_rep
+            } else {
+                draw_gather(gt, g, rng)
+            };
+            let sp = &gt.points[g_rep as usize].sp;
+            for &l in &ls[..nl] {
+                let Some((mg, ray, _)) =
+                    pair_unshadowed(self.scene, self.lights, sp, p.kind, lt.rep_at(l, sp.time))
+                else {
+                    continue;
+                };
+                let v = gn.strength * mg * lt.intensity_at(l, sp.time);
+                sum += v;
+                if v.luminance() > best {
+                    (best, best_ray) = (v.luminance(), Some(ray));
+                }
+            }
+            let seen = match (p.vis, best_ray) {
+                (Some(v), _) if g_rep == p.g_rep => v,
+                (_, Some(ray)) => visible(self.scene, sp, ray, stats),
+                _ => 0.0,
+            };
+            total += sum * seen;
+        }
+        total
+    }
+
     /// The cut, also returning every pair node it evaluated (`live` marks the final cut).
     fn cut(
         &self,
@@ -442,6 +540,13 @@ impl Cutter<'_> {
             }
             cut[idx as usize].live = false;
             size += 1;
+        }
+        if opts.estimate_depth > 0 {
+            for k in 0..cut.len() {
+                if cut[k].live && cut[k].bound > 0.0 {
+                    cut[k].estimate = self.smoothed(&cut[k], opts.estimate_depth, rng, stats);
+                }
+            }
         }
         // Re-sum the live pairs: the running total drifts with each subtraction.
         for p in cut.iter().filter(|p| p.live) {
