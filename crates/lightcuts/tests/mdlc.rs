@@ -1,0 +1,189 @@
+//! Multidimensional Lightcuts against the exact sum over all of its gather–light pairs (the
+//! same gather points, `mdlc-brute`), with anti-aliasing (a tent filter wider than the pixel,
+//! many samples) and depth of field (`thinlens`), and against Mitsuba 3 on the DoF scene.
+
+mod common;
+
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+use lightcuts::cuts::{ProductOptions, RefineRule};
+use lightcuts::film::{self, CompareStats, Image, RFilter};
+use lightcuts::generate::{write_room_file, LightKind, RoomOptions};
+use lightcuts::integrators::Mdlc;
+use lightcuts::lights::{self, LightOptions, PointLights};
+use lightcuts::lighttree::{BuildOptions, LightTrees};
+use lightcuts::render::{self, RenderOptions, RenderStats};
+use lightcuts::scene::{self, LoadOptions, Scene};
+use lightcuts::Diagnostics;
+
+fn load(path: &Path, opts: &LoadOptions, area_samples: usize) -> (Scene, PointLights, LightTrees) {
+    let scene = scene::load(path, opts, &Diagnostics::new(false)).unwrap_or_else(|e| panic!("{e}"));
+    let lights = lights::from_scene(
+        &scene,
+        &LightOptions {
+            area_samples,
+            ..Default::default()
+        },
+    );
+    let trees = LightTrees::build(
+        &lights,
+        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
+    );
+    (scene, lights, trees)
+}
+
+fn render_mdlc(
+    (scene, lights, trees): &(Scene, PointLights, LightTrees),
+    spp: u32,
+    options: ProductOptions,
+    exact: bool,
+) -> (Image, RenderStats) {
+    let mdlc = Mdlc {
+        lights,
+        trees,
+        options,
+        exact,
+    };
+    let opts = RenderOptions {
+        spp,
+        seed: 3,
+        threads: 0,
+    };
+    let out = render::render_pixels(scene, &mdlc, &opts, &|_, _| {}, &AtomicBool::new(false))
+        .unwrap_or_else(|e| panic!("{e}"));
+    (out.image, out.stats)
+}
+
+fn compare(test: &Image, reference: &Image) -> CompareStats {
+    film::compare_images(test, reference).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The generated mixed room (point, spot, area lights and a sun; a glossy plastic and a rough
+/// metal among its materials), 64×48 with a tent filter, a 24×18 crop.
+fn mixed_room() -> (Scene, PointLights, LightTrees) {
+    let dir = std::env::temp_dir().join(format!("lightcuts-mdlc-room-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("room.xml");
+    let room = RoomOptions {
+        lights: 200,
+        kind: LightKind::Mixed,
+        ..Default::default()
+    };
+    write_room_file(&path, &room).unwrap();
+    let opts = LoadOptions {
+        width: Some(64),
+        height: Some(48),
+        filter: Some(RFilter::Tent { radius: 1.0 }),
+        crop: Some((18, 12, 24, 18)),
+        ..Default::default()
+    };
+    load(&path, &opts, 256)
+}
+
+/// The bundled depth-of-field scene (thinlens), at its own 96×64 or smaller.
+fn dof_scene(size: Option<(usize, usize)>) -> (Scene, PointLights, LightTrees) {
+    let path = common::repo_root().join("scenes/dof-spheres/scene.xml");
+    let opts = LoadOptions {
+        width: size.map(|s| s.0),
+        height: size.map(|s| s.1),
+        ..Default::default()
+    };
+    load(&path, &opts, 512)
+}
+
+fn strict() -> ProductOptions {
+    ProductOptions {
+        max_error: 0.01,
+        ..Default::default()
+    }
+}
+
+/// Checks mdlc at the default 2% (mean error) and at 1% (mean and share over 2%) against the
+/// exact pairs; returns the stats of the default render.
+fn check_against_exact(s: &(Scene, PointLights, LightTrees), spp: u32, what: &str) -> RenderStats {
+    let (exact, exact_stats) = render_mdlc(s, spp, ProductOptions::default(), true);
+    let (cut, stats) = render_mdlc(s, spp, ProductOptions::default(), false);
+    let c = compare(&cut, &exact);
+    let (cut1, _) = render_mdlc(s, spp, strict(), false);
+    let c1 = compare(&cut1, &exact);
+    let m = stats.mdlc.clone().unwrap();
+    eprintln!(
+        "{what}: 2%: mean {:.4} over-2% {:.4}; 1%: mean {:.4} over-2% {:.4}; gather points/px {:.1}, \
+         pairs/px {:.0}, cut {:.1}, evaluated {:.2e}; cpu s mdlc {:.2} exact {:.2}",
+        c.mean_rel_error,
+        c.frac_over_2pct,
+        c1.mean_rel_error,
+        c1.frac_over_2pct,
+        m.gather_points_per_pixel,
+        m.pairs_per_pixel,
+        m.avg_cut_size,
+        m.fraction_pairs_evaluated,
+        stats.cpu_seconds,
+        exact_stats.cpu_seconds
+    );
+    assert!(c.mean_rel_error <= 0.01, "{what} at 2%: {c:?}");
+    assert!(
+        c1.mean_rel_error <= 0.01 && c1.frac_over_2pct <= 0.01,
+        "{what} at 1%: {c1:?}"
+    );
+    // The cut evaluates a small share of the pairs.
+    assert!(m.fraction_pairs_evaluated < 0.05, "{m:?}");
+    stats
+}
+
+#[test]
+fn mdlc_matches_exact_pairs_with_antialiasing() {
+    let s = mixed_room();
+    let stats = check_against_exact(&s, 64, "mixed room, tent filter, 64 spp");
+    let m = stats.mdlc.unwrap();
+    // Every eye sample hits something inside the room.
+    assert!(m.gather_points_per_pixel > 63.0, "{m:?}");
+}
+
+#[test]
+fn mdlc_matches_exact_pairs_with_depth_of_field() {
+    let s = dof_scene(Some((48, 32)));
+    check_against_exact(&s, 32, "dof-spheres 48×32, 32 spp");
+}
+
+/// The angular rule (refine the cluster that looks larger from the other) against always
+/// refining the light tree: fewer pair nodes for the same threshold, same accuracy class.
+#[test]
+fn refinement_rule_shrinks_the_cut() {
+    for (s, spp, what) in [
+        (mixed_room(), 32, "mixed room"),
+        (dof_scene(Some((48, 32))), 32, "dof-spheres"),
+    ] {
+        let (_, angular) = render_mdlc(&s, spp, ProductOptions::default(), false);
+        let light_first = ProductOptions {
+            rule: RefineRule::AlwaysLight,
+            ..Default::default()
+        };
+        let (_, always) = render_mdlc(&s, spp, light_first, false);
+        let (a, b) = (angular.mdlc.unwrap(), always.mdlc.unwrap());
+        eprintln!(
+            "{what}: cut angular {:.1} always-light {:.1}; shadow rays/px {:.1} vs {:.1}",
+            a.avg_cut_size, b.avg_cut_size, a.shadow_rays_per_pixel, b.shadow_rays_per_pixel
+        );
+        assert!(
+            a.avg_cut_size < 0.95 * b.avg_cut_size,
+            "{what}: {a:?} vs {b:?}"
+        );
+    }
+}
+
+/// Depth of field against Mitsuba 3 (`path`, max_depth 2, thinlens, box filter, 4096 spp;
+/// `scripts/dof_reference.sh`).
+#[test]
+fn mdlc_depth_of_field_matches_mitsuba() {
+    let root = common::repo_root();
+    let reference = film::read_image(&root.join("scenes/references/dof-spheres-direct.exr"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let s = dof_scene(Some((reference.width, reference.height)));
+    let (ours, _) = render_mdlc(&s, 64, ProductOptions::default(), false);
+    let c = compare(&ours, &reference);
+    eprintln!("dof-spheres vs Mitsuba: {c:?}");
+    assert!(c.mean_rel_error <= 0.03, "{c:?}");
+    assert!(c.brightness_bias.abs() <= 0.01, "{c:?}");
+}
