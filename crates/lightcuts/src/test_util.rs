@@ -20,3 +20,15 @@ pub fn scenes_dir() -> Option<PathBuf> {
         None
     }
 }
+
+/// A uniformly random unit vector (rejection sampling in the cube).
+pub fn random_unit(rng: &mut crate::math::sampling::Rng) -> crate::math::Vec3 {
+    loop {
+        let v = crate::math::Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0
+            - crate::math::Vec3::ONE;
+        let l = v.length_squared();
+        if l > 1e-4 && l <= 1.0 {
+            return v / l.sqrt();
+        }
+    }
+}

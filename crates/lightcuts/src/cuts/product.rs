@@ -23,7 +23,7 @@ use crate::gather::tree::max_rgb;
 use crate::gather::{GatherNode, GatherTree};
 use crate::integrators::brute::{count_indirect, unshadowed, visible};
 use crate::integrators::{SampleStats, ShadingPoint};
-use crate::lights::{clamped_geometry, PointLights};
+use crate::lights::{clamped_geometry, Geometry, PointLights};
 use crate::lighttree::{LightNode, LightTree, LightTrees, LightType};
 use crate::math::sampling::Rng;
 use crate::math::{Bounds3, Ray, Vec3};
@@ -217,9 +217,37 @@ fn refine_gather(rule: RefineRule, kind: LightType, gn: &GatherNode, ln: &LightN
     }
 }
 
+/// Light `index` of type `kind` seen from `x`: its geometry (VPLs: with G clamped), its
+/// position (`None` for directional lights) and the VPL clamp ratio (unclamped / clamped G;
+/// 1 otherwise).
+fn light_geometry(
+    lights: &PointLights,
+    kind: LightType,
+    index: u32,
+    x: Vec3,
+) -> Option<(Geometry, Option<Vec3>, f32)> {
+    let i = index as usize;
+    match kind {
+        LightType::Omni => Some((
+            lights.omni[i].geometry(x)?,
+            Some(lights.omni[i].position),
+            1.0,
+        )),
+        LightType::Oriented => {
+            let l = &lights.oriented[i];
+            Some((l.geometry(x)?, Some(l.position), 1.0))
+        }
+        LightType::Directional => Some((lights.directional[i].geometry(x)?, None, 1.0)),
+        LightType::Indirect => {
+            let l = &lights.indirect[i];
+            let (g, unclamped) = clamped_geometry(l, x, lights.indirect_min_dist2)?;
+            Some((g, Some(l.position), unclamped / g.g))
+        }
+    }
+}
+
 /// M·G at unit intensity of light `index` at `sp` without its shadow ray, the ray that
-/// would test it, and the VPL clamp ratio (unclamped / clamped G; 1 otherwise); `None` where
-/// M·G is zero.
+/// would test it, and the VPL clamp ratio; `None` where M·G is zero.
 fn pair_unshadowed(
     scene: &Scene,
     lights: &PointLights,
@@ -227,25 +255,8 @@ fn pair_unshadowed(
     kind: LightType,
     index: u32,
 ) -> Option<(Rgb, (Ray, f32), f32)> {
-    let i = index as usize;
-    let (geom, pos, ratio) = match kind {
-        LightType::Omni => (
-            lights.omni[i].geometry(sp.p),
-            Some(lights.omni[i].position),
-            1.0,
-        ),
-        LightType::Oriented => {
-            let l = &lights.oriented[i];
-            (l.geometry(sp.p), Some(l.position), 1.0)
-        }
-        LightType::Directional => (lights.directional[i].geometry(sp.p), None, 1.0),
-        LightType::Indirect => {
-            let l = &lights.indirect[i];
-            let (g, unclamped) = clamped_geometry(l, sp.p, lights.indirect_min_dist2)?;
-            (Some(g), Some(l.position), unclamped / g.g)
-        }
-    };
-    let (mg, ray) = unshadowed(scene, sp, geom, pos)?;
+    let (geom, pos, ratio) = light_geometry(lights, kind, index, sp.p)?;
+    let (mg, ray) = unshadowed(scene, sp, Some(geom), pos)?;
     Some((mg, ray, ratio))
 }
 
@@ -562,5 +573,7 @@ impl Cutter<'_> {
     }
 }
 
+#[cfg(test)]
+mod bound_tests;
 #[cfg(test)]
 mod tests;

@@ -8,5 +8,8 @@
 mod points;
 pub(crate) mod tree;
 
+#[cfg(test)]
+mod tests;
+
 pub use points::{gather_points, push_eye_vertex, GatherPoint, PixelGather};
 pub use tree::{GatherNode, GatherTree};

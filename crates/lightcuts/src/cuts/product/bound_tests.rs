@@ -1,0 +1,259 @@
+//! Property tests of [`pair_bound`]: over random gather clusters (diffuse, two-sided, glossy
+//! plastic and metal points, normals tight to arbitrary) and random light clusters of every
+//! type from the real tree builder, the bound is never below the true Σ_g Σ_l S_g M G I_l.
+use super::*;
+use crate::bsdfs::{
+    ConductorIor, Diffuse, MicrofacetDistribution, MicrofacetType, RoughConductor, RoughPlastic,
+    Roughness, TwoSided,
+};
+use crate::emitters::SpotProfile;
+use crate::gather::GatherPoint;
+use crate::lights::{DirectionalLight, OmniLight, OrientedLight};
+use crate::lighttree::BuildOptions;
+use crate::math::sampling::Rng;
+use crate::math::{Frame, Vec2};
+use crate::test_util::random_unit as unit;
+use crate::textures::Texture;
+
+fn rgb(rng: &mut Rng) -> Rgb {
+    Rgb::new(rng.next_f32(), rng.next_f32(), rng.next_f32())
+}
+
+/// Diffuse, two-sided diffuse, rough plastic, rough conductor (indices 0..4).
+fn materials() -> Vec<Bsdf> {
+    let c = Texture::Constant;
+    let diffuse = Bsdf::Diffuse(Diffuse {
+        reflectance: c(Rgb::new(0.8, 0.5, 0.2)),
+    });
+    vec![
+        diffuse.clone(),
+        Bsdf::TwoSided(Box::new(TwoSided {
+            front: diffuse,
+            back: Bsdf::Diffuse(Diffuse {
+                reflectance: c(Rgb::new(0.1, 0.9, 0.4)),
+            }),
+        })),
+        Bsdf::RoughPlastic(RoughPlastic::new(
+            c(Rgb::new(0.5, 0.3, 0.2)),
+            c(Rgb::ONE),
+            MicrofacetDistribution::isotropic(MicrofacetType::Ggx, 0.15),
+            1.49,
+            false,
+        )),
+        Bsdf::RoughConductor(RoughConductor {
+            ior: ConductorIor {
+                eta: c(Rgb::new(0.2, 0.9, 1.1)),
+                k: c(Rgb::new(3.9, 2.4, 2.2)),
+            },
+            specular_reflectance: c(Rgb::ONE),
+            roughness: Roughness {
+                kind: MicrofacetType::Beckmann,
+                alpha_u: c(Rgb::splat(0.3)),
+                alpha_v: c(Rgb::splat(0.3)),
+                sample_visible: true,
+            },
+        }),
+    ]
+}
+
+/// 1 to 40 gather points around `centre`: spread from a pixel footprint to metres, normals
+/// from identical to arbitrary, viewers mostly in front (some behind, for two-sided), one
+/// material or a mix.
+fn random_gather(rng: &mut Rng, centre: Vec3, n_bsdfs: usize) -> GatherTree {
+    let n = 1 + (rng.next_u32() % 40) as usize;
+    let spread = [1e-3f32, 0.05, 0.5, 2.0][(rng.next_u32() % 4) as usize];
+    let base = unit(rng);
+    let jitter = [0.0f32, 0.1, 0.7, 3.0][(rng.next_u32() % 4) as usize];
+    let mixed = rng.next_u32() % 2 == 0;
+    let one = (rng.next_u32() as usize) % n_bsdfs;
+    let points = (0..n)
+        .map(|_| {
+            let nrm = (base + unit(rng) * jitter * rng.next_f32()).normalize();
+            let frame = Frame::from_normal(nrm);
+            let mut to_view = unit(rng);
+            if rng.next_f32() < 0.85 {
+                to_view.z = to_view.z.abs().max(1e-3);
+            }
+            let to_view = to_view.normalize();
+            let sp = ShadingPoint {
+                p: centre + unit(rng) * spread * rng.next_f32(),
+                ng: nrm,
+                frame,
+                uv: Vec2::ZERO,
+                to_view,
+                to_view_world: frame.to_world(to_view),
+                bsdf: if mixed {
+                    (rng.next_u32() as usize) % n_bsdfs
+                } else {
+                    one
+                },
+                weight: Rgb::ONE,
+                time: 0,
+            };
+            GatherPoint {
+                sp,
+                strength: rgb(rng) * (1.0 / n as f32),
+            }
+        })
+        .collect();
+    GatherTree::build(points, &materials(), 10.0)
+}
+
+/// 1 to 24 lights of `kind` around `centre`.
+fn random_lights(rng: &mut Rng, kind: LightType, centre: Vec3) -> PointLights {
+    let mut lights = PointLights::default();
+    let n = 1 + (rng.next_u32() % 24) as usize;
+    let spread = [0.01f32, 0.3, 1.5][(rng.next_u32() % 3) as usize];
+    let base = unit(rng);
+    let jitter = [0.0f32, 0.3, 3.0][(rng.next_u32() % 3) as usize];
+    for _ in 0..n {
+        let position = centre + unit(rng) * spread * rng.next_f32();
+        let normal = (base + unit(rng) * jitter * rng.next_f32()).normalize();
+        let intensity = rgb(rng);
+        match kind {
+            LightType::Omni => lights.omni.push(OmniLight {
+                position,
+                intensity,
+                spot: (rng.next_u32() % 2 == 0).then(|| (normal, SpotProfile::new(35.0, 20.0))),
+            }),
+            LightType::Oriented => lights.oriented.push(OrientedLight {
+                position,
+                normal,
+                intensity,
+            }),
+            LightType::Indirect => lights.indirect.push(OrientedLight {
+                position,
+                normal,
+                intensity,
+            }),
+            LightType::Directional => lights.directional.push(DirectionalLight {
+                direction: -normal,
+                intensity,
+            }),
+        }
+    }
+    lights.indirect_min_dist2 = [0.0f32, 0.01, 0.25][(rng.next_u32() % 3) as usize];
+    lights
+}
+
+/// Σ_g Σ_l S_g M G I_l (luminance) over the points below `g` and lights below `l`, without
+/// visibility and without the same-side test (the bound must hold even so).
+fn truth(
+    bsdfs: &[Bsdf],
+    lights: &PointLights,
+    gt: &GatherTree,
+    g: u32,
+    lt: &LightTree,
+    l: u32,
+) -> f32 {
+    let gn = &gt.nodes[g as usize];
+    let mut stack = vec![l];
+    let mut sum = Rgb::ZERO;
+    while let Some(k) = stack.pop() {
+        let n = &lt.nodes[k as usize];
+        if !n.is_leaf() {
+            stack.extend([n.children, n.children + 1]);
+            continue;
+        }
+        for gp in &gt.points[gn.start as usize..(gn.start + gn.count) as usize] {
+            let geom = light_geometry(lights, lt.kind, n.rep, gp.sp.p).map(|g| g.0);
+            let Some(geom) = geom else { continue };
+            let m = bsdfs[gp.sp.bsdf].eval(gp.sp.uv, gp.sp.to_view, gp.sp.frame.to_local(geom.wi));
+            sum += gp.strength * m * n.intensity * geom.g;
+        }
+    }
+    sum.luminance()
+}
+
+#[test]
+fn pair_bound_holds_for_random_gather_and_light_clusters() {
+    let bsdfs = materials();
+    let mut rng = Rng::new(2006, 7);
+    let mut lit = [0usize; 4];
+    let mut interior_both = 0;
+    for trial in 0..1200 {
+        let kind = LightType::ALL[trial % 4];
+        let gc = unit(&mut rng) * 3.0 * rng.next_f32();
+        let lc = gc + unit(&mut rng) * (0.3 + 5.0 * rng.next_f32());
+        let gt = random_gather(&mut rng, gc, bsdfs.len());
+        let lights = random_lights(&mut rng, kind, lc);
+        let trees = LightTrees::build(&lights, &BuildOptions::agglomerative(10.0));
+        let lt = trees.get(kind);
+        for _ in 0..12 {
+            let g = rng.next_u32() % gt.nodes.len() as u32;
+            let l = rng.next_u32() % lt.nodes.len() as u32;
+            let bound = pair_bound(&bsdfs, lights.indirect_min_dist2, &gt, g, lt, l);
+            let (gn, ln) = (&gt.nodes[g as usize], &lt.nodes[l as usize]);
+            if gn.is_leaf() && ln.is_leaf() {
+                continue; // exact: bound 0 by definition
+            }
+            let t = truth(&bsdfs, &lights, &gt, g, lt, l);
+            assert!(
+                t <= bound * (1.0 + 1e-4) + 1e-12,
+                "{kind:?} trial {trial}: truth {t} > bound {bound} (gather {} pts, glossy {}, \
+                 lights {})",
+                gn.count,
+                gn.glossy,
+                ln.count
+            );
+            if t > 0.0 {
+                lit[trial % 4] += 1;
+                interior_both += (!gn.is_leaf() && !ln.is_leaf()) as usize;
+            }
+        }
+    }
+    // Every light type had many non-zero cases, many of them with both sides clustered.
+    assert!(lit.iter().all(|&n| n > 400), "{lit:?}");
+    assert!(interior_both > 1000, "{interior_both}");
+}
+
+/// The bound is not vacuous: for a far, small pair of clusters it is within a small factor
+/// of the truth.
+#[test]
+fn pair_bound_is_tight_for_small_far_clusters() {
+    let bsdfs = materials();
+    let mut rng = Rng::new(3, 3);
+    let mut ratios = vec![];
+    for _ in 0..200 {
+        let n = Vec3::Y;
+        let frame = Frame::from_normal(n);
+        let points = (0..16)
+            .map(|_| {
+                let to_view = Vec3::new(0.3, 0.2, 0.93).normalize();
+                GatherPoint {
+                    sp: ShadingPoint {
+                        p: unit(&mut rng) * 0.01,
+                        ng: n,
+                        frame,
+                        uv: Vec2::ZERO,
+                        to_view,
+                        to_view_world: frame.to_world(to_view),
+                        bsdf: 0,
+                        weight: Rgb::ONE,
+                        time: 0,
+                    },
+                    strength: Rgb::splat(1.0 / 16.0),
+                }
+            })
+            .collect();
+        let gt = GatherTree::build(points, &bsdfs, 10.0);
+        let mut lights = PointLights::default();
+        let c = Vec3::new(rng.next_f32() * 2.0 - 1.0, 3.0, rng.next_f32() * 2.0 - 1.0);
+        for _ in 0..8 {
+            lights.omni.push(OmniLight {
+                position: c + unit(&mut rng) * 0.05,
+                intensity: Rgb::ONE,
+                spot: None,
+            });
+        }
+        let trees = LightTrees::build(&lights, &BuildOptions::agglomerative(10.0));
+        let b = pair_bound(&bsdfs, 0.0, &gt, 0, &trees.omni, 0);
+        let t = truth(&bsdfs, &lights, &gt, 0, &trees.omni, 0);
+        ratios.push(b / t);
+    }
+    let worst = ratios.iter().cloned().fold(0.0f32, f32::max);
+    assert!(
+        ratios.iter().all(|&r| r >= 1.0) && worst < 1.2,
+        "worst bound/truth {worst}"
+    );
+}

@@ -1,0 +1,122 @@
+//! Gather points and gather trees on the bundled depth-of-field scene.
+use super::*;
+use crate::film::RFilter;
+use crate::math::sampling::Rng;
+use crate::math::Bounds3;
+use crate::scene::{load, LoadOptions, Scene};
+
+fn dof(aperture: &str, filter: Option<RFilter>) -> Scene {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/dof-spheres/scene.xml");
+    let opts = LoadOptions {
+        defines: vec![("aperture".into(), aperture.into())],
+        filter,
+        ..Default::default()
+    };
+    load(&path, &opts, &crate::Diagnostics::new(false)).unwrap()
+}
+
+fn spread(g: &PixelGather) -> f32 {
+    Bounds3::from_points(g.points.iter().map(|p| p.sp.p))
+        .diagonal()
+        .length()
+}
+
+#[test]
+fn strengths_are_the_normalised_filter_weights() {
+    for filter in [
+        RFilter::Box,
+        RFilter::Tent { radius: 1.0 },
+        RFilter::Gaussian { stddev: 0.5 },
+    ] {
+        let scene = dof("0.12", Some(filter));
+        // A floor pixel in the lower middle: every sample hits a diffuse surface.
+        let g = gather_points(&scene, 48, 58, 64, &mut Rng::new(1, 2));
+        assert_eq!((g.points.len(), g.samples), (64, 64), "{filter:?}");
+        let sum: f32 = g.points.iter().map(|p| p.strength.g()).sum();
+        assert!((sum - 1.0).abs() < 1e-4, "{filter:?}: {sum}");
+        let (lo, hi) = g.points.iter().fold((f32::MAX, 0.0f32), |(lo, hi), p| {
+            (lo.min(p.strength.g()), hi.max(p.strength.g()))
+        });
+        // Box: equal weights; tent and gaussian: samples near the support's edge weigh less.
+        if filter == RFilter::Box {
+            assert!(hi - lo < 1e-6, "{lo} {hi}");
+        } else {
+            assert!(hi > 3.0 * lo, "{filter:?}: {lo} {hi}");
+        }
+    }
+}
+
+#[test]
+fn gather_points_are_deterministic_per_seed() {
+    let scene = dof("0.12", None);
+    let a = gather_points(&scene, 20, 30, 16, &mut Rng::new(9, 4));
+    let b = gather_points(&scene, 20, 30, 16, &mut Rng::new(9, 4));
+    let c = gather_points(&scene, 20, 30, 16, &mut Rng::new(10, 4));
+    let key = |g: &PixelGather| {
+        g.points
+            .iter()
+            .map(|p| p.sp.p.to_array())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(key(&a), key(&b));
+    assert_ne!(key(&a), key(&c));
+}
+
+/// The lens samples spread the gather points of an out-of-focus pixel (the near red sphere's
+/// edge, far from the focus plane) over the circle of confusion; a pinhole keeps them
+/// within the pixel's footprint.
+#[test]
+fn lens_samples_spread_out_of_focus_pixels() {
+    let (lens, pinhole) = (
+        dof("0.12", Some(RFilter::Box)),
+        dof("0", Some(RFilter::Box)),
+    );
+    // Background wall pixels (far behind the focus plane) and foreground floor pixels.
+    let mut wider = 0;
+    let pixels = [(10, 5), (80, 8), (48, 62), (5, 60)];
+    for &(x, y) in &pixels {
+        let a = spread(&gather_points(&lens, x, y, 64, &mut Rng::new(3, 3)));
+        let b = spread(&gather_points(&pinhole, x, y, 64, &mut Rng::new(3, 3)));
+        // Circle of confusion at the wall: 2 · 0.12 m · (12 − 5) / 5 ≈ 0.34 m, about 3× a
+        // pixel's footprint there.
+        if a > 2.5 * b {
+            wider += 1;
+        }
+    }
+    assert_eq!(wider, pixels.len());
+}
+
+#[test]
+fn gather_tree_nodes_summarise_their_points() {
+    let scene = dof("0.12", Some(RFilter::Tent { radius: 1.0 }));
+    for (x, y) in [(30, 30), (14, 44), (70, 20)] {
+        let g = gather_points(&scene, x, y, 128, &mut Rng::new(5, 1));
+        let n = g.points.len();
+        let t = GatherTree::build(g.points, &scene.bsdfs, scene.bounds.diagonal().length());
+        assert_eq!(t.nodes[0].count as usize, n);
+        assert_eq!(t.nodes.len(), 2 * n - 1);
+        for nd in &t.nodes {
+            let pts = &t.points[nd.start as usize..(nd.start + nd.count) as usize];
+            let s = pts
+                .iter()
+                .fold(crate::color::Rgb::ZERO, |a, p| a + p.strength);
+            assert!((s.g() - nd.strength.g()).abs() < 1e-5);
+            for p in pts {
+                assert!(nd.bounds.contains(p.sp.p));
+                // Diffuse scene: every normal inside the node's cone.
+                assert!(p.sp.frame.n.dot(nd.normal_axis) >= nd.normal_cos - 1e-5);
+            }
+            if !nd.is_leaf() {
+                let (a, b) = (
+                    &t.nodes[nd.children as usize],
+                    &t.nodes[nd.children as usize + 1],
+                );
+                assert_eq!(
+                    (a.start, a.start + a.count, b.start + b.count),
+                    (nd.start, b.start, nd.start + nd.count)
+                );
+            }
+        }
+    }
+}
