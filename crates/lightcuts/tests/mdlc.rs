@@ -173,7 +173,7 @@ fn refinement_rule_shrinks_the_cut() {
     }
 }
 
-/// Depth of field against Mitsuba 3 (`path`, max_depth 2, thinlens, box filter, 4096 spp;
+/// Depth of field against Mitsuba 3 (`path`, max_depth 2, thinlens, box filter, 65536 spp;
 /// `scripts/dof_reference.sh`).
 #[test]
 fn mdlc_depth_of_field_matches_mitsuba() {
