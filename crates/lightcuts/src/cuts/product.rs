@@ -9,9 +9,12 @@
 //! the gather tree): with one fixed per gather node, every light cluster paired with it
 //! would share its visibility, and a pixel across a shadow edge would carry that one point's
 //! error in hundreds of pairs at once (measured: 4.9% mean error against the exact pairs on a
-//! 1000-light room at 16 spp); drawn per pair, those errors are independent and average out. Bound: luminance of S_G ⊙ I_L ⊙ M_ub times G_ub over both clusters:
-//! distances from the origin to the Minkowski difference box L_box − G_box, the receivers'
-//! cosine over the gather cluster's normal cone against that box, the light's own cone.
+//! 1000-light room at 16 spp); drawn per pair, those errors are independent and average out.
+//!
+//! Bound: luminance of S_G ⊙ I_L ⊙ M_ub times G_ub over both clusters: distances from the
+//! origin to the Minkowski difference box L_box − G_box, the receivers' cosine over the
+//! gather cluster's normal cone against that box, the light's own cone. Refinement stops
+//! when the largest bound is at most `max_error` of the pixel's total estimate.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -553,10 +556,8 @@ impl Cutter<'_> {
             size += 1;
         }
         if opts.estimate_depth > 0 {
-            for k in 0..cut.len() {
-                if cut[k].live && cut[k].bound > 0.0 {
-                    cut[k].estimate = self.smoothed(&cut[k], opts.estimate_depth, rng, stats);
-                }
+            for p in cut.iter_mut().filter(|p| p.live && p.bound > 0.0) {
+                p.estimate = self.smoothed(p, opts.estimate_depth, rng, stats);
             }
         }
         // Re-sum the live pairs: the running total drifts with each subtraction.
