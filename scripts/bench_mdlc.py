@@ -24,7 +24,7 @@ LC = os.path.join(ROOT, "target", "release", "lightcuts")
 
 
 def run(args):
-    subprocess.run(["nice", LC] + args, check=True, stderr=subprocess.DEVNULL,
+    subprocess.run([LC] + args, check=True, stderr=subprocess.DEVNULL,
                    stdout=subprocess.DEVNULL)
 
 

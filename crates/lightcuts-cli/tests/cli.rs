@@ -232,6 +232,61 @@ fn render_writes_exr_png_and_stats_and_compare_reads_them() {
     assert_eq!(c["rel_rmse"], 0.0);
 }
 
+/// `--integrator mdlc` and `mdlc-brute` render per pixel from the same gather points: the
+/// stats carry the gather points, pairs and cut sizes, and the two images agree.
+#[test]
+fn mdlc_renders_with_gather_stats_and_matches_its_exact_pairs() {
+    let d = tmpdir("mdlc");
+    let p = write(
+        &d,
+        "scene.xml",
+        &scene(r#"<shape type="sphere"><bsdf type="diffuse"/></shape>"#),
+    );
+    let mut images = vec![];
+    for integrator in ["mdlc", "mdlc-brute"] {
+        let (out, stats) = (
+            d.join(format!("{integrator}.exr")),
+            d.join(format!("{integrator}.json")),
+        );
+        let o = lightcuts(&[
+            "render",
+            p.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--integrator",
+            integrator,
+            "--spp",
+            "8",
+            "--max-depth",
+            "2",
+            "--stats",
+            stats.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let j: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+        assert_eq!(j["integrator"], integrator);
+        let m = &j["render"]["mdlc"];
+        let gather = m["gather_points_per_pixel"].as_f64().unwrap();
+        assert!(gather > 0.0 && gather <= 8.0, "{m}");
+        // Direct light only, one light: pairs = gather points.
+        assert!(
+            (m["pairs_per_pixel"].as_f64().unwrap() - gather).abs() < 1e-9,
+            "{m}"
+        );
+        assert!(m["avg_cut_size"].as_f64().unwrap() > 0.0, "{m}");
+        images.push(out);
+    }
+    let o = lightcuts(&[
+        "compare",
+        images[0].to_str().unwrap(),
+        images[1].to_str().unwrap(),
+        "--json",
+    ]);
+    let c: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(c["mean_rel_error"].as_f64().unwrap() < 0.01, "{c}");
+}
+
 #[test]
 fn info_counts_point_lights_of_the_bundled_cornell_box() {
     let p = repo().join("scenes/cornell-box/scene.xml");
