@@ -190,6 +190,22 @@ fn undefined_parameter_is_an_error() {
     );
 }
 
+/// `lightcuts render SCENE -o OUT --stats STATS EXTRA..`, which must succeed; the stats.
+fn render_with_stats(scene: &Path, out: &Path, stats: &Path, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec![
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--stats",
+        stats.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let o = lightcuts(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_str(&std::fs::read_to_string(stats).unwrap()).unwrap()
+}
+
 #[test]
 fn render_writes_exr_png_and_stats_and_compare_reads_them() {
     let d = tmpdir("render");
@@ -201,21 +217,10 @@ fn render_writes_exr_png_and_stats_and_compare_reads_them() {
     let exr = d.join("a.exr");
     let png = d.join("a.png");
     let stats = d.join("stats.json");
+    let mut j = serde_json::Value::Null;
     for out in [&exr, &png] {
-        let o = lightcuts(&[
-            "render",
-            p.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--spp",
-            "2",
-            "--stats",
-            stats.to_str().unwrap(),
-        ]);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        j = render_with_stats(&p, out, &stats, &["--spp", "2"]);
     }
-    let j: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
     assert_eq!(j["pixels"], 256);
     assert_eq!(j["samples"], 512);
     assert_eq!(j["point_lights"]["omni"], 1);
@@ -248,23 +253,8 @@ fn mdlc_renders_with_gather_stats_and_matches_its_exact_pairs() {
             d.join(format!("{integrator}.exr")),
             d.join(format!("{integrator}.json")),
         );
-        let o = lightcuts(&[
-            "render",
-            p.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--integrator",
-            integrator,
-            "--spp",
-            "8",
-            "--max-depth",
-            "2",
-            "--stats",
-            stats.to_str().unwrap(),
-        ]);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let j: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+        let extra = ["--integrator", integrator, "--spp", "8", "--max-depth", "2"];
+        let j = render_with_stats(&p, &out, &stats, &extra);
         assert_eq!(j["integrator"], integrator);
         let m = &j["render"]["mdlc"];
         let gather = m["gather_points_per_pixel"].as_f64().unwrap();
