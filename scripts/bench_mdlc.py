@@ -20,7 +20,7 @@ import subprocess
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-LC = os.path.join(ROOT, "target", "release", "lightcuts")
+LC = os.environ.get("LC", os.path.join(ROOT, "target", "release", "lightcuts"))
 
 
 def run(args):

@@ -42,6 +42,21 @@ pub fn push_eye_vertex(out: &mut PixelGather, eye: &EyeVertex, w: f32) {
     }
 }
 
+/// Sample `i` of `n` stratified over [0, 1)²: a jittered grid when `n` is a square-ish
+/// `nx × ny` exactly, else N-rooks (stratum i in x, `rooks[i]` in y), which covers the square
+/// evenly for any `n` where a partly filled grid would leave its last row short.
+fn stratum(i: u32, n: u32, rooks: &[u32], jitter: Vec2) -> Vec2 {
+    let (gx, gy) = grid_for(n);
+    if gx * gy == n {
+        stratified_2d(i, gx, gy, jitter)
+    } else {
+        Vec2::new(
+            (i as f32 + jitter.x) / n as f32,
+            (rooks[i as usize] as f32 + jitter.y) / n as f32,
+        )
+    }
+}
+
 /// A random permutation of 0..n (Fisher–Yates).
 fn permutation(n: u32, rng: &mut Rng) -> Vec<u32> {
     let mut p: Vec<u32> = (0..n).collect();
@@ -62,20 +77,20 @@ fn permutation(n: u32, rng: &mut Rng) -> Vec<u32> {
 /// for a given `rng` state, so the exact reference sees the same gather points.
 pub fn gather_points(scene: &Scene, fx: usize, fy: usize, spp: u32, rng: &mut Rng) -> PixelGather {
     let spp = spp.max(1);
-    let (gx, gy) = grid_for(spp);
     let filter = scene.film.filter;
     let radius = filter.radius();
     let centre = Vec2::new(fx as f32 + 0.5, fy as f32 + 0.5);
     let lens_perm = permutation(spp, rng);
     let time_perm = permutation(spp, rng);
+    let rooks = [permutation(spp, rng), permutation(spp, rng)];
     let instants = scene.instants().max(1);
     let mut eyes = Vec::with_capacity(spp as usize);
     let mut weight_sum = 0.0f32;
     for s in 0..spp {
-        let u = stratified_2d(s % (gx * gy), gx, gy, rng.next_2d());
+        let u = stratum(s, spp, &rooks[0], rng.next_2d());
         let offset = (u * 2.0 - Vec2::ONE) * radius;
         let w = filter.eval(offset.x, offset.y);
-        let lens = stratified_2d(lens_perm[s as usize] % (gx * gy), gx, gy, rng.next_2d());
+        let lens = stratum(lens_perm[s as usize], spp, &rooks[1], rng.next_2d());
         // Stratum of the shutter interval, then the instant it falls in.
         let t = (time_perm[s as usize] as f32 + rng.next_f32()) / spp as f32;
         let time = ((t * instants as f32) as u32).min(instants - 1);
