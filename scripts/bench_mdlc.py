@@ -46,6 +46,7 @@ def main():
     ap.add_argument("--spp", type=int, nargs="+", default=[16, 64, 256])
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "bench-mdlc.json"))
     a = ap.parse_args()
+    load_start = os.getloadavg()
     tmp = tempfile.mkdtemp(prefix="bench-mdlc-")
     room = os.path.join(tmp, "room.xml")
     run(["generate", "room", "--lights", "2000", "--kind", "mixed", "-o", room])
@@ -97,7 +98,8 @@ def main():
                   f"{row['lightcuts_vs_brute']['frac_over_2pct']:.4f})", flush=True)
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out, "w") as f:
-        json.dump({"load_average_start": os.getloadavg(), "rows": rows}, f, indent=1)
+        json.dump({"load_average_start": load_start, "load_average_end": os.getloadavg(),
+                   "rows": rows}, f, indent=1)
 
 
 if __name__ == "__main__":
