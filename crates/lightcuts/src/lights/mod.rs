@@ -80,6 +80,33 @@ pub struct Origins {
 }
 
 impl PointLights {
+    /// How many lights are present at each instant (index = instant; one entry without
+    /// motion): the lights a receiver at that instant pairs with.
+    pub fn present_per_instant(&self) -> Vec<u64> {
+        let t = &self.times;
+        let n = t.instants.max(1) as usize;
+        let mut counts = vec![0u64; n];
+        let mut always = 0u64;
+        for (times, len) in [
+            (&t.omni, self.omni.len()),
+            (&t.oriented, self.oriented.len()),
+            (&t.directional, self.directional.len()),
+            (&t.indirect, self.indirect.len()),
+        ] {
+            if times.is_empty() {
+                always += len as u64;
+                continue;
+            }
+            for &k in times {
+                match counts.get_mut(k as usize) {
+                    Some(c) if k != ALWAYS => *c += 1,
+                    _ => always += 1,
+                }
+            }
+        }
+        counts.iter_mut().for_each(|c| *c += always);
+        counts
+    }
     pub fn len(&self) -> usize {
         self.omni.len() + self.oriented.len() + self.directional.len() + self.indirect.len()
     }
