@@ -113,7 +113,7 @@ def main(argv=None) -> int:
     # The namespace mitsuba_reference.SceneEditor expects.
     ed_args = types.SimpleNamespace(
         scene=a.scene, width=w, height=h, box_filter=True, power_weights=not a.uniform,
-        define=defines, spp=None, samples_per_pass=None, spp_per_render=None)
+        define=defines, spp=None, samples_per_pass=None, spp_per_render=None, integrator="path")
 
     def render_once(spp: int, seed: int):
         ed_args.spp = spp
