@@ -92,7 +92,7 @@ def main():
         render(scene, o("brute-c"), "brute", spp, crop + t)
         e_md = compare(o("mdlc-c"), o("exact-c"))
         e_lc = compare(o("lc-c"), o("brute-c"))
-        m = md.get("mdlc", {})
+        m = md["render"].get("mdlc") or {}
         row = {
             "effects": name, "spp": spp, "instants": instants,
             "mdlc_cpu_s": md["cpu_seconds"], "lightcuts_cpu_s": lc["cpu_seconds"],
@@ -118,11 +118,11 @@ def main():
     motion = {
         "one_instant_cpu_s": one["cpu_seconds"], "instants_256_cpu_s": many["cpu_seconds"],
         "ratio_total": many["cpu_seconds"] / one["cpu_seconds"],
-        "one_instant_cut_s": one.get("mdlc", {}).get("cut_seconds"),
-        "instants_256_cut_s": many.get("mdlc", {}).get("cut_seconds"),
-        "pairs_per_pixel": many.get("mdlc", {}).get("pairs_per_pixel"),
-        "avg_cut": many.get("mdlc", {}).get("avg_cut_size"),
-        "fraction_pairs_evaluated": many.get("mdlc", {}).get("fraction_pairs_evaluated"),
+        "one_instant_cut_s": one["render"].get("mdlc", {}).get("cut_seconds"),
+        "instants_256_cut_s": many["render"].get("mdlc", {}).get("cut_seconds"),
+        "pairs_per_pixel": many["render"].get("mdlc", {}).get("pairs_per_pixel"),
+        "avg_cut": many["render"].get("mdlc", {}).get("avg_cut_size"),
+        "fraction_pairs_evaluated": many["render"].get("mdlc", {}).get("fraction_pairs_evaluated"),
     }
     if motion["one_instant_cut_s"] and motion["instants_256_cut_s"]:
         motion["ratio_cut"] = motion["instants_256_cut_s"] / motion["one_instant_cut_s"]

@@ -166,9 +166,10 @@ struct RenderArgs {
     /// Film height override (with --width).
     #[arg(long)]
     height: Option<usize>,
-    /// Lightcuts: refine until every cluster's error bound is below this fraction of the total.
-    #[arg(long, default_value_t = 0.015)]
-    max_error: f32,
+    /// Refine until every cluster's (lightcuts) or pair's (mdlc) error bound is below this
+    /// fraction of the total [default: 0.015 for lightcuts, 0.01 for mdlc].
+    #[arg(long)]
+    max_error: Option<f32>,
     /// Lightcuts: most nodes in a cut.
     #[arg(long, default_value_t = 1000)]
     max_cut: usize,
@@ -321,7 +322,11 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
         a.integrator,
         IntegratorKind::Lightcuts | IntegratorKind::Mdlc
     );
-    if needs_trees && (a.max_error.is_nan() || a.max_error <= 0.0 || a.max_cut == 0) {
+    let max_error = a.max_error.unwrap_or(match a.integrator {
+        IntegratorKind::Mdlc | IntegratorKind::MdlcBrute => ProductOptions::default().max_error,
+        _ => CutOptions::default().max_error,
+    });
+    if needs_trees && (max_error.is_nan() || max_error <= 0.0 || a.max_cut == 0) {
         return Err(Error::Other(
             "--max-error must be > 0 and --max-cut at least 1".into(),
         ));
@@ -355,7 +360,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
         &lights,
         &trees,
         ProductOptions {
-            max_error: a.max_error,
+            max_error,
             max_cut: a.max_cut,
             rule: match a.refine {
                 RefineKind::Angular => RefineRule::Angular,
@@ -373,7 +378,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
             lights: &lights,
             trees: &trees,
             options: CutOptions {
-                max_error: a.max_error,
+                max_error,
                 max_cut: a.max_cut,
                 representatives: match a.representatives {
                     RepKind::Fixed => Representatives::Fixed,

@@ -1,6 +1,7 @@
 //! Multidimensional Lightcuts against the exact sum over all of its gather–light pairs (the
 //! same gather points, `mdlc-brute`), with anti-aliasing (a tent filter wider than the pixel,
-//! many samples) and depth of field (`thinlens`), and against Mitsuba 3 on the DoF scene.
+//! many samples), depth of field (`thinlens`), motion blur (instants) and a participating
+//! medium, and against Mitsuba 3 on the DoF and smoke scenes.
 
 mod common;
 
@@ -87,29 +88,27 @@ fn dof_scene(size: Option<(usize, usize)>) -> (Scene, PointLights, LightTrees) {
     load(&path, &opts, 512)
 }
 
-fn strict() -> ProductOptions {
-    ProductOptions {
-        max_error: 0.01,
-        ..Default::default()
-    }
-}
-
-/// Checks mdlc at the default 2% (mean error) and at 1% (mean and share over 2%) against the
-/// exact pairs; returns the stats of the default render.
+/// Checks mdlc at the default threshold (1%) against the exact pairs: mean
+/// relative error ≤ 1% and ≤ 1% of pixels over 2% (issue 5); also at the paper's 2% (mean
+/// only); returns the stats of the default render.
 fn check_against_exact(s: &(Scene, PointLights, LightTrees), spp: u32, what: &str) -> RenderStats {
     let (exact, exact_stats) = render_mdlc(s, spp, ProductOptions::default(), true);
     let (cut, stats) = render_mdlc(s, spp, ProductOptions::default(), false);
     let c = compare(&cut, &exact);
-    let (cut1, _) = render_mdlc(s, spp, strict(), false);
-    let c1 = compare(&cut1, &exact);
+    let paper = ProductOptions {
+        max_error: 0.02,
+        ..Default::default()
+    };
+    let (cut2, _) = render_mdlc(s, spp, paper, false);
+    let c2 = compare(&cut2, &exact);
     let m = stats.mdlc.clone().unwrap();
     eprintln!(
-        "{what}: 2%: mean {:.4} over-2% {:.4}; 1%: mean {:.4} over-2% {:.4}; gather points/px {:.1}, \
+        "{what}: 1%: mean {:.4} over-2% {:.4}; 2%: mean {:.4} over-2% {:.4}; gather points/px {:.1}, \
          pairs/px {:.0}, cut {:.1}, evaluated {:.2e}; cpu s mdlc {:.2} exact {:.2}",
         c.mean_rel_error,
         c.frac_over_2pct,
-        c1.mean_rel_error,
-        c1.frac_over_2pct,
+        c2.mean_rel_error,
+        c2.frac_over_2pct,
         m.gather_points_per_pixel,
         m.pairs_per_pixel,
         m.avg_cut_size,
@@ -117,11 +116,11 @@ fn check_against_exact(s: &(Scene, PointLights, LightTrees), spp: u32, what: &st
         stats.cpu_seconds,
         exact_stats.cpu_seconds
     );
-    assert!(c.mean_rel_error <= 0.01, "{what} at 2%: {c:?}");
     assert!(
-        c1.mean_rel_error <= 0.01 && c1.frac_over_2pct <= 0.01,
-        "{what} at 1%: {c1:?}"
+        c.mean_rel_error <= 0.01 && c.frac_over_2pct <= 0.01,
+        "{what} at 1%: {c:?}"
     );
+    assert!(c2.mean_rel_error <= 0.01, "{what} at 2%: {c2:?}");
     // The cut evaluates a small share of the pairs.
     assert!(m.fraction_pairs_evaluated < 0.05, "{m:?}");
     stats
@@ -181,4 +180,83 @@ fn mdlc_depth_of_field_matches_mitsuba() {
     eprintln!("dof-spheres vs Mitsuba: {c:?}");
     assert!(c.mean_rel_error <= 0.03, "{c:?}");
     assert!(c.brightness_bias.abs() <= 0.01, "{c:?}");
+}
+
+/// A bundled scene at a given size and window (`LoadOptions` as the CLI would set them).
+fn bundled(name: &str, opts: LoadOptions, area_samples: usize) -> (Scene, PointLights, LightTrees) {
+    let path = common::repo_root().join(format!("scenes/{name}/scene.xml"));
+    load(&path, &opts, area_samples)
+}
+
+/// Motion blur: the spinning wheel with its moving point and spot lights, 32 instants. Each
+/// gather point pairs only with the lights present at its instant (the per-instant
+/// representatives of the light trees), so the pairs per pixel are fewer than gather points ×
+/// all lights.
+#[test]
+fn mdlc_matches_exact_pairs_with_motion_blur() {
+    let s = bundled(
+        "motion-wheel",
+        LoadOptions {
+            width: Some(64),
+            height: Some(48),
+            crop: Some((24, 14, 16, 12)),
+            time_samples: Some(32),
+            ..Default::default()
+        },
+        1024,
+    );
+    assert_eq!(s.0.instants(), 32);
+    let stats = check_against_exact(&s, 32, "motion-wheel 16×12 window, 32 instants, 32 spp");
+    let m = stats.mdlc.unwrap();
+    // The moving point and spot light exist once per instant (32 copies each), the static
+    // lights always: a gather point pairs with all − 2·31 of them.
+    let present = s.1.present_per_instant();
+    assert!(present.iter().all(|&n| n as usize == s.1.len() - 62), "{present:?}");
+    let expect = m.gather_points_per_pixel * (s.1.len() - 62) as f64;
+    assert!((m.pairs_per_pixel - expect).abs() <= 1e-6 * expect, "{m:?}");
+}
+
+/// Participating media: the smoke box (a cube of homogeneous smoke behind a null boundary),
+/// whose gather points include points sampled in the smoke along each eye ray.
+#[test]
+fn mdlc_matches_exact_pairs_in_a_medium() {
+    let s = bundled(
+        "smoke-box",
+        LoadOptions {
+            width: Some(64),
+            height: Some(64),
+            crop: Some((20, 26, 16, 16)),
+            filter: Some(RFilter::Box),
+            ..Default::default()
+        },
+        512,
+    );
+    let stats = check_against_exact(&s, 16, "smoke-box 16×16 window, 16 spp");
+    let m = stats.mdlc.unwrap();
+    // More gather points than eye samples: the volume points in the smoke.
+    assert!(m.gather_points_per_pixel > 17.0, "{m:?}");
+}
+
+/// The smoke box against Mitsuba 3 `volpath` (max_depth 2: direct light and single scattering,
+/// 16384 spp; `scripts/smoke_box_reference.sh`).
+#[test]
+fn mdlc_smoke_box_matches_mitsuba_volpath() {
+    let root = common::repo_root();
+    let reference = film::read_image(&root.join("scenes/references/smoke-box-direct.exr"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let s = bundled(
+        "smoke-box",
+        LoadOptions {
+            width: Some(reference.width),
+            height: Some(reference.height),
+            filter: Some(RFilter::Box),
+            ..Default::default()
+        },
+        1024,
+    );
+    let (ours, _) = render_mdlc(&s, 16, ProductOptions::default(), false);
+    let c = compare(&ours, &reference);
+    eprintln!("smoke-box mdlc vs Mitsuba volpath: {c:?}");
+    assert!(c.mean_rel_error <= 0.03, "{c:?}");
+    assert!(c.brightness_bias.abs() <= 0.02, "{c:?}");
 }
