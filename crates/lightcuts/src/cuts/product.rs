@@ -95,6 +95,11 @@ fn receiver_cos(axis: Vec3, cos_alpha: f32, dirs: &Bounds3) -> f32 {
 /// vectors from gather points towards lights, not normalised). The maximum, not the
 /// strength-weighted sum: the estimate S_G · M(g_rep) must be within the bound too.
 fn material_bound(bsdfs: &[Bsdf], gt: &GatherTree, gn: &GatherNode, dirs: &Bounds3) -> Rgb {
+    gn.strength * material_max(bsdfs, gt, gn, dirs)
+}
+
+/// max_g M_ub,g over the gather node's points for light directions in `dirs`.
+fn material_max(bsdfs: &[Bsdf], gt: &GatherTree, gn: &GatherNode, dirs: &Bounds3) -> Rgb {
     if gn.count <= POINTWISE_MATERIAL {
         let range = gn.start as usize..(gn.start + gn.count) as usize;
         let m = gt.points[range].iter().fold(Rgb::ZERO, |acc, g| {
@@ -104,14 +109,51 @@ fn material_bound(bsdfs: &[Bsdf], gt: &GatherTree, gn: &GatherNode, dirs: &Bound
                 bsdfs[g.sp.bsdf].eval_bound(g.sp.uv, g.sp.to_view, &local),
             )
         });
-        return gn.strength * m;
+        return m;
     }
     let mut m = gn.glossy_max;
     if !gn.diffuse_max.is_black() {
         let c = receiver_cos(gn.normal_axis, gn.normal_cos, dirs);
         m = max_rgb(m, gn.diffuse_max * c);
     }
-    gn.strength * m
+    m
+}
+
+/// Σ_g S_g ⊙ I_L(t_g) over the gather points below `g` = Σ_t S_G(t) ⊙ I_L(t): the light of
+/// cluster `l` that the points of `g` meet, each at its own instant. `None` where it is just
+/// S_G ⊙ I_L (one instant, or no light of a moving emitter below `l`).
+fn time_matched(gt: &GatherTree, g: u32, lt: &LightTree, l: u32) -> Option<Rgb> {
+    let gn = &gt.nodes[g as usize];
+    if gn.time_min == gn.time_max || !lt.is_timed(l) {
+        return None;
+    }
+    Some(
+        gt.instants_of(g)
+            .iter()
+            .fold(Rgb::ZERO, |acc, &(t, s)| acc + s * lt.intensity_at(l, t)),
+    )
+}
+
+/// A gather point below `g` drawn ∝ S_g · I_L(t_g) (luminance), by descending the tree with
+/// each child weighted by its time-matched light ([`time_matched`]): with this draw the
+/// estimate Σ_t S_G(t) I_L(t) · M·G·V(g, l) is unbiased and within the pair's bound.
+fn draw_gather_timed(gt: &GatherTree, mut n: u32, lt: &LightTree, l: u32, rng: &mut Rng) -> u32 {
+    let weight = |c: u32| {
+        let cn = &gt.nodes[c as usize];
+        time_matched(gt, c, lt, l)
+            .unwrap_or_else(|| cn.strength * lt.intensity_at(l, cn.time_min))
+            .luminance()
+            .max(0.0)
+    };
+    loop {
+        let nd = &gt.nodes[n as usize];
+        if nd.is_leaf() {
+            return nd.start;
+        }
+        let (wa, wb) = (weight(nd.children), weight(nd.children + 1));
+        let p_a = if wa + wb > 0.0 { wa / (wa + wb) } else { 0.5 };
+        n = nd.children + (rng.next_f32() >= p_a) as u32;
+    }
 }
 
 /// The box of vectors from a gather cluster to a light cluster (L_box − G_box); for
@@ -163,13 +205,19 @@ pub fn pair_bound(
     if g_ub == 0.0 {
         return 0.0;
     }
-    // A gather cluster spanning several instants meets every instant's lights.
-    let intensity = if gn.time_min == gn.time_max {
-        lt.intensity_at(l, gn.time_min)
-    } else {
-        lt.intensity_max(l)
+    // A light of a moving emitter meets only the gather points of its instant.
+    let b = match time_matched(gt, g, lt, l) {
+        Some(light) => (material_max(bsdfs, gt, gn, &dirs) * light).luminance() * g_ub,
+        None => {
+            let intensity = if gn.time_min == gn.time_max {
+                lt.intensity_at(l, gn.time_min)
+            } else {
+                // Static lights below `l`: the same at every instant.
+                lt.intensity_max(l)
+            };
+            (material_bound(bsdfs, gt, gn, &dirs) * intensity).luminance() * g_ub
+        }
     };
-    let b = (material_bound(bsdfs, gt, gn, &dirs) * intensity).luminance() * g_ub;
     // Unbounded (boxes overlap, G_ub infinite): must be refined.
     if b.is_nan() {
         f32::INFINITY
@@ -394,8 +442,12 @@ impl Cutter<'_> {
             (gn.start..gn.start + gn.count).contains(&p.g_rep)
                 && lt.rep_at(l, self.gt.points[p.g_rep as usize].sp.time) == p.l_rep
         };
-        let g_rep = match parent {
-            Some(p) if keeps(p) => p.g_rep,
+        let matched = time_matched(self.gt, g, lt, l);
+        let g_rep = match (parent, matched) {
+            // The parent's point was drawn for the parent's light cluster: with moving
+            // lights a new draw for this one (∝ strength × its light at the point's instant).
+            (_, Some(_)) => draw_gather_timed(self.gt, g, lt, l, rng),
+            (Some(p), None) if keeps(p) => p.g_rep,
             _ => draw_gather(self.gt, g, rng),
         };
         let gp = &self.gt.points[g_rep as usize];
@@ -414,7 +466,10 @@ impl Cutter<'_> {
             response,
             clamp_ratio,
             vis,
-            estimate: gn.strength * response * lt.intensity_at(l, t),
+            estimate: match matched {
+                Some(light) => light * response,
+                None => gn.strength * response * lt.intensity_at(l, t),
+            },
             bound: pair_bound(
                 &self.scene.bsdfs,
                 self.lights.indirect_min_dist2,
@@ -459,6 +514,11 @@ impl Cutter<'_> {
     fn smoothed(&self, p: &Pair, depth: u8, rng: &mut Rng, stats: &mut SampleStats) -> Rgb {
         let lt = self.trees.get(p.kind);
         let gt = self.gt;
+        // Pairs with moving lights over several instants keep their time-matched estimate
+        // (its gather point was drawn for this light cluster; sub-pairs would each need theirs).
+        if time_matched(gt, p.g, lt, p.l).is_some() {
+            return p.estimate;
+        }
         let g_children = |n: u32| {
             let nd = &gt.nodes[n as usize];
             (!nd.is_leaf()).then_some(nd.children)

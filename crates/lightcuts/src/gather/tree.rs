@@ -51,6 +51,12 @@ pub struct GatherTree {
     pub points: Vec<GatherPoint>,
     /// `nodes[0]` is the root; empty without gather points.
     pub nodes: Vec<GatherNode>,
+    /// Per node (`nodes[k]` ↔ `instants[spans[k].0 .. spans[k].0 + spans[k].1]`): its points'
+    /// summed strength per instant, sorted by instant. Empty when all points share an
+    /// instant. Lights of moving emitters meet only the points of their instant: pair bounds
+    /// and estimates use Σ_t S_G(t) ⊙ I_L(t) (`cuts::product`).
+    pub instants: Vec<(u32, Rgb)>,
+    pub spans: Vec<(u32, u32)>,
 }
 
 /// Where a diffuse point's M is bounded by k · max(0, n · ω): (k = albedo/π, n), or `None`
@@ -84,6 +90,8 @@ impl GatherTree {
         let mut tree = GatherTree {
             points,
             nodes: Vec::new(),
+            instants: Vec::new(),
+            spans: Vec::new(),
         };
         let n = tree.points.len();
         if n == 0 {
@@ -169,7 +177,41 @@ impl GatherTree {
             out.count = nd.count;
             tree.nodes[k] = out;
         }
+        if tree.nodes[0].time_min != tree.nodes[0].time_max {
+            tree.per_instant_strengths();
+        }
         tree
+    }
+
+    /// Fills `instants`/`spans`: per node, its points' strength summed per instant.
+    fn per_instant_strengths(&mut self) {
+        for nd in &self.nodes {
+            let range = nd.start as usize..(nd.start + nd.count) as usize;
+            let mut by_time: Vec<(u32, Rgb)> = self.points[range]
+                .iter()
+                .map(|g| (g.sp.time, g.strength))
+                .collect();
+            by_time.sort_unstable_by_key(|e| e.0);
+            let first = self.instants.len();
+            for (t, s) in by_time {
+                let n = self.instants.len();
+                if n > first && self.instants[n - 1].0 == t {
+                    self.instants[n - 1].1 += s;
+                } else {
+                    self.instants.push((t, s));
+                }
+            }
+            self.spans
+                .push((first as u32, (self.instants.len() - first) as u32));
+        }
+    }
+
+    /// Node `n`'s strength per instant (empty when the tree has a single instant).
+    pub fn instants_of(&self, n: u32) -> &[(u32, Rgb)] {
+        match self.spans.get(n as usize) {
+            Some(&(first, len)) => &self.instants[first as usize..(first + len) as usize],
+            None => &[],
+        }
     }
 
     fn leaf_placeholder(&self) -> GatherNode {

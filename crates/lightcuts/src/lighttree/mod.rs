@@ -119,6 +119,11 @@ impl LightTree {
             .intensity_max(node)
             .unwrap_or(self.nodes[node as usize].intensity)
     }
+    /// True when lights of moving emitters lie below `node` (its intensity depends on the
+    /// instant).
+    pub fn is_timed(&self, node: u32) -> bool {
+        self.time.is_timed(node)
+    }
     /// The representative of `node` for receivers at instant `time`: a light present then,
     /// chosen ∝ intensity among those (fixed at build time).
     pub fn rep_at(&self, node: u32, time: u32) -> u32 {

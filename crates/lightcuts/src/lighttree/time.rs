@@ -194,6 +194,12 @@ impl TimeTables {
         )
     }
 
+    /// True when `node` has lights of moving emitters below (a table).
+    #[inline]
+    pub fn is_timed(&self, node: u32) -> bool {
+        self.span(node).is_some()
+    }
+
     /// Largest intensity present at any instant; `None`: the node's own.
     #[inline]
     pub fn intensity_max(&self, node: u32) -> Option<Rgb> {

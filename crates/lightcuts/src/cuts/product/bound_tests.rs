@@ -259,3 +259,93 @@ fn pair_bound_is_tight_for_small_far_clusters() {
         "worst bound/truth {worst}"
     );
 }
+
+/// With motion blur: gather points at random instants, lights of moving emitters present at
+/// one instant each (a third static). The time-matched bound (Σ_t S_G(t) ⊙ I_L(t)) is never
+/// below Σ_g Σ_{l present at t_g} S_g M G I_l.
+#[test]
+fn pair_bound_holds_with_moving_lights() {
+    const T: u32 = 8;
+    let bsdfs = materials();
+    let mut rng = Rng::new(2006, 11);
+    let mut lit = 0usize;
+    let mut matched = 0usize;
+    for trial in 0..800 {
+        let kind = LightType::ALL[trial % 4];
+        let gc = unit(&mut rng) * 3.0 * rng.next_f32();
+        let lc = gc + unit(&mut rng) * (0.3 + 5.0 * rng.next_f32());
+        let gt0 = random_gather(&mut rng, gc, bsdfs.len());
+        let points: Vec<GatherPoint> = gt0
+            .points
+            .iter()
+            .map(|g| {
+                let mut g = *g;
+                g.sp.time = rng.next_u32() % T;
+                g
+            })
+            .collect();
+        let gt = GatherTree::build(points, &bsdfs, 10.0);
+        let mut lights = random_lights(&mut rng, kind, lc);
+        let n = match kind {
+            LightType::Omni => lights.omni.len(),
+            LightType::Oriented => lights.oriented.len(),
+            LightType::Directional => lights.directional.len(),
+            LightType::Indirect => lights.indirect.len(),
+        };
+        let times: Vec<u32> = (0..n)
+            .map(|_| match rng.next_u32() % 3 {
+                0 => crate::lights::ALWAYS,
+                _ => rng.next_u32() % T,
+            })
+            .collect();
+        lights.times.instants = T;
+        match kind {
+            LightType::Omni => lights.times.omni = times,
+            LightType::Oriented => lights.times.oriented = times,
+            LightType::Directional => lights.times.directional = times,
+            LightType::Indirect => lights.times.indirect = times,
+        }
+        let trees = LightTrees::build(&lights, &BuildOptions::agglomerative(10.0));
+        let lt = trees.get(kind);
+        for _ in 0..12 {
+            let g = rng.next_u32() % gt.nodes.len() as u32;
+            let l = rng.next_u32() % lt.nodes.len() as u32;
+            let (gn, ln) = (&gt.nodes[g as usize], &lt.nodes[l as usize]);
+            if gn.is_leaf() && ln.is_leaf() {
+                continue;
+            }
+            matched += time_matched(&gt, g, lt, l).is_some() as usize;
+            let bound = pair_bound(&bsdfs, lights.indirect_min_dist2, &gt, g, lt, l);
+            // The truth over the lights present at each gather point's instant.
+            let mut stack = vec![l];
+            let mut sum = Rgb::ZERO;
+            while let Some(k) = stack.pop() {
+                let nk = &lt.nodes[k as usize];
+                if !nk.is_leaf() {
+                    stack.extend([nk.children, nk.children + 1]);
+                    continue;
+                }
+                for gp in &gt.points[gn.start as usize..(gn.start + gn.count) as usize] {
+                    let geom = light_geometry(&lights, kind, nk.rep, gp.sp.p).map(|g| g.0);
+                    let Some(geom) = geom else { continue };
+                    let m = bsdfs[gp.sp.bsdf].eval(
+                        gp.sp.uv,
+                        gp.sp.to_view,
+                        gp.sp.frame.to_local(geom.wi),
+                    );
+                    sum += gp.strength * m * lt.intensity_at(k, gp.sp.time) * geom.g;
+                }
+            }
+            let t = sum.luminance();
+            assert!(
+                t <= bound * (1.0 + 1e-4) + 1e-12,
+                "{kind:?} trial {trial}: truth {t} > bound {bound} ({} points, {} lights)",
+                gn.count,
+                ln.count
+            );
+            lit += (t > 0.0) as usize;
+        }
+    }
+    // Coverage: many non-zero cases, most of them through the time-matched bound.
+    assert!(lit > 1500 && matched > 2000, "lit {lit}, time-matched {matched}");
+}
