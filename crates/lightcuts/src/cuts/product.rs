@@ -60,7 +60,7 @@ pub struct ProductOptions {
 impl Default for ProductOptions {
     fn default() -> Self {
         ProductOptions {
-            // The 2006 paper's 2% leaves 3–7% of the pixels over 2% error in tests/mdlc.rs
+            // The 2006 paper's 2% leaves 3–8% of the pixels over 2% error in tests/mdlc.rs
             // (anti-aliasing, motion blur), 1.5% (the lightcuts default) still 1.9% of them
             // with a tent filter; 1% keeps them under 1%.
             max_error: 0.01,
