@@ -211,7 +211,10 @@ fn mdlc_matches_exact_pairs_with_motion_blur() {
     // The moving point and spot light exist once per instant (32 copies each), the static
     // lights always: a gather point pairs with all − 2·31 of them.
     let present = s.1.present_per_instant();
-    assert!(present.iter().all(|&n| n as usize == s.1.len() - 62), "{present:?}");
+    assert!(
+        present.iter().all(|&n| n as usize == s.1.len() - 62),
+        "{present:?}"
+    );
     let expect = m.gather_points_per_pixel * (s.1.len() - 62) as f64;
     assert!((m.pairs_per_pixel - expect).abs() <= 1e-6 * expect, "{m:?}");
 }

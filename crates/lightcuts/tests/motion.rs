@@ -325,7 +325,11 @@ fn lightcuts_match_brute_force_with_motion() {
     // static, 1 moving point light, 32 area samples). Its final clusters are resolved with up to
     // 4 rays each (`CutOptions::estimate_depth`), which at this light count costs nearly as
     // many rays as brute force, so rays are only checked to be fewer.
-    assert!(out.stats.avg_cut_size * 2.0 < 333.0, "{}", out.stats.avg_cut_size);
+    assert!(
+        out.stats.avg_cut_size * 2.0 < 333.0,
+        "{}",
+        out.stats.avg_cut_size
+    );
     assert!(out.stats.shadow_rays < brute.stats.shadow_rays);
 }
 

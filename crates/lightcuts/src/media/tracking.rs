@@ -53,10 +53,7 @@ pub fn transmittance(scene: &Scene, ray: &Ray, t_max: f32, time: u32, medium: Op
         if tr.is_black() {
             return Rgb::ZERO;
         }
-        let Some(ng) = mesh
-            .face_normal(hit.tri as usize)
-            .try_normalize()
-        else {
+        let Some(ng) = mesh.face_normal(hit.tri as usize).try_normalize() else {
             return Rgb::ZERO;
         };
         medium = media.after_crossing(shape, ng, ray.d, medium);

@@ -347,5 +347,8 @@ fn pair_bound_holds_with_moving_lights() {
         }
     }
     // Coverage: many non-zero cases, most of them through the time-matched bound.
-    assert!(lit > 1500 && matched > 2000, "lit {lit}, time-matched {matched}");
+    assert!(
+        lit > 1500 && matched > 2000,
+        "lit {lit}, time-matched {matched}"
+    );
 }
