@@ -86,29 +86,10 @@ pub fn render(
     let (start, cpu0, pool, tiles) = begin(scene, opts)?;
     let (wx, wy, ww, wh) = scene.film.window();
     let film = Film::new(ww, wh, scene.film.filter);
-    let done = AtomicUsize::new(0);
     let threads = pool.current_num_threads();
     let spp = opts.spp.max(1);
-    let results: Vec<Option<TileResult>> = pool.install(|| {
-        tiles
-            .par_iter()
-            .map(|&(tx, ty, tw, th)| {
-                if cancel.load(Ordering::Relaxed) {
-                    return None;
-                }
-                let r = render_tile(
-                    scene,
-                    integrator,
-                    &film,
-                    (wx, wy),
-                    (tx, ty, tw, th),
-                    spp,
-                    opts.seed,
-                );
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1, tiles.len());
-                Some(r)
-            })
-            .collect()
+    let results = run_tiles(&pool, &tiles, progress, cancel, |tile| {
+        render_tile(scene, integrator, &film, (wx, wy), tile, spp, opts.seed)
     });
 
     let mut film = film;
@@ -300,6 +281,31 @@ fn begin(
     Ok((start, cpu0, thread_pool(opts.threads)?, tiles(ww, wh)))
 }
 
+/// Runs `f` on every tile over the pool, calling `progress(done, total)` after each; tiles
+/// not started when `cancel` is set give `None`.
+fn run_tiles<T: Send>(
+    pool: &rayon::ThreadPool,
+    tiles: &[Tile],
+    progress: &(dyn Fn(usize, usize) + Sync),
+    cancel: &AtomicBool,
+    f: impl Fn(Tile) -> T + Sync,
+) -> Vec<Option<T>> {
+    let done = AtomicUsize::new(0);
+    pool.install(|| {
+        tiles
+            .par_iter()
+            .map(|&tile| {
+                if cancel.load(Ordering::Relaxed) {
+                    return None;
+                }
+                let r = f(tile);
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, tiles.len());
+                Some(r)
+            })
+            .collect()
+    })
+}
+
 /// The window's tiles (x, y, width, height), row by row.
 fn tiles(ww: usize, wh: usize) -> Vec<Tile> {
     let mut tiles = Vec::new();
@@ -347,59 +353,49 @@ pub fn render_pixels(
 ) -> Result<RenderOutput> {
     let (start, cpu0, pool, tiles) = begin(scene, opts)?;
     let (wx, wy, ww, wh) = scene.film.window();
-    let done = AtomicUsize::new(0);
     let threads = pool.current_num_threads();
     let spp = opts.spp.max(1);
     let seed_key = hash64(opts.seed);
-    let results: Vec<Option<PixelTile>> = pool.install(|| {
-        tiles
-            .par_iter()
-            .map(|&(tx, ty, tw, th)| {
-                if cancel.load(Ordering::Relaxed) {
-                    return None;
+    let results = run_tiles(&pool, &tiles, progress, cancel, |(tx, ty, tw, th)| {
+        let mut t = PixelTile {
+            x0: tx,
+            y0: ty,
+            w: tw,
+            rgb: vec![Rgb::ZERO; tw * th],
+            shadow_rays: vec![0.0; tw * th],
+            cut_size: vec![0.0; tw * th],
+            max_cut: vec![0.0; tw * th],
+            gather_points: vec![0.0; tw * th],
+            stats: RenderStats::default(),
+            mdlc: MdlcStats::default(),
+        };
+        for y in 0..th {
+            for x in 0..tw {
+                let (fx, fy) = (wx + tx + x, wy + ty + y);
+                let pixel_index = (fy * scene.film.width + fx) as u64;
+                let mut rng = Rng::new(seed_key ^ hash64(pixel_index), pixel_index);
+                let (mut value, ps) = mdlc.pixel(scene, fx, fy, spp, &mut rng);
+                if !value.is_finite() {
+                    t.stats.nonfinite_samples += 1;
+                    value = Rgb::ZERO;
                 }
-                let mut t = PixelTile {
-                    x0: tx,
-                    y0: ty,
-                    w: tw,
-                    rgb: vec![Rgb::ZERO; tw * th],
-                    shadow_rays: vec![0.0; tw * th],
-                    cut_size: vec![0.0; tw * th],
-                    max_cut: vec![0.0; tw * th],
-                    gather_points: vec![0.0; tw * th],
-                    stats: RenderStats::default(),
-                    mdlc: MdlcStats::default(),
-                };
-                for y in 0..th {
-                    for x in 0..tw {
-                        let (fx, fy) = (wx + tx + x, wy + ty + y);
-                        let pixel_index = (fy * scene.film.width + fx) as u64;
-                        let mut rng = Rng::new(seed_key ^ hash64(pixel_index), pixel_index);
-                        let (mut value, ps) = mdlc.pixel(scene, fx, fy, spp, &mut rng);
-                        if !value.is_finite() {
-                            t.stats.nonfinite_samples += 1;
-                            value = Rgb::ZERO;
-                        }
-                        let i = y * tw + x;
-                        t.rgb[i] = value;
-                        t.shadow_rays[i] = ps.sample.shadow_rays as f32;
-                        t.cut_size[i] = ps.cut_size as f32;
-                        t.max_cut[i] = ps.max_cut_hit as u8 as f32;
-                        t.gather_points[i] = ps.gather_points as f32;
-                        t.stats.pixels += 1;
-                        t.stats.samples += spp as u64;
-                        t.stats.shadow_rays += ps.sample.shadow_rays;
-                        t.stats.shading_points += ps.gather_points;
-                        t.stats.max_cut_size = t.stats.max_cut_size.max(ps.cut_size);
-                        t.stats.indirect_luminance += ps.sample.indirect as f64;
-                        t.stats.clamped_luminance += ps.sample.clamped as f64;
-                        t.mdlc.add(&ps);
-                    }
-                }
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1, tiles.len());
-                Some(t)
-            })
-            .collect()
+                let i = y * tw + x;
+                t.rgb[i] = value;
+                t.shadow_rays[i] = ps.sample.shadow_rays as f32;
+                t.cut_size[i] = ps.cut_size as f32;
+                t.max_cut[i] = ps.max_cut_hit as u8 as f32;
+                t.gather_points[i] = ps.gather_points as f32;
+                t.stats.pixels += 1;
+                t.stats.samples += spp as u64;
+                t.stats.shadow_rays += ps.sample.shadow_rays;
+                t.stats.shading_points += ps.gather_points;
+                t.stats.max_cut_size = t.stats.max_cut_size.max(ps.cut_size);
+                t.stats.indirect_luminance += ps.sample.indirect as f64;
+                t.stats.clamped_luminance += ps.sample.clamped as f64;
+                t.mdlc.add(&ps);
+            }
+        }
+        t
     });
     let n = ww * wh;
     let mut rgb = vec![Rgb::ZERO; n];

@@ -6,15 +6,12 @@
 
 mod common;
 
-use std::sync::atomic::AtomicBool;
-
 use lightcuts::color::Rgb;
 use lightcuts::film::{self, Image, RFilter};
 use lightcuts::integrators::{trace_eye, Brute, Integrator, SampleStats};
 use lightcuts::lights::{self, LightOptions, PointLights};
 use lightcuts::math::sampling::Rng;
 use lightcuts::math::{Ray, Vec3};
-use lightcuts::render::{self, RenderOptions};
 use lightcuts::scene::{self, LoadOptions, Scene};
 use lightcuts::Diagnostics;
 
@@ -328,23 +325,6 @@ fn smoke_lights(scene: &Scene, area_samples: usize) -> PointLights {
     )
 }
 
-fn render_with(scene: &Scene, integrator: &dyn Integrator, spp: u32) -> Image {
-    let opts = RenderOptions {
-        spp,
-        seed: 1,
-        threads: 0,
-    };
-    render::render(
-        scene,
-        integrator,
-        &opts,
-        &|_, _| {},
-        &AtomicBool::new(false),
-    )
-    .unwrap_or_else(|e| panic!("{e}"))
-    .image
-}
-
 fn reference(name: &str) -> Image {
     let path = common::repo_root().join(format!("scenes/references/{name}.exr"));
     film::read_image(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
@@ -363,7 +343,7 @@ fn smoke_box_brute_and_lightcuts_match_mitsuba_volpath() {
     assert!(c.brightness_bias.abs() < 0.02, "{c:?}");
 
     let few = smoke_lights(&scene, 256);
-    let brute_img = render_with(&scene, &Brute { lights: &few }, 16);
+    let brute_img = common::render_with(&scene, &Brute { lights: &few }, 16, 1).image;
     let c = film::compare_images(&brute_img, &reference).unwrap();
     eprintln!("brute vs Mitsuba volpath: {c:?}");
     assert!(c.mean_rel_error < 0.03, "{c:?}");
@@ -372,7 +352,7 @@ fn smoke_box_brute_and_lightcuts_match_mitsuba_volpath() {
     // Without the smoke's light the image is measurably wrong: the test can fail.
     let mut no_scatter = smoke_box();
     no_scatter.media.samples = 0;
-    let img = render_with(&no_scatter, &Brute { lights: &few }, 16);
+    let img = common::render_with(&no_scatter, &Brute { lights: &few }, 16, 1).image;
     let c = film::compare_images(&img, &reference).unwrap();
     assert!(c.mean_rel_error > 0.05, "{c:?}");
 }
@@ -385,7 +365,7 @@ fn smoke_box_lightcuts_match_brute_over_the_same_lights() {
     let mut windowed = scene;
     windowed.film.crop = Some((16, 24, 24, 24));
     let a = common::render_lightcuts(&windowed, &lights, 4);
-    let b = render_with(&windowed, &Brute { lights: &lights }, 4);
+    let b = common::render_with(&windowed, &Brute { lights: &lights }, 4, 1).image;
     let c = film::compare_images(&a, &b).unwrap();
     eprintln!("lightcuts vs brute (same lights, same samples): {c:?}");
     assert!(c.mean_rel_error < 0.01, "{c:?}");
@@ -458,7 +438,7 @@ fn smoke_fog_matches_mitsuba_volpath() {
     assert!(scene.media.camera.is_some() && !scene.media.has_null);
     let lights = smoke_lights(&scene, 1024);
     assert_eq!(lights.len(), 1);
-    let img = render_with(&scene, &Brute { lights: &lights }, 1024);
+    let img = common::render_with(&scene, &Brute { lights: &lights }, 1024, 1).image;
     let c = film::compare_images(&img, &reference("smoke-fog-direct")).unwrap();
     eprintln!("fog, brute vs Mitsuba volpath: {c:?}");
     assert!(c.mean_rel_error < 0.03, "{c:?}");

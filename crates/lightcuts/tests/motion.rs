@@ -11,15 +11,13 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
 
 use lightcuts::cuts::CutOptions;
 use lightcuts::film::{self, Image};
-use lightcuts::integrators::{Brute, Integrator, Lightcuts};
+use lightcuts::integrators::{Brute, Lightcuts};
 use lightcuts::lights::{self, LightOptions, PointLights, ALWAYS};
 use lightcuts::lighttree::{BuildOptions, LightTrees};
 use lightcuts::math::{Ray, Vec3};
-use lightcuts::render::{self, RenderOptions, RenderOutput};
 use lightcuts::scene::{self, LoadOptions, Scene};
 use lightcuts::{Diagnostics, Rgb};
 
@@ -108,25 +106,9 @@ fn point_lights(scene: &Scene) -> PointLights {
     )
 }
 
-fn run(scene: &Scene, integrator: &dyn Integrator, spp: u32, seed: u64) -> RenderOutput {
-    let opts = RenderOptions {
-        spp,
-        seed,
-        threads: 0,
-    };
-    render::render(
-        scene,
-        integrator,
-        &opts,
-        &|_, _| {},
-        &AtomicBool::new(false),
-    )
-    .unwrap()
-}
-
 fn render_brute(scene: &Scene, spp: u32, seed: u64) -> Image {
     let lights = point_lights(scene);
-    run(scene, &Brute { lights: &lights }, spp, seed).image
+    common::render_with(scene, &Brute { lights: &lights }, spp, seed).image
 }
 
 fn mean_of(images: &[Image]) -> Image {
@@ -299,14 +281,14 @@ fn lightcuts_match_brute_force_with_motion() {
         &lights,
         &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
     );
-    let brute = run(&scene, &Brute { lights: &lights }, 16, 3);
-    let brute2 = run(&scene, &Brute { lights: &lights }, 16, 4);
+    let brute = common::render_with(&scene, &Brute { lights: &lights }, 16, 3);
+    let brute2 = common::render_with(&scene, &Brute { lights: &lights }, 16, 4);
     let lc = Lightcuts {
         lights: &lights,
         trees: &trees,
         options: CutOptions::default(),
     };
-    let out = run(&scene, &lc, 16, 3);
+    let out = common::render_with(&scene, &lc, 16, 3);
     let s = film::compare_images(&out.image, &brute.image).unwrap();
     let noise = film::compare_images(&brute2.image, &brute.image).unwrap();
     eprintln!(

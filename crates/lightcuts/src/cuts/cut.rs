@@ -12,6 +12,7 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use super::bounds;
+use super::response::{light_response, light_unshadowed};
 use crate::color::Rgb;
 use crate::integrators::brute::{count_indirect, visible};
 use crate::integrators::{SampleStats, ShadingPoint};
@@ -167,61 +168,6 @@ fn tree(trees: &LightTrees, kind: LightType) -> &LightTree {
     trees.get(kind)
 }
 
-/// M·G·V at unit intensity of light `index` of type `kind`, the clamp ratio of
-/// [`crate::integrators::brute::indirect_response`] (1 for exact lights), and what the shadow
-/// ray found: `None` where M·G is zero (no ray cast), else the visibility.
-fn light_response(
-    scene: &Scene,
-    lights: &PointLights,
-    sp: &ShadingPoint,
-    kind: LightType,
-    index: u32,
-    stats: &mut SampleStats,
-) -> (Rgb, f32, Option<Rgb>) {
-    let (mg, ray, ratio) = light_unshadowed(scene, lights, sp, kind, index);
-    let Some(ray) = ray else {
-        return (Rgb::ZERO, ratio, None);
-    };
-    let vis = visible(scene, sp, ray, stats);
-    (mg * vis, ratio, Some(vis))
-}
-
-/// M·G at unit intensity of one light, without its shadow ray, the ray that would test it,
-/// and the clamp ratio (VPLs; 1 otherwise).
-fn light_unshadowed(
-    scene: &Scene,
-    lights: &PointLights,
-    sp: &ShadingPoint,
-    kind: LightType,
-    index: u32,
-) -> (Rgb, Option<(crate::math::Ray, f32)>, f32) {
-    let i = index as usize;
-    let (geom, pos, ratio) = match kind {
-        LightType::Omni => (
-            lights.omni[i].geometry(sp.p),
-            Some(lights.omni[i].position),
-            1.0,
-        ),
-        LightType::Oriented => (
-            lights.oriented[i].geometry(sp.p),
-            Some(lights.oriented[i].position),
-            1.0,
-        ),
-        LightType::Directional => (lights.directional[i].geometry(sp.p), None, 1.0),
-        LightType::Indirect => {
-            let l = &lights.indirect[i];
-            match crate::lights::clamped_geometry(l, sp.p, lights.indirect_min_dist2) {
-                Some((g, unclamped)) => (Some(g), Some(l.position), unclamped / g.g),
-                None => (None, None, 1.0),
-            }
-        }
-    };
-    match crate::integrators::brute::unshadowed(scene, sp, geom, pos) {
-        Some((mg, ray)) => (mg, Some(ray), ratio),
-        None => (Rgb::ZERO, None, ratio),
-    }
-}
-
 /// The final estimates of the cut's clusters with fixed representatives: M·G·V·I summed
 /// over the representatives of its nodes `depth` levels down (fewer where leaves come
 /// first), each weighted by its node's intensity and tested by its own shadow ray (the
@@ -269,8 +215,7 @@ fn resolve_estimates(
             e.estimate += e.response * intensity;
             continue;
         }
-        let (mg, ray, _) = light_unshadowed(scene, lights, sp, e.kind, s_rep);
-        if let Some(ray) = ray {
+        if let Some((mg, ray, _)) = light_unshadowed(scene, lights, sp, e.kind, s_rep) {
             unseen.push((i, mg * intensity, ray));
         }
     }

@@ -20,16 +20,19 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use super::bounds::{clamped_oriented_bound, cos_bound, geometric_bound, to_local_box};
+#[cfg(test)]
+use super::response::light_geometry;
+use super::response::{light_response, light_unshadowed};
 use crate::bsdfs::Bsdf;
 use crate::color::Rgb;
 use crate::gather::tree::max_rgb;
 use crate::gather::{GatherNode, GatherTree};
-use crate::integrators::brute::{count_indirect, unshadowed, visible};
-use crate::integrators::{SampleStats, ShadingPoint};
-use crate::lights::{clamped_geometry, Geometry, PointLights};
+use crate::integrators::brute::{count_indirect, visible};
+use crate::integrators::SampleStats;
+use crate::lights::PointLights;
 use crate::lighttree::{LightNode, LightTree, LightTrees, LightType};
 use crate::math::sampling::Rng;
-use crate::math::{Bounds3, Ray, Vec3};
+use crate::math::{Bounds3, Vec3};
 use crate::scene::Scene;
 
 /// Which tree a pair is refined in.
@@ -271,68 +274,6 @@ fn refine_gather(rule: RefineRule, kind: LightType, gn: &GatherNode, ln: &LightN
     }
 }
 
-/// Light `index` of type `kind` seen from `x`: its geometry (VPLs: with G clamped), its
-/// position (`None` for directional lights) and the VPL clamp ratio (unclamped / clamped G;
-/// 1 otherwise).
-fn light_geometry(
-    lights: &PointLights,
-    kind: LightType,
-    index: u32,
-    x: Vec3,
-) -> Option<(Geometry, Option<Vec3>, f32)> {
-    let i = index as usize;
-    match kind {
-        LightType::Omni => Some((
-            lights.omni[i].geometry(x)?,
-            Some(lights.omni[i].position),
-            1.0,
-        )),
-        LightType::Oriented => {
-            let l = &lights.oriented[i];
-            Some((l.geometry(x)?, Some(l.position), 1.0))
-        }
-        LightType::Directional => Some((lights.directional[i].geometry(x)?, None, 1.0)),
-        LightType::Indirect => {
-            let l = &lights.indirect[i];
-            let (g, unclamped) = clamped_geometry(l, x, lights.indirect_min_dist2)?;
-            Some((g, Some(l.position), unclamped / g.g))
-        }
-    }
-}
-
-/// M·G at unit intensity of light `index` at `sp` without its shadow ray, the ray that
-/// would test it, and the VPL clamp ratio; `None` where M·G is zero.
-fn pair_unshadowed(
-    scene: &Scene,
-    lights: &PointLights,
-    sp: &ShadingPoint,
-    kind: LightType,
-    index: u32,
-) -> Option<(Rgb, (Ray, f32), f32)> {
-    let (geom, pos, ratio) = light_geometry(lights, kind, index, sp.p)?;
-    let (mg, ray) = unshadowed(scene, sp, Some(geom), pos)?;
-    Some((mg, ray, ratio))
-}
-
-/// [`pair_unshadowed`] with its shadow ray cast: (M·G·V, clamp ratio, what the ray found;
-/// `None` where no ray was needed).
-fn pair_response(
-    scene: &Scene,
-    lights: &PointLights,
-    sp: &ShadingPoint,
-    kind: LightType,
-    index: u32,
-    stats: &mut SampleStats,
-) -> (Rgb, f32, Option<Rgb>) {
-    match pair_unshadowed(scene, lights, sp, kind, index) {
-        Some((mg, ray, ratio)) => {
-            let v = visible(scene, sp, ray, stats);
-            (mg * v, ratio, Some(v))
-        }
-        None => (Rgb::ZERO, 1.0, None),
-    }
-}
-
 /// The nodes `depth` (≤ 2) levels below `node` (a leaf met earlier stands for itself), for
 /// either tree: `children(n)` is the first child of an interior node.
 fn nodes_below(node: u32, depth: u8, children: impl Fn(u32) -> Option<u32>) -> ([u32; 4], usize) {
@@ -455,7 +396,7 @@ impl Cutter<'_> {
         let l_rep = lt.rep_at(l, t);
         let (response, clamp_ratio, vis) = match parent {
             Some(p) if p.g_rep == g_rep && p.l_rep == l_rep => (p.response, p.clamp_ratio, p.vis),
-            _ => pair_response(self.scene, self.lights, &gp.sp, kind, l_rep, stats),
+            _ => light_response(self.scene, self.lights, &gp.sp, kind, l_rep, stats),
         };
         Pair {
             kind,
@@ -542,7 +483,7 @@ impl Cutter<'_> {
             let sp = &gt.points[g_rep as usize].sp;
             for &l in &ls[..nl] {
                 let Some((mg, ray, _)) =
-                    pair_unshadowed(self.scene, self.lights, sp, p.kind, lt.rep_at(l, sp.time))
+                    light_unshadowed(self.scene, self.lights, sp, p.kind, lt.rep_at(l, sp.time))
                 else {
                     continue;
                 };

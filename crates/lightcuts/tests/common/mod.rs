@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
 
 use lightcuts::film::Image;
-use lightcuts::integrators::Brute;
+use lightcuts::integrators::{Brute, Integrator};
 use lightcuts::lights::{self, LightOptions};
-use lightcuts::render::{self, RenderOptions};
+use lightcuts::render::{self, RenderOptions, RenderOutput};
 use lightcuts::scene::{self, LoadOptions, Scene};
 use lightcuts::Diagnostics;
 
@@ -61,6 +61,28 @@ pub fn load(
         time_samples: None,
     };
     scene::load(path, &opts, &diag).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Renders the scene's window with `integrator` (all cores), panicking on error.
+pub fn render_with(
+    scene: &Scene,
+    integrator: &dyn Integrator,
+    spp: u32,
+    seed: u64,
+) -> RenderOutput {
+    let opts = RenderOptions {
+        spp,
+        seed,
+        threads: 0,
+    };
+    render::render(
+        scene,
+        integrator,
+        &opts,
+        &|_, _| {},
+        &AtomicBool::new(false),
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
 }
 
 pub fn render_brute(scene: &Scene, spp: u32, area_samples: usize, threads: usize) -> Image {
@@ -128,12 +150,5 @@ pub fn render_lightcuts(scene: &Scene, lights: &lights::PointLights, spp: u32) -
         trees: &trees,
         options: CutOptions::default(),
     };
-    let opts = RenderOptions {
-        spp,
-        seed: 1,
-        threads: 0,
-    };
-    render::render(scene, &lc, &opts, &|_, _| {}, &AtomicBool::new(false))
-        .unwrap_or_else(|e| panic!("{e}"))
-        .image
+    render_with(scene, &lc, spp, 1).image
 }

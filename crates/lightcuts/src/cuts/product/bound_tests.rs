@@ -8,6 +8,7 @@ use crate::bsdfs::{
 };
 use crate::emitters::SpotProfile;
 use crate::gather::GatherPoint;
+use crate::integrators::ShadingPoint;
 use crate::lights::{DirectionalLight, OmniLight, OrientedLight};
 use crate::lighttree::BuildOptions;
 use crate::math::sampling::Rng;

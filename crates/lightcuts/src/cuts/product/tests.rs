@@ -61,7 +61,7 @@ fn exact(c: &Cutter, kind: LightType, g: u32, l: u32) -> Rgb {
         for &k in &leaves {
             let mut st = SampleStats::default();
             let rep = lt.rep_at(k, gp.sp.time);
-            let (r, _, _) = pair_response(c.scene, c.lights, &gp.sp, kind, rep, &mut st);
+            let (r, _, _) = light_response(c.scene, c.lights, &gp.sp, kind, rep, &mut st);
             sum += gp.strength * r * lt.intensity_at(k, gp.sp.time);
         }
     }
