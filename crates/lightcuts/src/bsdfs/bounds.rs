@@ -292,6 +292,10 @@ fn plastic_bound(b: &Plastic, uv: Vec2, wi: Vec3, dirs: &Bounds3) -> Rgb {
 struct PlasticTables {
     external_transmittance: Vec<f32>,
     internal_reflectance: f32,
+    /// Range maxima of the pieces' bounds of c T(c) (piece i = [i/n, (i+1)/n]):
+    /// `piece_max[k][i]` = max over pieces i .. i + 2^k (a sparse table, so that a bound over
+    /// any range of cosines costs two look-ups instead of a pass over the table).
+    piece_max: Vec<Vec<f32>>,
 }
 
 const TRANSMITTANCE_RES: usize = 64;
@@ -326,10 +330,13 @@ fn plastic_tables(d: &MicrofacetDistribution, eta: f32) -> Rc<PlasticTables> {
                 .map(|&mu| rough_reflectance(d, mu, 1.0 / eta) * mu)
                 .sum::<f32>()
             / TRANSMITTANCE_RES as f32;
-        let v = Rc::new(PlasticTables {
+        let mut v = PlasticTables {
             external_transmittance,
             internal_reflectance,
-        });
+            piece_max: Vec::new(),
+        };
+        v.piece_max = v.sparse_piece_maxima();
+        let v = Rc::new(v);
         let mut t = t.borrow_mut();
         if t.len() >= 64 {
             t.remove(0);
@@ -348,23 +355,61 @@ impl PlasticTables {
         (1.0 - w1) * t[i] + w1 * t[i + 1]
     }
 
-    /// max of c T(c) for c in [lo, hi]: T is linear between table nodes, so on each piece
-    /// c T(c) ≤ (piece's top c) · (larger end value).
+    /// The bound of piece i over its whole interval (see [`Self::piece`]).
+    fn sparse_piece_maxima(&self) -> Vec<Vec<f32>> {
+        let pieces = TRANSMITTANCE_RES - 1;
+        let mut levels = vec![(0..pieces).map(|i| self.piece(i, 0.0, 1.0)).collect::<Vec<_>>()];
+        let mut width = 1;
+        while 2 * width <= pieces {
+            let prev = &levels[levels.len() - 1];
+            let next = (0..=pieces - 2 * width)
+                .map(|i| prev[i].max(prev[i + width]))
+                .collect();
+            levels.push(next);
+            width *= 2;
+        }
+        levels
+    }
+
+    /// Bound of c T(c) on piece i clipped to [lo, hi]: T is linear between table nodes, so
+    /// c T(c) ≤ (the piece's top c) · (its larger end value); 0 where the piece lies above hi.
+    fn piece(&self, i: usize, lo: f32, hi: f32) -> f32 {
+        let n = (TRANSMITTANCE_RES - 1) as f32;
+        let a = (i as f32 / n).max(lo);
+        let b = ((i + 1) as f32 / n).min(hi);
+        if a > hi {
+            return 0.0;
+        }
+        b.max(a) * self.transmittance(a).max(self.transmittance(b))
+    }
+
+    /// max of c T(c) for c in [lo, hi]: the two end pieces clipped, the ones between from
+    /// the sparse table.
     fn max_cos_transmittance(&self, lo: f32, hi: f32) -> f32 {
         let (lo, hi) = (lo.clamp(0.0, 1.0), hi.clamp(0.0, 1.0));
         let n = (TRANSMITTANCE_RES - 1) as f32;
         let first = ((lo * n) as usize).min(TRANSMITTANCE_RES - 2);
-        let mut best = 0.0f32;
-        for i in first..TRANSMITTANCE_RES - 1 {
-            let a = (i as f32 / n).max(lo);
-            let b = ((i + 1) as f32 / n).min(hi);
-            if a > hi {
-                break;
-            }
-            let t = self.transmittance(a).max(self.transmittance(b));
-            best = best.max(b.max(a) * t);
+        let last = ((hi * n) as usize).clamp(first, TRANSMITTANCE_RES - 2);
+        let mut best = self.piece(first, lo, hi).max(self.piece(last, lo, hi));
+        if last > first + 1 {
+            let (i, j) = (first + 1, last - 1);
+            let k = (usize::BITS - 1 - (j - i + 1).leading_zeros()) as usize;
+            let level = &self.piece_max[k];
+            best = best.max(level[i]).max(level[j + 1 - (1 << k)]);
         }
         best
+    }
+
+    /// [`Self::max_cos_transmittance`] as one pass over every piece (the definition the
+    /// sparse table must reproduce).
+    #[cfg(test)]
+    fn max_cos_transmittance_scan(&self, lo: f32, hi: f32) -> f32 {
+        let (lo, hi) = (lo.clamp(0.0, 1.0), hi.clamp(0.0, 1.0));
+        let n = (TRANSMITTANCE_RES - 1) as f32;
+        let first = ((lo * n) as usize).min(TRANSMITTANCE_RES - 2);
+        (first..TRANSMITTANCE_RES - 1)
+            .map(|i| self.piece(i, lo, hi))
+            .fold(0.0, f32::max)
     }
 }
 
@@ -467,6 +512,35 @@ mod tests {
             let l = v.length_squared();
             if l > 1e-4 && l <= 1.0 {
                 return v / l.sqrt();
+            }
+        }
+    }
+
+    /// The sparse-table maximum of c T(c) equals the scan over every piece, for random
+    /// ranges (including empty-width, whole and single-piece ones) of several tables.
+    #[test]
+    fn plastic_cos_transmittance_maximum_matches_the_scan() {
+        let mut rng = Rng::new(11, 2);
+        for (ggx, alpha, eta) in [(true, 0.1f32, 1.49f32), (false, 0.3, 1.33), (true, 0.6, 2.0)] {
+            let d = MicrofacetDistribution {
+                kind: if ggx {
+                    MicrofacetType::Ggx
+                } else {
+                    MicrofacetType::Beckmann
+                },
+                alpha_u: alpha,
+                alpha_v: alpha,
+            };
+            let t = plastic_tables(&d, eta);
+            let mut ranges = vec![(0.0f32, 1.0f32), (0.5, 0.5), (0.0, 0.0), (1.0, 1.0)];
+            for _ in 0..2000 {
+                let (a, b) = (rng.next_f32(), rng.next_f32());
+                ranges.push((a.min(b), a.max(b)));
+                ranges.push((a, (a + 0.01 * b).min(1.0)));
+            }
+            for (lo, hi) in ranges {
+                let (fast, scan) = (t.max_cos_transmittance(lo, hi), t.max_cos_transmittance_scan(lo, hi));
+                assert_eq!(fast, scan, "{lo} .. {hi}");
             }
         }
     }

@@ -127,14 +127,10 @@ fn material_max(bsdfs: &[Bsdf], gt: &GatherTree, gn: &GatherNode, dirs: &Bounds3
 /// S_G ⊙ I_L (one instant, or no light of a moving emitter below `l`).
 fn time_matched(gt: &GatherTree, g: u32, lt: &LightTree, l: u32) -> Option<Rgb> {
     let gn = &gt.nodes[g as usize];
-    if gn.time_min == gn.time_max || !lt.is_timed(l) {
+    if gn.time_min == gn.time_max {
         return None;
     }
-    Some(
-        gt.instants_of(g)
-            .iter()
-            .fold(Rgb::ZERO, |acc, &(t, s)| acc + s * lt.intensity_at(l, t)),
-    )
+    lt.matched(l, gt.instants_of(g), gn.strength)
 }
 
 /// A gather point below `g` drawn ∝ S_g · I_L(t_g) (luminance), by descending the tree with
@@ -152,6 +148,10 @@ fn draw_gather_timed(gt: &GatherTree, mut n: u32, lt: &LightTree, l: u32, rng: &
         let nd = &gt.nodes[n as usize];
         if nd.is_leaf() {
             return nd.start;
+        }
+        // A subtree at one instant: its light is one factor, the draw ∝ strength alone.
+        if nd.time_min == nd.time_max {
+            return gt.draw(n, rng.next_f32());
         }
         let (wa, wb) = (weight(nd.children), weight(nd.children + 1));
         let p_a = if wa + wb > 0.0 { wa / (wa + wb) } else { 0.5 };
@@ -183,6 +183,19 @@ pub fn pair_bound(
     lt: &LightTree,
     l: u32,
 ) -> f32 {
+    bound_matched(bsdfs, min_dist2, gt, g, lt, l, time_matched(gt, g, lt, l))
+}
+
+/// [`pair_bound`] with the pair's [`time_matched`] light already known.
+fn bound_matched(
+    bsdfs: &[Bsdf],
+    min_dist2: f32,
+    gt: &GatherTree,
+    g: u32,
+    lt: &LightTree,
+    l: u32,
+    matched: Option<Rgb>,
+) -> f32 {
     let gn = &gt.nodes[g as usize];
     let ln = &lt.nodes[l as usize];
     if gn.is_leaf() && ln.is_leaf() {
@@ -209,7 +222,7 @@ pub fn pair_bound(
         return 0.0;
     }
     // A light of a moving emitter meets only the gather points of its instant.
-    let b = match time_matched(gt, g, lt, l) {
+    let b = match matched {
         Some(light) => (material_max(bsdfs, gt, gn, &dirs) * light).luminance() * g_ub,
         None => {
             let intensity = if gn.time_min == gn.time_max {
@@ -315,6 +328,9 @@ struct Pair {
     vis: Option<Rgb>,
     estimate: Rgb,
     bound: f32,
+    /// Its gather cluster spans instants and moving lights lie below its light node (the
+    /// time-matched estimate and bound).
+    timed: bool,
     live: bool,
 }
 
@@ -337,24 +353,9 @@ pub struct ProductResult {
     pub max_cut_hit: bool,
 }
 
-/// A gather point below `n` drawn ∝ strength (luminance), by descending the tree.
-fn draw_gather(gt: &GatherTree, mut n: u32, rng: &mut Rng) -> u32 {
-    loop {
-        let nd = &gt.nodes[n as usize];
-        if nd.is_leaf() {
-            return nd.start;
-        }
-        let (a, b) = (
-            &gt.nodes[nd.children as usize],
-            &gt.nodes[nd.children as usize + 1],
-        );
-        let (wa, wb) = (
-            a.strength.luminance().max(0.0),
-            b.strength.luminance().max(0.0),
-        );
-        let p_a = if wa + wb > 0.0 { wa / (wa + wb) } else { 0.5 };
-        n = nd.children + (rng.next_f32() >= p_a) as u32;
-    }
+/// A gather point below `n` drawn ∝ strength (luminance); see [`GatherTree::draw`].
+fn draw_gather(gt: &GatherTree, n: u32, rng: &mut Rng) -> u32 {
+    gt.draw(n, rng.next_f32())
 }
 
 struct Cutter<'a> {
@@ -411,14 +412,16 @@ impl Cutter<'_> {
                 Some(light) => light * response,
                 None => gn.strength * response * lt.intensity_at(l, t),
             },
-            bound: pair_bound(
+            bound: bound_matched(
                 &self.scene.bsdfs,
                 self.lights.indirect_min_dist2,
                 self.gt,
                 g,
                 lt,
                 l,
+                matched,
             ),
+            timed: matched.is_some(),
             live: true,
         }
     }
@@ -457,7 +460,7 @@ impl Cutter<'_> {
         let gt = self.gt;
         // Pairs with moving lights over several instants keep their time-matched estimate
         // (its gather point was drawn for this light cluster; sub-pairs would each need theirs).
-        if time_matched(gt, p.g, lt, p.l).is_some() {
+        if p.timed {
             return p.estimate;
         }
         let g_children = |n: u32| {

@@ -120,3 +120,42 @@ fn gather_tree_nodes_summarise_their_points() {
         }
     }
 }
+
+/// Representatives drawn below a node are ∝ strength luminance (χ²-style check of the
+/// frequencies, 8 bins) and never a black point.
+#[test]
+fn gather_tree_draws_are_proportional_to_strength() {
+    let scene = dof("0.12", Some(RFilter::Tent { radius: 1.0 }));
+    let mut g = gather_points(&scene, 30, 30, 8, &mut Rng::new(9, 1));
+    // Unequal strengths, two of them black.
+    for (i, p) in g.points.iter_mut().enumerate() {
+        p.strength = crate::color::Rgb::splat([0.0, 1.0, 3.0, 0.5, 0.0, 2.0, 1.5, 4.0][i]);
+    }
+    let t = GatherTree::build(g.points, &scene.bsdfs, scene.bounds.diagonal().length());
+    let lum: Vec<f32> = t.points.iter().map(|p| p.strength.luminance()).collect();
+    let total: f32 = lum.iter().sum();
+    let mut rng = Rng::new(3, 4);
+    let draws = 200_000;
+    let mut counts = [0u32; 8];
+    for _ in 0..draws {
+        counts[t.draw(0, rng.next_f32()) as usize] += 1;
+    }
+    let mut chi2 = 0.0f64;
+    for (c, l) in counts.iter().zip(&lum) {
+        if *l == 0.0 {
+            assert_eq!(*c, 0, "a black point was drawn");
+            continue;
+        }
+        let e = draws as f64 * (*l / total) as f64;
+        chi2 += (*c as f64 - e).powi(2) / e;
+    }
+    // 5 degrees of freedom: P(χ² > 20.5) ≈ 0.001.
+    assert!(chi2 < 20.5, "chi2 {chi2}: {counts:?} vs {lum:?}");
+    // Below an inner node, only its own points.
+    for (k, nd) in t.nodes.iter().enumerate() {
+        for i in 0..50 {
+            let d = t.draw(k as u32, i as f32 / 50.0);
+            assert!((nd.start..nd.start + nd.count).contains(&d));
+        }
+    }
+}

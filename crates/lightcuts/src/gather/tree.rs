@@ -57,6 +57,9 @@ pub struct GatherTree {
     /// and estimates use Σ_t S_G(t) ⊙ I_L(t) (`cuts::product`).
     pub instants: Vec<(u32, Rgb)>,
     pub spans: Vec<(u32, u32)>,
+    /// Prefix sums of the points' strength luminance (`cdf[i]` = Σ over points before i):
+    /// a node's points are contiguous, so a draw ∝ strength below any node is one search.
+    cdf: Vec<f32>,
 }
 
 /// Where a diffuse point's M is bounded by k · max(0, n · ω): (k = albedo/π, n), or `None`
@@ -92,6 +95,7 @@ impl GatherTree {
             nodes: Vec::new(),
             instants: Vec::new(),
             spans: Vec::new(),
+            cdf: Vec::new(),
         };
         let n = tree.points.len();
         if n == 0 {
@@ -167,6 +171,13 @@ impl GatherTree {
         let points: Vec<GatherPoint> = order.iter().map(|&i| tree.points[i as usize]).collect();
         let forms: Vec<_> = order.iter().map(|&i| forms[i as usize]).collect();
         tree.points = points;
+        tree.cdf = Vec::with_capacity(n + 1);
+        let mut acc = 0.0f32;
+        tree.cdf.push(acc);
+        for g in &tree.points {
+            acc += g.strength.luminance().max(0.0);
+            tree.cdf.push(acc);
+        }
         // Children come after their parent: fill bottom-up.
         for k in (0..tree.nodes.len()).rev() {
             let nd = tree.nodes[k];
@@ -204,6 +215,30 @@ impl GatherTree {
             self.spans
                 .push((first as u32, (self.instants.len() - first) as u32));
         }
+    }
+
+    /// A point below node `n` drawn ∝ strength luminance with `u` ∈ [0, 1) (uniformly when
+    /// all its points are black): the index into `points`.
+    pub fn draw(&self, n: u32, u: f32) -> u32 {
+        let nd = &self.nodes[n as usize];
+        let (start, count) = (nd.start as usize, nd.count as usize);
+        if count <= 1 {
+            return nd.start;
+        }
+        let cdf = &self.cdf[start..=start + count];
+        let (lo, hi) = (cdf[0], cdf[count]);
+        if !(hi > lo) {
+            return nd.start + ((u * count as f32) as usize).min(count - 1) as u32;
+        }
+        let x = lo + u * (hi - lo);
+        // The first point whose interval [cdf[k], cdf[k+1]) holds x; black points have
+        // empty intervals and are never found (rounding at the top end steps back to the last
+        // point with weight).
+        let mut k = cdf[1..].partition_point(|&c| c <= x).min(count - 1);
+        while k > 0 && !(cdf[k + 1] > cdf[k]) {
+            k -= 1;
+        }
+        (start + k) as u32
     }
 
     /// Node `n`'s strength per instant (empty when the tree has a single instant).

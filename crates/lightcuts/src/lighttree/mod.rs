@@ -124,6 +124,12 @@ impl LightTree {
     pub fn is_timed(&self, node: u32) -> bool {
         self.time.is_timed(node)
     }
+    /// Σ_t S(t) ⊙ [`LightTree::intensity_at`](node, t) over receivers with strength S(t) at
+    /// instant t (`strengths` sorted by instant, `total` their sum); `None` where that is
+    /// just `total ⊙ intensity` (no light of a moving emitter below `node`).
+    pub fn matched(&self, node: u32, strengths: &[(u32, Rgb)], total: Rgb) -> Option<Rgb> {
+        self.time.matched(node, strengths, total)
+    }
     /// The representative of `node` for receivers at instant `time`: a light present then,
     /// chosen ∝ intensity among those (fixed at build time).
     pub fn rep_at(&self, node: u32, time: u32) -> u32 {

@@ -570,6 +570,45 @@ fn lighttree_timed_intensity_and_reps_match_the_lights_present() {
     }
 }
 
+/// `matched` (Σ_t S(t) ⊙ I(node, t), the pair bounds' time-matched light) equals the sum of
+/// `intensity_at` over the receivers' instants, whichever of the two lists is longer.
+#[test]
+fn lighttree_time_matched_sum_equals_the_per_instant_sum() {
+    let instants = 40;
+    let mut rng = Rng::new(7, 3);
+    for (seed, n) in [(5, 3), (6, 60), (8, 400)] {
+        let lights = random_timed_lights(n, seed, instants);
+        let trees = LightTrees::build(&lights, &opts(BuildMethod::Agglomerative, seed));
+        for tree in trees.iter() {
+            for node in 0..tree.nodes.len() as u32 {
+                // Receivers at 1, a few or most instants, some with zero strength.
+                let k = [1usize, 3, 35][(rng.next_u32() % 3) as usize];
+                let mut ts: Vec<u32> = (0..k).map(|_| rng.next_u32() % instants).collect();
+                ts.sort_unstable();
+                ts.dedup();
+                let strengths: Vec<(u32, Rgb)> =
+                    ts.iter().map(|&t| (t, rand_rgb(&mut rng))).collect();
+                let total = strengths.iter().fold(Rgb::ZERO, |a, s| a + s.1);
+                let want = strengths
+                    .iter()
+                    .fold(Rgb::ZERO, |a, &(t, s)| a + s * tree.intensity_at(node, t));
+                match tree.matched(node, &strengths, total) {
+                    Some(got) => assert!(
+                        close(got, want, 1e-4 * (1.0 + want.max_component())),
+                        "{:?} node {node}: {got:?} vs {want:?}",
+                        tree.kind
+                    ),
+                    None => {
+                        assert!(!tree.is_timed(node));
+                        let plain = total * tree.intensity_at(node, 0);
+                        assert!(close(plain, want, 1e-4 * (1.0 + want.max_component())));
+                    }
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn lighttree_static_trees_have_no_time_tables() {
     let lights = random_lights(200, 3, false);

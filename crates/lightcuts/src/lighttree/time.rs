@@ -217,6 +217,38 @@ impl TimeTables {
         }
     }
 
+    /// Σ_t S(t) ⊙ I(node, t) for receivers with strength S(t) at instant t (`strengths`
+    /// sorted by instant, `total` = Σ_t S(t)); `None`: the node's own intensity holds at
+    /// every instant. The shorter of the two sorted lists is searched in the longer, so a
+    /// pair costs min(k log m, m log k) rather than a table lookup per instant.
+    pub fn matched(&self, node: u32, strengths: &[(u32, Rgb)], total: Rgb) -> Option<Rgb> {
+        let s = self.span(node)?;
+        let e = &self.entries[s.first as usize..(s.first + s.len) as usize];
+        // Instants with an entry: S(t) · entry; the rest see the static lights only.
+        let (mut timed, mut covered) = (Rgb::ZERO, Rgb::ZERO);
+        if strengths.len() <= e.len() {
+            for &(t, st) in strengths {
+                if let Ok(i) = e.binary_search_by_key(&t, |x| x.instant) {
+                    timed += st * e[i].intensity;
+                    covered += st;
+                }
+            }
+        } else {
+            for x in e {
+                if let Ok(i) = strengths.binary_search_by_key(&x.instant, |p| p.0) {
+                    timed += strengths[i].1 * x.intensity;
+                    covered += strengths[i].1;
+                }
+            }
+        }
+        if s.static_intensity.is_black() {
+            return Some(timed);
+        }
+        let rest = total - covered;
+        let rest = Rgb::new(rest.r().max(0.0), rest.g().max(0.0), rest.b().max(0.0));
+        Some(timed + rest * s.static_intensity)
+    }
+
     pub fn bytes(&self) -> usize {
         self.slot.capacity() * 4
             + self.spans.capacity() * std::mem::size_of::<Span>()
