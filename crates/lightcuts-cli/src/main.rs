@@ -167,7 +167,7 @@ struct RenderArgs {
     #[arg(long)]
     height: Option<usize>,
     /// Refine until every cluster's (lightcuts) or pair's (mdlc) error bound is below this
-    /// fraction of the total [default: 0.015 for lightcuts, 0.01 for mdlc].
+    /// fraction of the total [default: 0.015 for lightcuts, 0.008 for mdlc].
     #[arg(long)]
     max_error: Option<f32>,
     /// Lightcuts: most nodes in a cut.
@@ -176,8 +176,10 @@ struct RenderArgs {
     /// Lightcuts: how the light trees are built.
     #[arg(long, value_enum, default_value = "agglomerative")]
     light_tree: TreeKind,
-    /// Lightcuts: representatives fixed at build time (Lightcuts 2005), or drawn per sample
-    /// (decorrelates the cluster errors into noise that averages out over spp), or auto.
+    /// Representatives fixed at build time (Lightcuts 2005), or drawn per sample (lightcuts:
+    /// per shading point; mdlc: per pair node), which decorrelates the cluster errors into
+    /// noise that averages out; auto: lightcuts per sample for directional lights only, mdlc
+    /// per pair for all.
     #[arg(long, value_enum, default_value = "auto")]
     representatives: RepKind,
     /// Lightcuts, fixed representatives: each cluster of the final cut is estimated from the
@@ -367,6 +369,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
                 RefineKind::AlwaysLight => RefineRule::AlwaysLight,
             },
             estimate_depth: a.estimate_depth,
+            representatives: rep_kind(a.representatives),
         },
         matches!(a.integrator, IntegratorKind::MdlcBrute),
     );
@@ -380,11 +383,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
             options: CutOptions {
                 max_error,
                 max_cut: a.max_cut,
-                representatives: match a.representatives {
-                    RepKind::Fixed => Representatives::Fixed,
-                    RepKind::PerSample => Representatives::PerSample,
-                    RepKind::Auto => Representatives::Auto,
-                },
+                representatives: rep_kind(a.representatives),
                 estimate_depth: a.estimate_depth,
                 max_cut_shadow_depth: a.max_cut_shadow_depth,
             },
@@ -647,4 +646,12 @@ fn cmd_info(a: InfoArgs) -> Result<()> {
         println!("warnings     {}", diag.warnings().len());
     }
     Ok(())
+}
+
+fn rep_kind(r: RepKind) -> Representatives {
+    match r {
+        RepKind::Fixed => Representatives::Fixed,
+        RepKind::PerSample => Representatives::PerSample,
+        RepKind::Auto => Representatives::Auto,
+    }
 }

@@ -88,7 +88,7 @@ fn dof_scene(size: Option<(usize, usize)>) -> (Scene, PointLights, LightTrees) {
     load(&path, &opts, 512)
 }
 
-/// Checks mdlc at the default threshold (1%) against the exact pairs: mean
+/// Checks mdlc at the default threshold (0.8%) against the exact pairs: mean
 /// relative error ≤ 1% and ≤ 1% of pixels over 2% (issue 5); also at the paper's 2% (mean
 /// only); returns the stats of the default render.
 fn check_against_exact(s: &(Scene, PointLights, LightTrees), spp: u32, what: &str) -> RenderStats {
@@ -103,10 +103,11 @@ fn check_against_exact(s: &(Scene, PointLights, LightTrees), spp: u32, what: &st
     let c2 = compare(&cut2, &exact);
     let m = stats.mdlc.clone().unwrap();
     eprintln!(
-        "{what}: 1%: mean {:.4} over-2% {:.4}; 2%: mean {:.4} over-2% {:.4}; gather points/px {:.1}, \
+        "{what}: default: mean {:.4} over-2% {:.4} bias {:+.4}; 2%: mean {:.4} over-2% {:.4}; gather points/px {:.1}, \
          pairs/px {:.0}, cut {:.1}, evaluated {:.2e}; cpu s mdlc {:.2} exact {:.2}",
         c.mean_rel_error,
         c.frac_over_2pct,
+        c.brightness_bias,
         c2.mean_rel_error,
         c2.frac_over_2pct,
         m.gather_points_per_pixel,
@@ -118,9 +119,12 @@ fn check_against_exact(s: &(Scene, PointLights, LightTrees), spp: u32, what: &st
     );
     assert!(
         c.mean_rel_error <= 0.01 && c.frac_over_2pct <= 0.01,
-        "{what} at 1%: {c:?}"
+        "{what} at the default threshold: {c:?}"
     );
     assert!(c2.mean_rel_error <= 0.01, "{what} at 2%: {c2:?}");
+    // No systematic error: representatives shared by many pairs once made one (see
+    // `mdlc_matches_exact_pairs_with_all_effects`).
+    assert!(c.brightness_bias.abs() <= 0.005, "{what}: bias {c:?}");
     // The cut evaluates a small share of the pairs.
     assert!(m.fraction_pairs_evaluated < 0.05, "{m:?}");
     stats
@@ -217,6 +221,56 @@ fn mdlc_matches_exact_pairs_with_motion_blur() {
     );
     let expect = m.gather_points_per_pixel * (s.1.len() - 62) as f64;
     assert!((m.pairs_per_pixel - expect).abs() <= 1e-6 * expect, "{m:?}");
+}
+
+/// Every effect at once on the wheel: anti-aliasing, depth of field (thinlens), fog (the
+/// sensor's medium: volume gather points) and motion blur (256 instants), 64 spp. Moving
+/// lights and volume points together: static clusters' build-time representatives, shared
+/// by every pair and pixel, made a −1.1% bias in this window (mean error 1.09%) before they
+/// were drawn per pair (`--representatives fixed` still shows it).
+#[test]
+fn mdlc_matches_exact_pairs_with_all_effects() {
+    let dir = std::env::temp_dir().join(format!("lightcuts-mdlc-all-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let wheel = common::repo_root().join("scenes/motion-wheel");
+    std::fs::copy(wheel.join("wheel.obj"), dir.join("wheel.obj")).unwrap();
+    let xml = std::fs::read_to_string(wheel.join("scene.xml"))
+        .unwrap()
+        .replace(
+            r#"<sensor type="perspective">"#,
+            r#"<sensor type="thinlens">
+    <float name="aperture_radius" value="0.08"/><float name="focus_distance" value="4.3"/>"#,
+        )
+        .replacen(
+            "  </sensor>",
+            r#"    <medium type="homogeneous" name="exterior">
+      <float name="sigma_t" value="0.12"/><rgb name="albedo" value="0.85 0.85 0.85"/>
+      <phase type="isotropic"/>
+    </medium>
+  </sensor>"#,
+            1,
+        );
+    assert!(xml.contains("thinlens") && xml.contains("homogeneous"));
+    let path = dir.join("all-effects.xml");
+    std::fs::write(&path, xml).unwrap();
+    let s = load(
+        &path,
+        &LoadOptions {
+            width: Some(128),
+            height: Some(96),
+            crop: Some((60, 39, 8, 6)),
+            time_samples: Some(256),
+            ..Default::default()
+        },
+        4096,
+    );
+    let stats = check_against_exact(
+        &s,
+        64,
+        "motion-wheel 8×6 window, DoF + fog + 256 instants, 64 spp",
+    );
+    // Volume points besides the surface ones.
+    assert!(stats.mdlc.unwrap().gather_points_per_pixel > 100.0);
 }
 
 /// Participating media: the smoke box (a cube of homogeneous smoke behind a null boundary),

@@ -358,7 +358,9 @@ impl PlasticTables {
     /// The bound of piece i over its whole interval (see [`Self::piece`]).
     fn sparse_piece_maxima(&self) -> Vec<Vec<f32>> {
         let pieces = TRANSMITTANCE_RES - 1;
-        let mut levels = vec![(0..pieces).map(|i| self.piece(i, 0.0, 1.0)).collect::<Vec<_>>()];
+        let mut levels = vec![(0..pieces)
+            .map(|i| self.piece(i, 0.0, 1.0))
+            .collect::<Vec<_>>()];
         let mut width = 1;
         while 2 * width <= pieces {
             let prev = &levels[levels.len() - 1];
@@ -521,7 +523,11 @@ mod tests {
     #[test]
     fn plastic_cos_transmittance_maximum_matches_the_scan() {
         let mut rng = Rng::new(11, 2);
-        for (ggx, alpha, eta) in [(true, 0.1f32, 1.49f32), (false, 0.3, 1.33), (true, 0.6, 2.0)] {
+        for (ggx, alpha, eta) in [
+            (true, 0.1f32, 1.49f32),
+            (false, 0.3, 1.33),
+            (true, 0.6, 2.0),
+        ] {
             let d = MicrofacetDistribution {
                 kind: if ggx {
                     MicrofacetType::Ggx
@@ -539,7 +545,10 @@ mod tests {
                 ranges.push((a, (a + 0.01 * b).min(1.0)));
             }
             for (lo, hi) in ranges {
-                let (fast, scan) = (t.max_cos_transmittance(lo, hi), t.max_cos_transmittance_scan(lo, hi));
+                let (fast, scan) = (
+                    t.max_cos_transmittance(lo, hi),
+                    t.max_cos_transmittance_scan(lo, hi),
+                );
                 assert_eq!(fast, scan, "{lo} .. {hi}");
             }
         }

@@ -59,7 +59,7 @@ pub enum Representatives {
 }
 
 impl Representatives {
-    fn per_sample(self, kind: LightType) -> bool {
+    pub(super) fn per_sample(self, kind: LightType) -> bool {
         match self {
             Representatives::Fixed => false,
             Representatives::PerSample => true,
@@ -84,15 +84,50 @@ impl Default for CutOptions {
 
 /// Where a representative sits below its node: bit k says which child holds it at depth k.
 #[derive(Clone, Copy, Debug)]
-struct RepPath {
-    rep: u32,
+pub(super) struct RepPath {
+    pub(super) rep: u32,
     bits: u64,
     /// Known levels; 0 once the path is exhausted (deeper than 64 levels): no reuse then.
     len: u8,
 }
 
+impl RepPath {
+    /// The representative fixed at build time, without a path.
+    pub(super) fn fixed(t: &LightTree, node: u32, time: u32) -> Self {
+        RepPath {
+            rep: t.rep_at(node, time),
+            bits: 0,
+            len: 0,
+        }
+    }
+    /// The node `levels` below `node` (or the leaf met before) that the light lies under,
+    /// following the path; `None` where the path is shorter.
+    pub(super) fn node_below(self, t: &LightTree, node: u32, levels: u8) -> Option<u32> {
+        let mut n = node;
+        for k in 0..levels {
+            let nd = &t.nodes[n as usize];
+            if nd.is_leaf() {
+                break;
+            }
+            if k >= self.len {
+                return None;
+            }
+            n = nd.children + ((self.bits >> k) & 1) as u32;
+        }
+        Some(n)
+    }
+    /// The path below child `side` (0 left, 1 right) of its node, if the light lies there.
+    pub(super) fn below(self, side: u32) -> Option<Self> {
+        (self.len > 0 && (self.bits & 1) as u32 == side).then_some(RepPath {
+            rep: self.rep,
+            bits: self.bits >> 1,
+            len: self.len - 1,
+        })
+    }
+}
+
 /// Draws a light below `node` ∝ intensity by descending the tree, recording the path.
-fn descend(t: &LightTree, node: u32, time: u32, rng: &mut Rng) -> RepPath {
+pub(super) fn descend(t: &LightTree, node: u32, time: u32, rng: &mut Rng) -> RepPath {
     let (mut n, mut bits, mut len) = (node, 0u64, 0u8);
     while !t.nodes[n as usize].is_leaf() {
         if len == 64 {
@@ -368,18 +403,9 @@ fn lightcut_nodes(
         for (side, c) in [pnode.children, pnode.children + 1].into_iter().enumerate() {
             // The child that holds the parent's representative reuses its shadow ray.
             let (rep, reuse) = if opts.representatives.per_sample(parent.kind) {
-                let p = parent.rep;
-                if p.len > 0 && (p.bits & 1) as usize == side {
-                    (
-                        RepPath {
-                            rep: p.rep,
-                            bits: p.bits >> 1,
-                            len: p.len - 1,
-                        },
-                        true,
-                    )
-                } else {
-                    (descend(t, c, sp.time, rng), false)
+                match parent.rep.below(side as u32) {
+                    Some(path) => (path, true),
+                    None => (descend(t, c, sp.time, rng), false),
                 }
             } else {
                 (

@@ -20,6 +20,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use super::bounds::{clamped_oriented_bound, cos_bound, geometric_bound, to_local_box};
+use super::cut::{descend, RepPath, Representatives};
 #[cfg(test)]
 use super::response::light_geometry;
 use super::response::{light_response, light_unshadowed};
@@ -58,18 +59,26 @@ pub struct ProductOptions {
     /// Levels below each final pair, on both sides, whose unshadowed light estimates it
     /// (0: the pair's representatives alone, as in the 2006 paper); see `Cutter::smoothed`.
     pub estimate_depth: u8,
+    /// Light representatives: the build-time ones (`Fixed`), or drawn per pair node ∝
+    /// intensity at its gather point's instant (`PerSample`; `Auto`: per pair for every
+    /// light type here). Fixed ones are shared by every gather point of the pixel and by its
+    /// neighbours, so a cluster's representative error repeats over the pair nodes and the
+    /// pixels that use it instead of averaging out.
+    pub representatives: Representatives,
 }
 
 impl Default for ProductOptions {
     fn default() -> Self {
         ProductOptions {
             // The 2006 paper's 2% leaves 3–8% of the pixels over 2% error in tests/mdlc.rs
-            // (anti-aliasing, motion blur), 1.5% (the lightcuts default) still 1.9% of them
-            // with a tent filter; 1% keeps them under 1%.
-            max_error: 0.01,
+            // (anti-aliasing, motion blur). On the mixed room with a tent filter (64 spp,
+            // seeds 3–9) 1% leaves 0.46–1.85% of them over 2% (mean 0.99%), 0.8% 0–0.93%
+            // (mean 0.46%) for a cut 16% larger.
+            max_error: 0.008,
             max_cut: 1000,
             rule: RefineRule::Angular,
             estimate_depth: 2,
+            representatives: Representatives::Auto,
         }
     }
 }
@@ -157,6 +166,12 @@ fn draw_gather_timed(gt: &GatherTree, mut n: u32, lt: &LightTree, l: u32, rng: &
         let p_a = if wa + wb > 0.0 { wa / (wa + wb) } else { 0.5 };
         n = nd.children + (rng.next_f32() >= p_a) as u32;
     }
+}
+
+/// a / b per channel, 0 where b is (a part of a sum over b's lights: 0 ≤ a ≤ b).
+fn ratio(a: Rgb, b: Rgb) -> Rgb {
+    let r = |x: f32, y: f32| if y > 0.0 { (x / y).min(1.0) } else { 0.0 };
+    Rgb::new(r(a.r(), b.r()), r(a.g(), b.g()), r(a.b(), b.b()))
 }
 
 /// The box of vectors from a gather cluster to a light cluster (L_box − G_box); for
@@ -321,6 +336,8 @@ struct Pair {
     /// Representatives: gather point index and light index.
     g_rep: u32,
     l_rep: u32,
+    /// Where `l_rep` lies below `l` (for the child pairs that keep it).
+    l_path: RepPath,
     /// M·G·V of the representatives at unit intensity, the VPL clamp ratio, and what their
     /// shadow ray found (`None`: M·G was zero, no ray).
     response: Rgb,
@@ -363,6 +380,9 @@ struct Cutter<'a> {
     lights: &'a PointLights,
     trees: &'a LightTrees,
     gt: &'a GatherTree,
+    /// Light representatives drawn per pair (∝ intensity at the gather point's instant)
+    /// instead of the build-time ones; see [`ProductOptions::representatives`].
+    per_pair: [bool; 4],
 }
 
 impl Cutter<'_> {
@@ -380,10 +400,21 @@ impl Cutter<'_> {
     ) -> Pair {
         let lt = self.trees.get(kind);
         let gn = &self.gt.nodes[g as usize];
-        let keeps = |p: &Pair| {
-            (gn.start..gn.start + gn.count).contains(&p.g_rep)
-                && lt.rep_at(l, self.gt.points[p.g_rep as usize].sp.time) == p.l_rep
+        let per_pair = self.per_pair[kind as usize];
+        // The light path below this pair's light node that the parent's light lies on, if
+        // any (the same node after a gather split; one child after a light split).
+        let inherited = |p: &Pair| -> Option<RepPath> {
+            if p.l == l {
+                Some(p.l_path)
+            } else if per_pair {
+                p.l_path.below(l - lt.nodes[p.l as usize].children)
+            } else {
+                let t = self.gt.points[p.g_rep as usize].sp.time;
+                (lt.rep_at(l, t) == p.l_rep).then(|| RepPath::fixed(lt, l, t))
+            }
         };
+        let keeps =
+            |p: &Pair| (gn.start..gn.start + gn.count).contains(&p.g_rep) && inherited(p).is_some();
         let matched = time_matched(self.gt, g, lt, l);
         let g_rep = match (parent, matched) {
             // The parent's point was drawn for the parent's light cluster: with moving
@@ -394,7 +425,15 @@ impl Cutter<'_> {
         };
         let gp = &self.gt.points[g_rep as usize];
         let t = gp.sp.time;
-        let l_rep = lt.rep_at(l, t);
+        let l_path = match parent {
+            Some(p) if p.g_rep == g_rep => inherited(p),
+            _ => None,
+        }
+        .unwrap_or_else(|| match per_pair {
+            true => descend(lt, l, t, rng),
+            false => RepPath::fixed(lt, l, t),
+        });
+        let l_rep = l_path.rep;
         let (response, clamp_ratio, vis) = match parent {
             Some(p) if p.g_rep == g_rep && p.l_rep == l_rep => (p.response, p.clamp_ratio, p.vis),
             _ => light_response(self.scene, self.lights, &gp.sp, kind, l_rep, stats),
@@ -405,6 +444,7 @@ impl Cutter<'_> {
             l,
             g_rep,
             l_rep,
+            l_path,
             response,
             clamp_ratio,
             vis,
@@ -427,6 +467,14 @@ impl Cutter<'_> {
     }
 }
 
+/// Per light type: whether representatives are drawn per pair.
+fn per_pair(r: Representatives) -> [bool; 4] {
+    LightType::ALL.map(|k| match r {
+        Representatives::Fixed => false,
+        Representatives::PerSample | Representatives::Auto => true,
+    } || r.per_sample(k))
+}
+
 /// The product cut of one pixel over its gather tree `gt` and every light tree.
 pub fn product_cut(
     scene: &Scene,
@@ -442,6 +490,7 @@ pub fn product_cut(
         lights,
         trees,
         gt,
+        per_pair: per_pair(opts.representatives),
     };
     c.cut(opts, rng, stats).0
 }
@@ -455,14 +504,15 @@ impl Cutter<'_> {
     /// M·G evaluations (no rays) average it. Each term is at most its share of the pair's
     /// bound, so the estimate stays within [0, bound]. Where the pair's representatives got no
     /// ray (M·G zero), the brightest term gets one.
+    ///
+    /// Timed pairs (moving lights below, gather instants spread): gather sub-node i's point
+    /// is drawn ∝ S_g · I_L(t_g) as the pair's was, and carries the sub-node's time-matched
+    /// light M_i = Σ_t S_Gi(t) I_L(t), shared among the light sub-nodes j by their part of
+    /// the light at the point's instant, I_Lj(t) / I_L(t) (per channel; Σ_j = 1, so the terms
+    /// of i sum to at most M_i × its response, within the bound).
     fn smoothed(&self, p: &Pair, depth: u8, rng: &mut Rng, stats: &mut SampleStats) -> Rgb {
         let lt = self.trees.get(p.kind);
         let gt = self.gt;
-        // Pairs with moving lights over several instants keep their time-matched estimate
-        // (its gather point was drawn for this light cluster; sub-pairs would each need theirs).
-        if p.timed {
-            return p.estimate;
-        }
         let g_children = |n: u32| {
             let nd = &gt.nodes[n as usize];
             (!nd.is_leaf()).then_some(nd.children)
@@ -473,6 +523,39 @@ impl Cutter<'_> {
         };
         let (gs, ng) = nodes_below(p.g, depth, g_children);
         let (ls, nl) = nodes_below(p.l, depth, l_children);
+        let per_pair = self.per_pair[p.kind as usize];
+        // Per-pair representatives: the sub-node holding the pair's light keeps it; the
+        // others draw theirs, once for static sub-clusters, per gather point's instant for
+        // the others.
+        let own = per_pair
+            .then(|| p.l_path.node_below(lt, p.l, depth))
+            .flatten();
+        let t0 = gt.points[p.g_rep as usize].sp.time;
+        let mut static_reps = [u32::MAX; 4];
+        if per_pair {
+            for (k, &l) in ls[..nl].iter().enumerate() {
+                if !lt.is_timed(l) {
+                    static_reps[k] = if own == Some(l) {
+                        p.l_rep
+                    } else {
+                        descend(lt, l, t0, rng).rep
+                    };
+                }
+            }
+        }
+        let rep_for = |k: usize, l: u32, time: u32| {
+            if !per_pair {
+                lt.rep_at(l, time)
+            } else if static_reps[k] != u32::MAX {
+                static_reps[k]
+            } else if own == Some(l) && time == t0 {
+                p.l_rep
+            } else {
+                // Moving lights' sub-clusters: the per-instant representatives fixed at build
+                // time already differ from instant to instant.
+                lt.rep_at(l, time)
+            }
+        };
         let mut total = Rgb::ZERO;
         for &g in &gs[..ng] {
             let mut sum = Rgb::ZERO;
@@ -480,17 +563,34 @@ impl Cutter<'_> {
             let gn = &gt.nodes[g as usize];
             let g_rep = if (gn.start..gn.start + gn.count).contains(&p.g_rep) {
                 p.g_rep
+            } else if p.timed {
+                draw_gather_timed(gt, g, lt, p.l, rng)
             } else {
                 draw_gather(gt, g, rng)
             };
             let sp = &gt.points[g_rep as usize].sp;
-            for &l in &ls[..nl] {
-                let Some((mg, ray, _)) =
-                    light_unshadowed(self.scene, self.lights, sp, p.kind, lt.rep_at(l, sp.time))
+            // What sub-node j's light is multiplied by: S_Gi ⊙ I_Lj(t) (one instant, or static
+            // lights), or M_i ⊙ I_Lj(t) / I_L(t) (timed).
+            let share = match p.timed {
+                false => None,
+                true => {
+                    let m_i = time_matched(gt, g, lt, p.l)
+                        .unwrap_or_else(|| gn.strength * lt.intensity_at(p.l, sp.time));
+                    Some((m_i, lt.intensity_at(p.l, sp.time)))
+                }
+            };
+            for (k, &l) in ls[..nl].iter().enumerate() {
+                let rep = rep_for(k, l, sp.time);
+                let Some((mg, ray, _)) = light_unshadowed(self.scene, self.lights, sp, p.kind, rep)
                 else {
                     continue;
                 };
-                let v = gn.strength * mg * lt.intensity_at(l, sp.time);
+                let i_l = lt.intensity_at(l, sp.time);
+                let weight = match share {
+                    None => gn.strength * i_l,
+                    Some((m_i, i_all)) => m_i * ratio(i_l, i_all),
+                };
+                let v = weight * mg;
                 sum += v;
                 if v.luminance() > best {
                     (best, best_ray) = (v.luminance(), Some(ray));
