@@ -116,6 +116,11 @@ impl RepPath {
         }
         Some(n)
     }
+    /// True when the path is known (a light drawn by [`descend`]), so that child nodes can
+    /// tell whether they hold it.
+    pub(super) fn has_path(self) -> bool {
+        self.len > 0
+    }
     /// The path below child `side` (0 left, 1 right) of its node, if the light lies there.
     pub(super) fn below(self, side: u32) -> Option<Self> {
         (self.len > 0 && (self.bits & 1) as u32 == side).then_some(RepPath {

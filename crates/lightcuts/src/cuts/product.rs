@@ -400,14 +400,20 @@ impl Cutter<'_> {
     ) -> Pair {
         let lt = self.trees.get(kind);
         let gn = &self.gt.nodes[g as usize];
-        let per_pair = self.per_pair[kind as usize];
+        // Light clusters of static lights draw their representative per pair; those with
+        // lights of moving emitters below keep the per-instant ones fixed at build time
+        // (already different from instant to instant), which also spares their time tables
+        // a search per level of a descent.
+        let per_pair = self.per_pair[kind as usize] && !lt.is_timed(l);
         // The light path below this pair's light node that the parent's light lies on, if
         // any (the same node after a gather split; one child after a light split).
         let inherited = |p: &Pair| -> Option<RepPath> {
             if p.l == l {
                 Some(p.l_path)
-            } else if per_pair {
+            } else if p.l_path.has_path() {
                 p.l_path.below(l - lt.nodes[p.l as usize].children)
+            } else if per_pair {
+                None
             } else {
                 let t = self.gt.points[p.g_rep as usize].sp.time;
                 (lt.rep_at(l, t) == p.l_rep).then(|| RepPath::fixed(lt, l, t))
