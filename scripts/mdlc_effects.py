@@ -10,10 +10,12 @@ gather points per pixel) → + depth of field (`thinlens`, aperture 0.08, focus 
 (256 instants). Variants are written from scene.xml by text edits into a temporary folder.
 Every row: `--integrator mdlc` over the whole image (CPU seconds from the stats, the cut's
 share too), and on a crop `mdlc-brute` (the exact sum over the same gather–light pairs) for
-mdlc's error; `--integrator lightcuts --representatives fixed` (one cut per eye sample, the
-same eye samples as `brute` with the same seed) for the plain-lightcuts time, with its own
-error against `brute` on the crop. Separately, motion alone: 256 gather points at 256
-instants against 1 gather point at 1 instant (the seed's "256 time samples for 6.7x").
+mdlc's error; plain lightcuts run once per eye sample (`--integrator lightcuts`, the same
+eye samples as `brute` with the same seed) **at equal error**: of the settings in
+LIGHTCUTS_SETTINGS (cheapest last), the cheapest whose error on the crop against `brute` is
+at most mdlc's, timed over the whole image. Separately, motion alone: 256 gather points at 256
+instants against 256 gather points at 1 instant (the same anti-aliasing, the time dimension
+alone) and against 1 gather point at 1 instant (the seed's "256 time samples for 6.7x").
 """
 import argparse
 import json
@@ -22,6 +24,16 @@ import re
 import shutil
 import subprocess
 import tempfile
+
+# Plain-lightcuts settings tried for the equal-error comparison, most accurate first.
+LIGHTCUTS_SETTINGS = [
+    ["--max-error", "0.015"],
+    ["--max-error", "0.03"],
+    ["--max-error", "0.06", "--estimate-depth", "1"],
+    ["--max-error", "0.1", "--estimate-depth", "0"],
+    ["--max-error", "0.2", "--estimate-depth", "0"],
+    ["--max-error", "0.4", "--estimate-depth", "0"],
+]
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LC = os.environ.get("LC", os.path.join(ROOT, "target", "release", "lightcuts"))
@@ -85,17 +97,27 @@ def main():
         key = re.sub(r"[^a-z]+", "-", name).strip("-")
         o = lambda s: os.path.join(tmp, f"{key}-{s}.exr")
         md = render(scene, o("mdlc"), "mdlc", spp, size + t)
-        lc = render(scene, o("lc"), "lightcuts", spp, size + t + ["--representatives", "fixed"])
         render(scene, o("mdlc-c"), "mdlc", spp, crop + t)
         ex = render(scene, o("exact-c"), "mdlc-brute", spp, crop + t)
-        render(scene, o("lc-c"), "lightcuts", spp, crop + t + ["--representatives", "fixed"])
         render(scene, o("brute-c"), "brute", spp, crop + t)
         e_md = compare(o("mdlc-c"), o("exact-c"))
-        e_lc = compare(o("lc-c"), o("brute-c"))
+        # Plain lightcuts at equal error: the cheapest setting at most as wrong as mdlc.
+        # Fixed representatives: no random draws, so its eye samples are brute force's.
+        fixed = ["--representatives", "fixed"]
+        chosen, e_lc = LIGHTCUTS_SETTINGS[0], None
+        for setting in LIGHTCUTS_SETTINGS:
+            render(scene, o("lc-c"), "lightcuts", spp, crop + t + fixed + setting)
+            e = compare(o("lc-c"), o("brute-c"))
+            if e["mean_rel_error"] > e_md["mean_rel_error"] and e_lc is not None:
+                break
+            chosen, e_lc = setting, e
+        lc = render(scene, o("lc"), "lightcuts", spp, size + t + fixed + chosen)
         m = md["render"].get("mdlc") or {}
         row = {
             "effects": name, "spp": spp, "instants": instants,
             "mdlc_cpu_s": md["cpu_seconds"], "lightcuts_cpu_s": lc["cpu_seconds"],
+            "lightcuts_setting": " ".join(chosen),
+            "speedup_at_equal_error": lc["cpu_seconds"] / md["cpu_seconds"],
             "gather_points_per_pixel": m.get("gather_points_per_pixel"),
             "pairs_per_pixel": m.get("pairs_per_pixel"), "avg_cut": m.get("avg_cut_size"),
             "fraction_pairs_evaluated": m.get("fraction_pairs_evaluated"),
@@ -108,22 +130,30 @@ def main():
         print(f"{name:30s} spp {spp:4d} T {instants:3d}: mdlc {row['mdlc_cpu_s']:.2f} s "
               f"(cut {row['avg_cut']:.0f} of {row['pairs_per_pixel'] or 0:.0f} pairs, "
               f"err {100 * row['mdlc_mean_rel_error']:.2f}%, >2% {100 * row['mdlc_frac_over_2pct']:.2f}%) | "
-              f"lightcuts per gather point {row['lightcuts_cpu_s']:.2f} s "
+              f"lightcuts per gather point ({row['lightcuts_setting']}) {row['lightcuts_cpu_s']:.2f} s "
               f"(err {100 * row['lightcuts_mean_rel_error']:.2f}%, >2% {100 * row['lightcuts_frac_over_2pct']:.2f}%)",
               flush=True)
-    # Motion alone on the plain scene: 256 gather points at 256 instants vs 1 at 1 instant.
+    # Motion alone on the plain scene: 256 gather points at 256 instants against 256 at 1
+    # instant (the same anti-aliasing) and against 1 gather point at 1 instant.
     base = rows_spec[0][1]
     one = render(base, os.path.join(tmp, "m1.exr"), "mdlc", 1, size + ["--time-samples", "1"])
+    aa = render(base, os.path.join(tmp, "m256-1.exr"), "mdlc", 256, size + ["--time-samples", "1"])
     many = render(base, os.path.join(tmp, "m256.exr"), "mdlc", 256, size + ["--time-samples", "256"])
+    cut_s = lambda r: r["render"].get("mdlc", {}).get("cut_seconds")
     motion = {
         "one_instant_cpu_s": one["cpu_seconds"], "instants_256_cpu_s": many["cpu_seconds"],
+        "gather_256_one_instant_cpu_s": aa["cpu_seconds"],
         "ratio_total": many["cpu_seconds"] / one["cpu_seconds"],
-        "one_instant_cut_s": one["render"].get("mdlc", {}).get("cut_seconds"),
-        "instants_256_cut_s": many["render"].get("mdlc", {}).get("cut_seconds"),
+        "ratio_same_gather_points": many["cpu_seconds"] / aa["cpu_seconds"],
+        "one_instant_cut_s": cut_s(one), "instants_256_cut_s": cut_s(many),
+        "gather_256_one_instant_cut_s": cut_s(aa),
         "pairs_per_pixel": many["render"].get("mdlc", {}).get("pairs_per_pixel"),
         "avg_cut": many["render"].get("mdlc", {}).get("avg_cut_size"),
+        "avg_cut_one_instant_256_gather": aa["render"].get("mdlc", {}).get("avg_cut_size"),
         "fraction_pairs_evaluated": many["render"].get("mdlc", {}).get("fraction_pairs_evaluated"),
     }
+    if cut_s(aa) and cut_s(many):
+        motion["ratio_cut_same_gather_points"] = cut_s(many) / cut_s(aa)
     if motion["one_instant_cut_s"] and motion["instants_256_cut_s"]:
         motion["ratio_cut"] = motion["instants_256_cut_s"] / motion["one_instant_cut_s"]
     print("motion alone:", json.dumps(motion))
