@@ -3,8 +3,10 @@
 # scenes/smoke-fog: fog as the camera's medium) that
 # crates/lightcuts/tests/media.rs compares against: 64x64, box filter, two halves averaged
 # (scripts/mitsuba_reference.py --halves prints their noise). max_depth 2 = direct light on
-# surfaces and single scattering in the smoke. The last one is indirect light (max_depth 4)
-# through the smoke made a pure absorber (albedo 0), which our VPLs represent completely.
+# surfaces and single scattering in the smoke. The last two are indirect light (max_depth 4):
+# through the smoke made a pure absorber (albedo 0), and through the scattering smoke (albedo
+# 0.8), where light scattered by the smoke reaches surfaces and other smoke points (our
+# volume VPLs, lights/vpl.rs).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 PY="${PY:-$HOME/.cache/lightcuts-peers/venv/bin/python}"
@@ -19,3 +21,6 @@ done
 "$PY" "$root/scripts/mitsuba_reference.py" --integrator volpath --max-depth 4 --box-filter \
     --halves --width 64 --height 64 --spp 8192 -D albedo=0 "$root/scenes/smoke-box/scene.xml" \
     -o "$root/scenes/references/smoke-box-absorbing-gi.exr"
+"$PY" "$root/scripts/mitsuba_reference.py" --integrator volpath --max-depth 4 --box-filter \
+    --halves --width 64 --height 64 --spp 16384 "$root/scenes/smoke-box/scene.xml" \
+    -o "$root/scenes/references/smoke-box-gi.exr"

@@ -481,6 +481,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
                 "max_depth": scene.integrator.max_depth,
                 "vpl_paths": a.scene.vpls,
                 "vpls": lights.indirect.len(),
+                "volume_vpls": lights.volume.len(),
                 "min_distance": lights.indirect_min_dist2.sqrt(),
                 "luminance": s.indirect_luminance,
                 "clamped_luminance": s.clamped_luminance,
@@ -501,7 +502,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
 }
 
 fn light_counts(l: &PointLights) -> serde_json::Value {
-    json!({ "omni": l.omni.len(), "oriented": l.oriented.len(), "directional": l.directional.len(), "indirect": l.indirect.len(), "total": l.len(), "by_origin": l.origins })
+    json!({ "omni": l.omni.len(), "oriented": l.oriented.len(), "directional": l.directional.len(), "indirect": l.indirect.len(), "volume": l.volume.len(), "total": l.len(), "by_origin": l.origins })
 }
 
 /// `out.exr` → `out.partial.exr`.
@@ -608,11 +609,12 @@ fn cmd_info(a: InfoArgs) -> Result<()> {
                 .join(", ")
         );
         println!(
-            "point lights {} omni, {} oriented, {} directional, {} indirect ({} total)",
+            "point lights {} omni, {} oriented, {} directional, {} indirect, {} volume ({} total)",
             lights.omni.len(),
             lights.oriented.len(),
             lights.directional.len(),
             lights.indirect.len(),
+            lights.volume.len(),
             lights.len()
         );
         println!(

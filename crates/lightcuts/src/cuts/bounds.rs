@@ -5,8 +5,9 @@
 //! Every function here returns an *upper* bound: a value ever smaller than the true one
 //! would break the cut's error guarantee, so rounding is absorbed by tiny margins.
 
-use crate::lighttree::{LightNode, LightType};
+use crate::lighttree::{LightNode, LightTree, LightType};
 use crate::math::{Bounds3, Frame, Vec3};
+use crate::media::Phase;
 
 /// Absolute margin added to cosine bounds to absorb f32 rounding (the frame rotation and the
 /// normalisations done by the exact evaluations).
@@ -70,7 +71,7 @@ pub fn cos_bound_z(b: &Bounds3) -> f32 {
 /// node.bounds − x for omni/oriented; node.bounds itself (unit directions) for directional.
 pub fn direction_box(kind: LightType, node: &LightNode, x: Vec3) -> Bounds3 {
     match kind {
-        LightType::Omni | LightType::Oriented | LightType::Indirect => {
+        LightType::Omni | LightType::Oriented | LightType::Indirect | LightType::Volume => {
             if node.bounds.is_empty() {
                 Bounds3::EMPTY
             } else {
@@ -88,9 +89,11 @@ pub fn direction_box(kind: LightType, node: &LightNode, x: Vec3) -> Bounds3 {
 /// (d_min = distance from x to the box; +inf if x is inside; spot falloff ≤ 1). Oriented:
 /// cos-bound of φ / d²_min, where the angle between the cone axis and vectors x − y (y in
 /// box) is bounded by [`cos_bound`], then widened by the cone half-angle β
-/// (cos(max(0, θ_min − β)), 0 if ≥ π/2). Directional: 1.
+/// (cos(max(0, θ_min − β)), 0 if ≥ π/2). Directional: 1. Volume: ∞, since the node does not
+/// know its lights' phase functions (the tree does: [`light_bound`]).
 pub fn geometric_bound(kind: LightType, node: &LightNode, x: Vec3) -> f32 {
     match kind {
+        LightType::Volume => f32::INFINITY,
         LightType::Directional => 1.0,
         LightType::Omni => {
             if node.bounds.is_empty() {
@@ -136,6 +139,39 @@ pub fn clamped_oriented_bound(node: &LightNode, x: Vec3, min_dist2: f32) -> f32 
     }
 }
 
+/// Upper bound on G over every light of node `index` of tree `t` seen from x, with the
+/// indirect lights' clamp `min_dist2` (`PointLights::indirect_min_dist2`): what the cuts use.
+pub fn light_bound(t: &LightTree, node: &LightNode, x: Vec3, min_dist2: f32) -> f32 {
+    match t.kind {
+        LightType::Indirect => clamped_oriented_bound(node, x, min_dist2),
+        LightType::Volume => volume_bound(node, x, min_dist2, &t.phases),
+        kind => geometric_bound(kind, node, x),
+    }
+}
+
+/// Upper bound on the clamped G = p / max(d², min_dist2) of every volume light in the node
+/// (`lights::VolumeLight`), whose phase functions are among `phases`: the largest
+/// [`Phase::bound_within`] at the cosine bound between the cone of phase peaks and the
+/// directions y → x (the peak cone widened as for oriented lights, here keeping negative
+/// cosines, since phase functions do not vanish behind), over 1 / max(d²_min, min_dist2).
+pub fn volume_bound(node: &LightNode, x: Vec3, min_dist2: f32, phases: &[Phase]) -> f32 {
+    if node.bounds.is_empty() || phases.is_empty() {
+        return 0.0;
+    }
+    let c = cone_cos_bound(node, x);
+    let p = phases
+        .iter()
+        .map(|ph| ph.bound_within(c))
+        .fold(0.0f32, f32::max);
+    let d2 = node.bounds.distance_squared(x).max(min_dist2);
+    if d2 > 0.0 {
+        // Relative margin: the exact evaluation rounds its own p and d² differently.
+        p * (1.0 + 1e-5) / d2
+    } else {
+        f32::INFINITY
+    }
+}
+
 fn inv_dist2(node: &LightNode, x: Vec3) -> f32 {
     let d2 = node.bounds.distance_squared(x);
     if d2 > 0.0 {
@@ -149,6 +185,17 @@ fn inv_dist2(node: &LightNode, x: Vec3) -> f32 {
 /// Upper bound on max(0, cos φ) over the node's oriented lights, φ the angle between a
 /// light's normal and x − y.
 fn oriented_cos_bound(node: &LightNode, x: Vec3) -> f32 {
+    let c = cone_cos_bound(node, x);
+    if c <= 0.0 {
+        0.0
+    } else {
+        c
+    }
+}
+
+/// Upper bound on cos φ (in [−1, 1]) over the node's lights, φ the angle between a light's
+/// direction in the node's cone and x − y, y in the box.
+fn cone_cos_bound(node: &LightNode, x: Vec3) -> f32 {
     let cos_beta = node.cone_cos;
     if cos_beta <= -1.0 || node.cone_axis == Vec3::ZERO {
         return 1.0;
@@ -168,11 +215,7 @@ fn oriented_cos_bound(node: &LightNode, x: Vec3) -> f32 {
     let s = (1.0 - c * c).max(0.0).sqrt();
     let sb = (1.0 - cb * cb).max(0.0).sqrt();
     let v = c * cb + s * sb;
-    if v <= -COS_MARGIN {
-        0.0
-    } else {
-        (v + COS_MARGIN).min(1.0)
-    }
+    (v + COS_MARGIN).clamp(-1.0, 1.0)
 }
 
 /// A world-space box of vectors expressed in a local frame (AABB of the 8 rotated corners).

@@ -260,12 +260,7 @@ fn cluster_bound(
     if node.is_leaf() {
         return 0.0;
     }
-    let g = match kind {
-        LightType::Indirect => {
-            bounds::clamped_oriented_bound(node, sp.p, lights.indirect_min_dist2)
-        }
-        _ => bounds::geometric_bound(kind, node, sp.p),
-    };
+    let g = bounds::light_bound(t, node, sp.p, lights.indirect_min_dist2);
     if !(g > 0.0) {
         return 0.0;
     }
@@ -438,10 +433,7 @@ fn lightcut_nodes(
         .filter(|e| e.live)
         .fold(Rgb::ZERO, |acc, e| acc + e.estimate);
     let bound_sum = cut.iter().filter(|e| e.live).map(|e| e.bound).sum();
-    for e in cut
-        .iter()
-        .filter(|e| e.live && e.kind == LightType::Indirect)
-    {
+    for e in cut.iter().filter(|e| e.live && e.kind.is_indirect()) {
         count_indirect(stats, e.estimate, e.clamp_ratio);
     }
     (

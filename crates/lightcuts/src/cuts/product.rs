@@ -19,7 +19,7 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use super::bounds::{clamped_oriented_bound, cos_bound, geometric_bound, to_local_box};
+use super::bounds::{cos_bound, light_bound, to_local_box};
 #[cfg(test)]
 use super::response::light_geometry;
 use super::response::{light_response, light_unshadowed};
@@ -199,10 +199,7 @@ pub fn pair_bound(
                 bounds: dirs,
                 ..*ln
             };
-            match kind {
-                LightType::Indirect => clamped_oriented_bound(&diff, Vec3::ZERO, min_dist2),
-                _ => geometric_bound(kind, &diff, Vec3::ZERO),
-            }
+            light_bound(lt, &diff, Vec3::ZERO, min_dist2)
         }
     };
     if g_ub == 0.0 {
@@ -568,7 +565,7 @@ impl Cutter<'_> {
         for p in cut.iter().filter(|p| p.live) {
             out.value += p.estimate;
             out.bound_sum += p.bound;
-            if p.kind == LightType::Indirect {
+            if p.kind.is_indirect() {
                 count_indirect(stats, p.estimate, p.clamp_ratio);
             }
         }

@@ -34,6 +34,11 @@ pub(crate) fn light_geometry(
             let (g, unclamped) = clamped_geometry(l, x, lights.indirect_min_dist2)?;
             Some((g, Some(l.position), unclamped / g.g))
         }
+        LightType::Volume => {
+            let l = &lights.volume[i];
+            let (g, unclamped) = l.clamped_geometry(x, lights.indirect_min_dist2)?;
+            Some((g, Some(l.position), unclamped / g.g))
+        }
     }
 }
 

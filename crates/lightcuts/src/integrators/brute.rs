@@ -130,6 +130,14 @@ impl Integrator for Brute<'_> {
             count_indirect(stats, v, ratio);
             sum += v;
         }
+        for l in present(&ls.volume, &times.volume, t) {
+            let Some((geom, unclamped)) = l.clamped_geometry(sp.p, min_d2) else {
+                continue;
+            };
+            let v = response(scene, sp, Some(geom), Some(l.position), stats) * l.intensity;
+            count_indirect(stats, v, unclamped / geom.g);
+            sum += v;
+        }
         stats.cut_size += self.lights.len() as u64;
         sum
     }

@@ -116,7 +116,7 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
     if moving {
         lights.times.instants = t_count;
     }
-    let (indirect, indirect_times) = super::vpl::trace_timed(
+    let vpls = super::vpl::trace_timed(
         scene,
         &super::vpl::VplOptions {
             paths: opts.vpl_paths,
@@ -126,8 +126,10 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
         &lights.directional,
         &lights.times.directional,
     );
-    lights.indirect = indirect;
-    lights.times.indirect = indirect_times;
+    lights.indirect = vpls.surface;
+    lights.times.indirect = vpls.surface_times;
+    lights.volume = vpls.volume;
+    lights.times.volume = vpls.volume_times;
     let diag = scene.bounds.diagonal().length();
     let d_min = if diag.is_finite() {
         opts.vpl_min_distance.max(0.0) * diag
@@ -137,6 +139,7 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
     lights.indirect_min_dist2 = d_min * d_min;
     o.area = lights.oriented.len();
     o.indirect = lights.indirect.len();
+    o.volume = lights.volume.len();
     lights.origins = o;
     lights
 }

@@ -1,18 +1,21 @@
 //! Point lights: every kind of illumination becomes lights of three types (Lightcuts §1):
 //! omni (point and spot lights), oriented (area-light samples, later diffuse VPLs) and
-//! directional (distant lights, later environment maps and sky). They are plain data; the
+//! directional (distant lights, later environment maps and sky), plus the VPLs particles leave
+//! in media, omni lights shaped by a phase function ([`VolumeLight`]). They are plain data; the
 //! integrators and light trees read them.
 
 mod conversion;
 pub mod emission;
 mod environment;
 mod point_light;
+mod volume_light;
 pub mod vpl;
 
 pub use conversion::{from_scene, LightOptions, DEFAULT_VPL_MIN_DISTANCE};
 pub use point_light::{
     clamped_geometry, DirectionalLight, Geometry, Incident, OmniLight, OrientedLight,
 };
+pub use volume_light::{total_power as volume_power, VolumeLight};
 
 /// All point lights of a scene, one list per type (each type gets its own light tree).
 #[derive(Clone, Debug, Default)]
@@ -22,7 +25,10 @@ pub struct PointLights {
     pub directional: Vec<DirectionalLight>,
     /// Indirect light: VPLs (oriented lights from particle tracing, [`vpl`]), their own tree.
     pub indirect: Vec<OrientedLight>,
-    /// d² below which the VPLs' G is clamped (0: exact), see [`clamped_geometry`].
+    /// Indirect light scattered in media: volume VPLs ([`VolumeLight`]), their own tree.
+    pub volume: Vec<VolumeLight>,
+    /// d² below which the VPLs' G is clamped (0: exact), surface and volume ones alike, see
+    /// [`clamped_geometry`].
     pub indirect_min_dist2: f32,
     /// How many point lights came from each kind of emitter (for the stats).
     pub origins: Origins,
@@ -45,6 +51,7 @@ pub struct LightTimes {
     pub oriented: Vec<u32>,
     pub directional: Vec<u32>,
     pub indirect: Vec<u32>,
+    pub volume: Vec<u32>,
 }
 
 impl LightTimes {
@@ -61,7 +68,8 @@ impl LightTimes {
         4 * (self.omni.capacity()
             + self.oriented.capacity()
             + self.directional.capacity()
-            + self.indirect.capacity())
+            + self.indirect.capacity()
+            + self.volume.capacity())
     }
 }
 
@@ -77,6 +85,8 @@ pub struct Origins {
     pub sun: usize,
     pub sky: usize,
     pub indirect: usize,
+    /// Volume VPLs (particles scattered in media).
+    pub volume: usize,
 }
 
 impl PointLights {
@@ -92,6 +102,7 @@ impl PointLights {
             (&t.oriented, self.oriented.len()),
             (&t.directional, self.directional.len()),
             (&t.indirect, self.indirect.len()),
+            (&t.volume, self.volume.len()),
         ] {
             if times.is_empty() {
                 always += len as u64;
@@ -108,7 +119,11 @@ impl PointLights {
         counts
     }
     pub fn len(&self) -> usize {
-        self.omni.len() + self.oriented.len() + self.directional.len() + self.indirect.len()
+        self.omni.len()
+            + self.oriented.len()
+            + self.directional.len()
+            + self.indirect.len()
+            + self.volume.len()
     }
     pub fn is_empty(&self) -> bool {
         self.len() == 0
@@ -120,6 +135,7 @@ impl PointLights {
             + self.oriented.capacity() * size_of::<OrientedLight>()
             + self.directional.capacity() * size_of::<DirectionalLight>()
             + self.indirect.capacity() * size_of::<OrientedLight>()
+            + self.volume.capacity() * size_of::<VolumeLight>()
             + self.times.bytes()
     }
 }

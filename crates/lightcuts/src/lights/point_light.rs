@@ -57,15 +57,21 @@ impl Geometry {
     }
 }
 
+/// Unit direction from `x` towards a light at `position`, the distance and its square; `None`
+/// where they coincide.
+pub(crate) fn towards(position: Vec3, x: Vec3) -> Option<(Vec3, f32, f32)> {
+    let d = position - x;
+    let d2 = d.length_squared();
+    if !(d2 > 0.0) {
+        return None;
+    }
+    let dist = d2.sqrt();
+    Some((d / dist, dist, d2))
+}
+
 impl OmniLight {
     pub fn geometry(&self, x: Vec3) -> Option<Geometry> {
-        let d = self.position - x;
-        let d2 = d.length_squared();
-        if !(d2 > 0.0) {
-            return None;
-        }
-        let dist = d2.sqrt();
-        let wi = d / dist;
+        let (wi, dist, d2) = towards(self.position, x)?;
         let mut g = 1.0 / d2;
         if let Some((axis, profile)) = &self.spot {
             g *= profile.falloff(-wi.dot(*axis));
@@ -79,13 +85,7 @@ impl OmniLight {
 
 impl OrientedLight {
     pub fn geometry(&self, x: Vec3) -> Option<Geometry> {
-        let d = self.position - x;
-        let d2 = d.length_squared();
-        if !(d2 > 0.0) {
-            return None;
-        }
-        let dist = d2.sqrt();
-        let wi = d / dist;
+        let (wi, dist, d2) = towards(self.position, x)?;
         let cos_phi = -wi.dot(self.normal);
         let g = cos_phi / d2;
         (cos_phi > 0.0 && g.is_finite()).then_some(Geometry { wi, dist, g })
@@ -99,13 +99,18 @@ impl OrientedLight {
 /// 1/d² singularity next to a VPL would otherwise give bright splotches), G = cos φ / max(d²,
 /// min_dist2), and the unclamped G beside it so that the energy removed can be reported.
 pub fn clamped_geometry(l: &OrientedLight, x: Vec3, min_dist2: f32) -> Option<(Geometry, f32)> {
-    let geom = l.geometry(x)?;
+    Some(clamp_distance(l.geometry(x)?, min_dist2))
+}
+
+/// `geom` with its 1/d² clamped at `min_dist2` (G · d² / max(d², min_dist2)) and the unclamped
+/// G: the clamp of every indirect light.
+pub(crate) fn clamp_distance(geom: Geometry, min_dist2: f32) -> (Geometry, f32) {
     let d2 = geom.dist * geom.dist;
     if d2 >= min_dist2 {
-        return Some((geom, geom.g));
+        return (geom, geom.g);
     }
     let g = geom.g * (d2 / min_dist2);
-    Some((Geometry { g, ..geom }, geom.g))
+    (Geometry { g, ..geom }, geom.g)
 }
 
 impl DirectionalLight {

@@ -41,12 +41,13 @@ use std::f32::consts::{FRAC_1_PI, PI};
 use rayon::prelude::*;
 
 use super::emission::{sources_at, EmissionSampler};
-use super::{DirectionalLight, LightTimes, OrientedLight};
+use super::{DirectionalLight, LightTimes, OrientedLight, VolumeLight};
 use crate::color::Rgb;
 use crate::integrators::eye_path::surface;
 use crate::math::distribution::Distribution1D;
 use crate::math::sampling::{hash64, square_to_cosine_hemisphere, Rng};
 use crate::math::{offset_origin, Frame, Ray, Vec3};
+use crate::media::FreeFlight;
 use crate::scene::Scene;
 
 /// Mask pass-throughs followed along one particle segment before giving up.
@@ -72,28 +73,45 @@ pub fn max_vertex(max_depth: i64) -> usize {
     }
 }
 
+/// What the particles leave: VPLs on surfaces and in media.
+#[derive(Clone, Debug, Default)]
+pub struct Vpls {
+    pub surface: Vec<OrientedLight>,
+    pub volume: Vec<VolumeLight>,
+    /// With motion, the instant of each light (parallel to the lists; empty otherwise).
+    pub surface_times: Vec<u32>,
+    pub volume_times: Vec<u32>,
+}
+
+impl Vpls {
+    fn extend(&mut self, other: Vpls) {
+        self.surface.extend(other.surface);
+        self.volume.extend(other.volume);
+    }
+}
+
 /// Traces `opts.paths` particle paths and returns their VPLs.
 /// `distant`: the scene's directional point lights (directional emitters, sun, environment).
-pub fn trace(scene: &Scene, opts: &VplOptions, distant: &[DirectionalLight]) -> Vec<OrientedLight> {
+pub fn trace(scene: &Scene, opts: &VplOptions, distant: &[DirectionalLight]) -> Vpls {
     trace_at(scene, opts, distant, 0)
 }
 
 /// [`trace`] for a scene with motion: the paths are shared out over the instants, each traced
 /// in the geometry and from the emitters of its instant, so that its VPLs exist at that
-/// instant only and each instant's VPLs carry the full indirect light. Returns the VPLs and
-/// their instants (an empty list without motion). `distant_times`: the instants of
+/// instant only and each instant's VPLs carry the full indirect light. Returns the VPLs with
+/// their instants (empty lists without motion). `distant_times`: the instants of
 /// `distant` (as `PointLights::times`).
 pub fn trace_timed(
     scene: &Scene,
     opts: &VplOptions,
     distant: &[DirectionalLight],
     distant_times: &[u32],
-) -> (Vec<OrientedLight>, Vec<u32>) {
+) -> Vpls {
     if !scene.motion.is_moving() {
-        return (trace(scene, opts, distant), Vec::new());
+        return trace(scene, opts, distant);
     }
     let count = scene.instants() as usize;
-    let (mut vpls, mut times) = (Vec::new(), Vec::new());
+    let mut vpls = Vpls::default();
     for k in 0..count {
         let at_k: Vec<DirectionalLight> = (0..distant.len())
             .filter(|&i| LightTimes::present(distant_times, i, k as u32))
@@ -105,34 +123,31 @@ pub fn trace_timed(
             ..*opts
         };
         let v = trace_at(scene, &opts_k, &at_k, k as u32);
-        times.resize(times.len() + v.len(), k as u32);
+        let (ns, nv) = (vpls.surface.len(), vpls.volume.len());
+        vpls.surface_times.resize(ns + v.surface.len(), k as u32);
+        vpls.volume_times.resize(nv + v.volume.len(), k as u32);
         vpls.extend(v);
     }
-    (vpls, times)
+    vpls
 }
 
 /// [`trace`] at time instant `time`.
-fn trace_at(
-    scene: &Scene,
-    opts: &VplOptions,
-    distant: &[DirectionalLight],
-    time: u32,
-) -> Vec<OrientedLight> {
+fn trace_at(scene: &Scene, opts: &VplOptions, distant: &[DirectionalLight], time: u32) -> Vpls {
     let last = max_vertex(opts.max_depth);
     let srcs = sources_at(scene, distant, time);
     let powers: Vec<f64> = srcs.iter().map(|s| s.power().luminance() as f64).collect();
     let Some(pick) = Distribution1D::new(&powers) else {
-        return Vec::new();
+        return Vpls::default();
     };
     if last == 0 || opts.paths == 0 {
-        return Vec::new();
+        return Vpls::default();
     }
     let key = hash64(opts.seed ^ 0x7e1_u64);
     const CHUNK: usize = 1024;
-    let chunks: Vec<Vec<OrientedLight>> = (0..opts.paths.div_ceil(CHUNK))
+    let chunks: Vec<Vpls> = (0..opts.paths.div_ceil(CHUNK))
         .into_par_iter()
         .map(|c| {
-            let mut out = Vec::new();
+            let mut out = Vpls::default();
             for i in c * CHUNK..((c + 1) * CHUNK).min(opts.paths) {
                 let mut rng = Rng::new(key, i as u64);
                 let (e, _) = pick.sample(rng.next_f32() as f64);
@@ -149,7 +164,11 @@ fn trace_at(
             out
         })
         .collect();
-    chunks.concat()
+    let mut all = Vpls::default();
+    for c in chunks {
+        all.extend(c);
+    }
+    all
 }
 
 /// One particle path from `src` at instant `time`, its flux divided by `norm` (= p_emitter ·
@@ -160,7 +179,7 @@ fn trace_path(
     (norm, time): (f32, u32),
     last: usize,
     rng: &mut Rng,
-    out: &mut Vec<OrientedLight>,
+    out: &mut Vpls,
 ) {
     let (u_pos, u_dir) = (rng.next_2d(), rng.next_2d());
     let Some(er) = src.sample(u_pos, u_dir) else {
@@ -173,15 +192,45 @@ fn trace_path(
     let mut passes = 0;
     let mut medium = scene.media.camera;
     while vertex <= last {
-        let Some(hit) = surface(scene, &ray, f32::INFINITY, time) else {
-            return;
-        };
+        let hit = surface(scene, &ray, f32::INFINITY, time);
         if let Some(m) = scene.media.get(medium) {
-            flux *= m.model.transmittance(hit.t * ray.d.length());
+            let len = ray.d.length();
+            let d_max = hit.as_ref().map_or(f32::INFINITY, |h| h.t * len);
+            match m.model.free_flight(d_max, rng.next_f32(), rng.next_f32()) {
+                FreeFlight::Pass { weight } => flux *= weight,
+                FreeFlight::Scatter { t, weight } => {
+                    // A medium vertex: a volume VPL, then on in a direction from the phase.
+                    flux *= weight;
+                    let travel = ray.d * (1.0 / len);
+                    let p = ray.o + travel * t;
+                    if flux.is_finite() && !flux.is_black() {
+                        out.volume.push(VolumeLight {
+                            position: p,
+                            travel,
+                            intensity: flux,
+                            phase: m.model.phase,
+                        });
+                    }
+                    if vertex == last {
+                        return;
+                    }
+                    // Sampled ∝ the phase (weight 1): p(ω_o, −travel), to_view = −travel.
+                    let d = m.model.phase.sample(-travel, rng.next_2d());
+                    if !next_vertex(&mut flux, start, &mut vertex, rng) {
+                        return;
+                    }
+                    passes = 0;
+                    ray = Ray::new(p, d);
+                    continue;
+                }
+            }
             if flux.is_black() {
                 return;
             }
         }
+        let Some(hit) = hit else {
+            return;
+        };
         let bsdf = &scene.bsdfs[scene.shapes[hit.shape].bsdf];
         let opacity = bsdf.opacity(hit.uv);
         if opacity < 1.0 {
@@ -214,7 +263,7 @@ fn trace_path(
                 };
                 let intensity = flux * rho * FRAC_1_PI;
                 if intensity.is_finite() {
-                    out.push(OrientedLight {
+                    out.surface.push(OrientedLight {
                         position: hit.p,
                         normal,
                         intensity,
@@ -229,15 +278,7 @@ fn trace_path(
             return;
         };
         flux *= weight;
-        vertex += 1;
-        if vertex >= RR_VERTEX {
-            let q = (flux.max_component() / start.max_component().max(1e-30)).min(0.95);
-            if !(q > 0.0) || rng.next_f32() >= q {
-                return;
-            }
-            flux *= 1.0 / q;
-        }
-        if flux.is_black() || !flux.is_finite() {
+        if !next_vertex(&mut flux, start, &mut vertex, rng) {
             return;
         }
         let d = frame.to_world(wo).normalize();
@@ -246,6 +287,20 @@ fn trace_path(
         }
         ray = Ray::new(offset_origin(hit.p, hit.ng, d), d);
     }
+}
+
+/// Moves on to the next vertex: Russian roulette from [`RR_VERTEX`] on (survival ∝ the flux
+/// left of the start, dividing by it keeps the expectation); false where the path ends.
+fn next_vertex(flux: &mut Rgb, start: Rgb, vertex: &mut usize, rng: &mut Rng) -> bool {
+    *vertex += 1;
+    if *vertex >= RR_VERTEX {
+        let q = (flux.max_component() / start.max_component().max(1e-30)).min(0.95);
+        if !(q > 0.0) || rng.next_f32() >= q {
+            return false;
+        }
+        *flux *= 1.0 / q;
+    }
+    !(flux.is_black() || !flux.is_finite())
 }
 
 /// The next direction (local) and the flux weight f · |cos θ_o| / pdf.

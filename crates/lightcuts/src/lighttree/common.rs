@@ -3,9 +3,10 @@
 
 use super::{LightNode, LightType, LEAF};
 use crate::color::Rgb;
-use crate::lights::PointLights;
+use crate::lights::{PointLights, VolumeLight};
 use crate::math::sampling::Rng;
 use crate::math::{Bounds3, Vec3};
+use crate::media::Phase;
 
 /// One light as the builders see it (40 bytes): its point in the tree's space (position, or
 /// the unit direction towards a directional light), its normal (oriented lights; zero
@@ -104,7 +105,32 @@ pub(crate) fn prims(lights: &PointLights, kind: LightType) -> Vec<Prim> {
                 id: i as u32,
             })
             .collect(),
+        // The phase peak stands for the normal: the node's cone bounds where clusters scatter
+        // most (isotropic lights all share +z, a point cone).
+        LightType::Volume => lights
+            .volume
+            .iter()
+            .enumerate()
+            .map(|(i, l)| Prim {
+                p: l.position,
+                n: l.phase.peak(l.travel).try_normalize().unwrap_or(Vec3::Z),
+                cos: 1.0,
+                intensity: l.intensity,
+                id: i as u32,
+            })
+            .collect(),
     }
+}
+
+/// The different phase functions among `lights` (a scene has a few media at most).
+pub(crate) fn distinct_phases(lights: &[VolumeLight]) -> Vec<Phase> {
+    let mut out: Vec<Phase> = Vec::new();
+    for l in lights {
+        if !out.contains(&l.phase) {
+            out.push(l.phase);
+        }
+    }
+    out
 }
 
 /// The instants of one type's lights (`PointLights::times`; empty without motion).
@@ -115,6 +141,7 @@ pub(crate) fn times(lights: &PointLights, kind: LightType) -> &[u32] {
         LightType::Oriented => &t.oriented,
         LightType::Directional => &t.directional,
         LightType::Indirect => &t.indirect,
+        LightType::Volume => &t.volume,
     }
 }
 

@@ -17,28 +17,40 @@ use crate::color::Rgb;
 use crate::lights::PointLights;
 use crate::math::sampling::Rng;
 use crate::math::{Bounds3, Vec3};
+use crate::media::Phase;
 
 /// The point-light types; each gets its own tree. `Indirect` holds the VPLs: oriented lights
 /// like `Oriented`, in a tree of their own so that every node knows its lights' G is clamped
-/// (`PointLights::indirect_min_dist2`) and its bound may use the clamp.
+/// (`PointLights::indirect_min_dist2`) and its bound may use the clamp. `Volume` holds the
+/// volume VPLs (`PointLights::volume`): omni lights shaped by a phase function, clamped too.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
 pub enum LightType {
     Omni,
     Oriented,
     Directional,
     Indirect,
+    Volume,
 }
 
 impl LightType {
-    pub const ALL: [LightType; 4] = [
+    pub const ALL: [LightType; 5] = [
         LightType::Omni,
         LightType::Oriented,
         LightType::Directional,
         LightType::Indirect,
+        LightType::Volume,
     ];
-    /// Lights with a normal and cosine falloff (their tree bounds a cone of normals).
+    /// Lights with a direction each that their tree bounds by a cone: the normals of oriented
+    /// lights (cosine falloff), the phase peaks of volume lights.
     pub fn is_oriented(self) -> bool {
-        matches!(self, LightType::Oriented | LightType::Indirect)
+        matches!(
+            self,
+            LightType::Oriented | LightType::Indirect | LightType::Volume
+        )
+    }
+    /// Indirect light (VPLs on surfaces and in media): clamped, and counted in the stats.
+    pub fn is_indirect(self) -> bool {
+        matches!(self, LightType::Indirect | LightType::Volume)
     }
 }
 
@@ -98,6 +110,9 @@ pub struct LightTree {
     /// Per-instant sums and representatives of nodes with timed lights below (motion blur);
     /// empty for a static tree.
     time: time::TimeTables,
+    /// Volume tree: the distinct phase functions of its lights (their cluster bound is the
+    /// largest of them); empty for the other types.
+    pub phases: Vec<Phase>,
 }
 
 impl LightTree {
@@ -183,6 +198,7 @@ pub struct LightTrees {
     pub oriented: LightTree,
     pub directional: LightTree,
     pub indirect: LightTree,
+    pub volume: LightTree,
 }
 
 impl LightTrees {
@@ -225,13 +241,24 @@ impl LightTrees {
             } else {
                 time::TimeTables::default()
             };
-            LightTree { kind, nodes, time }
+            let phases = if kind == LightType::Volume {
+                common::distinct_phases(&lights.volume)
+            } else {
+                Vec::new()
+            };
+            LightTree {
+                kind,
+                nodes,
+                time,
+                phases,
+            }
         };
         LightTrees {
             omni: tree(LightType::Omni, 0x11),
             oriented: tree(LightType::Oriented, 0x22),
             directional: tree(LightType::Directional, 0x33),
             indirect: tree(LightType::Indirect, 0x44),
+            volume: tree(LightType::Volume, 0x55),
         }
     }
     pub fn bytes(&self) -> usize {
@@ -243,6 +270,7 @@ impl LightTrees {
             &self.oriented,
             &self.directional,
             &self.indirect,
+            &self.volume,
         ]
         .into_iter()
     }
@@ -252,6 +280,7 @@ impl LightTrees {
             LightType::Oriented => &self.oriented,
             LightType::Directional => &self.directional,
             LightType::Indirect => &self.indirect,
+            LightType::Volume => &self.volume,
         }
     }
 }

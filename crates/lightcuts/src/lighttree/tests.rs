@@ -1,5 +1,5 @@
 use super::*;
-use crate::lights::{DirectionalLight, OmniLight, OrientedLight};
+use crate::lights::{DirectionalLight, OmniLight, OrientedLight, VolumeLight};
 
 const METHODS: [BuildMethod; 2] = [BuildMethod::TopDown, BuildMethod::Agglomerative];
 
@@ -71,7 +71,35 @@ fn random_lights(n: usize, seed: u64, clustered: bool) -> PointLights {
     }
     // VPLs: the same oriented lights in reverse order (their own tree).
     lights.indirect = lights.oriented.iter().rev().copied().collect();
+    // Volume VPLs: at the omni lights' places, travelling along the oriented lights' normals,
+    // with forward, backward and isotropic phases.
+    let phases = [
+        Phase::HenyeyGreenstein { g: 0.7 },
+        Phase::HenyeyGreenstein { g: -0.7 },
+        Phase::Isotropic,
+    ];
+    lights.volume = (0..n)
+        .map(|k| VolumeLight {
+            position: lights.omni[k].position,
+            travel: lights.oriented[k].normal,
+            intensity: lights.directional[k].intensity,
+            phase: phases[k % 3],
+        })
+        .collect();
     lights
+}
+
+/// Volume lights where the oriented lights are, travelling along their normals.
+fn volume_along(oriented: &[OrientedLight], phase: Phase) -> Vec<VolumeLight> {
+    oriented
+        .iter()
+        .map(|l| VolumeLight {
+            position: l.position,
+            travel: l.normal,
+            intensity: l.intensity,
+            phase,
+        })
+        .collect()
 }
 
 /// The light's leaf data as the tree must store it: (point, normal, intensity).
@@ -94,6 +122,10 @@ fn light_data(lights: &PointLights, kind: LightType, i: usize) -> (Vec3, Vec3, R
             let l = &lights.directional[i];
             (-l.direction, Vec3::ZERO, l.intensity)
         }
+        LightType::Volume => {
+            let l = &lights.volume[i];
+            (l.position, l.phase.peak(l.travel), l.intensity)
+        }
     }
 }
 
@@ -103,6 +135,7 @@ fn type_len(lights: &PointLights, kind: LightType) -> usize {
         LightType::Oriented => lights.oriented.len(),
         LightType::Directional => lights.directional.len(),
         LightType::Indirect => lights.indirect.len(),
+        LightType::Volume => lights.volume.len(),
     }
 }
 
@@ -142,7 +175,7 @@ fn check_tree(tree: &LightTree, lights: &PointLights) {
             assert!((node.bounds.max - p).abs().max_element() < 1e-6);
             assert_eq!(node.intensity, intensity);
             match kind {
-                LightType::Oriented | LightType::Indirect => {
+                LightType::Oriented | LightType::Indirect | LightType::Volume => {
                     assert_eq!(node.cone_cos, 1.0);
                     assert!((node.cone_axis - normal.normalize()).length() < 1e-5);
                 }
@@ -291,9 +324,10 @@ fn check_rep_frequencies(intensities: &[f32], method: BuildMethod) {
         });
     }
     lights.indirect = lights.oriented.clone();
+    lights.volume = volume_along(&lights.oriented, Phase::HenyeyGreenstein { g: -0.7 });
     let trials = 6000;
     let total: f32 = intensities.iter().sum();
-    let mut counts = [[0usize; 3]; 4];
+    let mut counts = [[0usize; 3]; 5];
     for seed in 0..trials {
         let trees = LightTrees::build(&lights, &opts(method, seed));
         for (t, tree) in trees.iter().enumerate() {
@@ -389,6 +423,7 @@ fn lighttree_coincident_lights() {
         });
     }
     lights.indirect = lights.oriented.clone();
+    lights.volume = volume_along(&lights.oriented, Phase::HenyeyGreenstein { g: 0.7 });
     for method in METHODS {
         let trees = LightTrees::build(&lights, &opts(method, 3));
         for tree in trees.iter() {
@@ -495,6 +530,7 @@ fn random_timed_lights(n: usize, seed: u64, instants: u32) -> PointLights {
     lights.times.oriented = draw(lights.oriented.len());
     lights.times.directional = draw(lights.directional.len());
     lights.times.indirect = draw(lights.indirect.len());
+    lights.times.volume = draw(lights.volume.len());
     lights.times.instants = instants;
     lights
 }

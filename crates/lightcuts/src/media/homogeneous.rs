@@ -6,6 +6,8 @@
 //! channels of exponentials truncated to the segment, so each channel's transmittance is
 //! followed where σ_t is coloured (as Mitsuba's spectral MIS does, here without the
 //! "scatter or pass" choice: the segment's end gets its transmittance deterministically).
+//! Particles (for VPLs) sample a free flight instead ([`free_flight`](Homogeneous::free_flight)):
+//! scatter in the medium or pass to the segment's end, from the same channel mixture.
 
 use crate::color::Rgb;
 use crate::error::{Diagnostics, Result};
@@ -135,6 +137,65 @@ impl Homogeneous {
     }
 }
 
+/// Where a particle's free flight over a segment ends, with the weight its flux takes there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FreeFlight {
+    /// Scatters at distance `t`: weight T(t) σ_s / pdf(t).
+    Scatter { t: f32, weight: Rgb },
+    /// Reaches the segment's end: weight T(d) / P(no scatter before d).
+    Pass { weight: Rgb },
+}
+
+impl Homogeneous {
+    /// A particle's free flight over a segment of length `d` (may be infinite), from `u_chan`
+    /// and `u` uniform in [0, 1). The distance is drawn from the exponential of one channel
+    /// picked uniformly among those with σ_t > 0, so its density is the mixture
+    /// pdf(t) = (1/n) Σ_c σ_c e^{−σ_c t} and the chance of passing P(d) = (1/n) Σ_c e^{−σ_c d};
+    /// each channel's weight (T σ_s / pdf when scattering, T / P when passing) makes
+    /// E[flux at a scattering event in dt] = T_c σ_s,c dt and E[flux passing] = T_c per
+    /// channel: unbiased, and bounded by n (albedo ≤ 1). (Mitsuba's volpath instead samples and
+    /// divides by the picked channel alone, also unbiased but unbounded when σ_t is
+    /// coloured.) Media that do not scatter (σ_s = 0) always pass with weight T(d), so they
+    /// leave no volume light.
+    pub fn free_flight(&self, d: f32, u_chan: f32, u: f32) -> FreeFlight {
+        let active: Vec<usize> = (0..3).filter(|&c| self.sigma_t.0[c] > 0.0).collect();
+        if active.is_empty() || self.sigma_s.is_black() {
+            return FreeFlight::Pass {
+                weight: self.transmittance(d),
+            };
+        }
+        let n = active.len() as f32;
+        let k = active[((u_chan * n) as usize).min(active.len() - 1)];
+        // −ln(1 − u) / σ_k: 1 − u in (0, 1], so t is finite.
+        let t = -(-u).ln_1p() / self.sigma_t.0[k];
+        if t < d {
+            let pdf: f32 = active
+                .iter()
+                .map(|&c| self.sigma_t.0[c] * (-self.sigma_t.0[c] * t).exp())
+                .sum::<f32>()
+                / n;
+            let weight = self.transmittance(t) * self.sigma_s * (1.0 / pdf);
+            if pdf > 0.0 && weight.is_finite() {
+                return FreeFlight::Scatter { t, weight };
+            }
+            // Underflow far out (pdf 0): so little light gets there that dropping it is exact
+            // to f32 precision.
+            return FreeFlight::Pass { weight: Rgb::ZERO };
+        }
+        let pass: f32 = active
+            .iter()
+            .map(|&c| (-self.sigma_t.0[c] * d).exp())
+            .sum::<f32>()
+            / n;
+        let weight = if pass > 0.0 {
+            self.transmittance(d) * (1.0 / pass)
+        } else {
+            Rgb::ZERO
+        };
+        FreeFlight::Pass { weight }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -147,15 +208,18 @@ mod tests {
         }
     }
 
+    /// Grey, coloured, with a clear channel and infinite, short and thick: (σ_t, length).
+    const SEGMENTS: [(Rgb, f32); 4] = [
+        (Rgb([0.5, 0.5, 0.5]), 3.0),
+        (Rgb([0.1, 1.0, 4.0]), 2.0),
+        (Rgb([0.0, 2.0, 0.3]), f32::INFINITY),
+        (Rgb([2.0, 0.2, 0.7]), 0.5),
+    ];
+
     /// Σ weights estimates ∫₀ᵈ T σ_s ds = albedo (1 − e^{−σ_t d}) per channel.
     #[test]
     fn distance_sampling_is_unbiased_per_channel() {
-        for (sigma, d) in [
-            (Rgb::new(0.5, 0.5, 0.5), 3.0),
-            (Rgb::new(0.1, 1.0, 4.0), 2.0),
-            (Rgb::new(0.0, 2.0, 0.3), f32::INFINITY),
-            (Rgb::new(2.0, 0.2, 0.7), 0.5),
-        ] {
+        for (sigma, d) in SEGMENTS {
             let m = medium(sigma, 0.8);
             let mut rng = Rng::new(1, 7);
             let mut sum = [0f64; 3];
@@ -183,6 +247,63 @@ mod tests {
                     "{sigma:?} d {d} channel {c}: {got} vs {want}"
                 );
             }
+        }
+    }
+
+    /// Per channel, E[weight · 1{scatter}] = albedo (1 − e^{−σ_t d}) (the light scattered on
+    /// the segment) and E[weight · 1{pass}] = e^{−σ_t d} (the light let through), also for
+    /// coloured σ_t, a channel with σ_t = 0 and an infinite segment; σ_s = 0 never scatters.
+    #[test]
+    fn free_flight_is_unbiased_per_channel() {
+        for (sigma, d) in SEGMENTS {
+            let m = medium(sigma, 0.8);
+            let mut rng = Rng::new(2, 9);
+            let (mut scat, mut pass) = ([0f64; 3], [0f64; 3]);
+            let runs = 200_000;
+            for _ in 0..runs {
+                match m.free_flight(d, rng.next_f32(), rng.next_f32()) {
+                    FreeFlight::Scatter { t, weight } => {
+                        assert!(t >= 0.0 && t < d);
+                        for c in 0..3 {
+                            scat[c] += weight.0[c] as f64;
+                        }
+                    }
+                    FreeFlight::Pass { weight } => {
+                        for c in 0..3 {
+                            pass[c] += weight.0[c] as f64;
+                        }
+                    }
+                }
+            }
+            for c in 0..3 {
+                let tr = if sigma.0[c] > 0.0 {
+                    (-(sigma.0[c] as f64) * d as f64).exp()
+                } else {
+                    1.0
+                };
+                let (s, p) = (scat[c] / runs as f64, pass[c] / runs as f64);
+                let want_s = 0.8 * (1.0 - tr);
+                assert!(
+                    (s - want_s).abs() < 0.01 * want_s.max(0.05),
+                    "{sigma:?} d {d} channel {c}: scattered {s} vs {want_s}"
+                );
+                // (What passes an infinite segment escapes: nothing to weigh.)
+                assert!(
+                    !d.is_finite() || (p - tr).abs() < 0.01 * tr.max(0.05),
+                    "{sigma:?} d {d} channel {c}: passed {p} vs {tr}"
+                );
+            }
+        }
+        let absorber = medium(Rgb::new(0.3, 1.0, 2.0), 0.0);
+        let mut rng = Rng::new(3, 1);
+        for _ in 0..1000 {
+            let f = absorber.free_flight(1.5, rng.next_f32(), rng.next_f32());
+            assert_eq!(
+                f,
+                FreeFlight::Pass {
+                    weight: absorber.transmittance(1.5)
+                }
+            );
         }
     }
 

@@ -20,7 +20,7 @@ pub mod homogeneous;
 pub mod phase;
 pub mod tracking;
 
-pub use homogeneous::Homogeneous;
+pub use homogeneous::{FreeFlight, Homogeneous};
 pub use phase::Phase;
 
 use crate::error::{Diagnostics, Result};

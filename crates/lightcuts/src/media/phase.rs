@@ -89,6 +89,30 @@ impl Phase {
     }
 }
 
+impl Phase {
+    /// The direction light travelling along `travel` is scattered into most (unit): `travel`
+    /// itself for forward scattering (g ≥ 0), its opposite for g < 0. Isotropic phases have no
+    /// peak: +z, the same for all, so that clusters of isotropic volume lights keep a point cone.
+    pub fn peak(&self, travel: Vec3) -> Vec3 {
+        match *self {
+            Phase::Isotropic => Vec3::Z,
+            Phase::HenyeyGreenstein { g } if g == 0.0 => Vec3::Z,
+            Phase::HenyeyGreenstein { g } if g < 0.0 => -travel,
+            Phase::HenyeyGreenstein { .. } => travel,
+        }
+    }
+
+    /// Upper bound of the phase value over scattered directions whose cosine to the
+    /// [`peak`](Self::peak) is at most `cos_to_peak` (HG decreases monotonically away from its
+    /// peak: its value at that cosine; isotropic: 1/4π). For the volume lights' cluster bound.
+    pub fn bound_within(&self, cos_to_peak: f32) -> f32 {
+        match *self {
+            Phase::Isotropic => INV_4PI,
+            Phase::HenyeyGreenstein { g } => hg(g.abs(), -cos_to_peak.clamp(-1.0, 1.0)),
+        }
+    }
+}
+
 /// Mitsuba's Henyey–Greenstein value for cos = dot(to_view, to_light).
 fn hg(g: f32, cos: f32) -> f32 {
     let denom = 1.0 + g * g + 2.0 * g * cos;

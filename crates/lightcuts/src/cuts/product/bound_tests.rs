@@ -9,10 +9,11 @@ use crate::bsdfs::{
 use crate::emitters::SpotProfile;
 use crate::gather::GatherPoint;
 use crate::integrators::ShadingPoint;
-use crate::lights::{DirectionalLight, OmniLight, OrientedLight};
+use crate::lights::{DirectionalLight, OmniLight, OrientedLight, VolumeLight};
 use crate::lighttree::BuildOptions;
 use crate::math::sampling::Rng;
 use crate::math::{Frame, Vec2};
+use crate::media::Phase;
 use crate::test_util::random_unit as unit;
 use crate::textures::Texture;
 
@@ -20,7 +21,8 @@ fn rgb(rng: &mut Rng) -> Rgb {
     Rgb::new(rng.next_f32(), rng.next_f32(), rng.next_f32())
 }
 
-/// Diffuse, two-sided diffuse, rough plastic, rough conductor (indices 0..4).
+/// Diffuse, two-sided diffuse, rough plastic, rough conductor, and the HG phase function of a
+/// volume gather point (indices 0..5).
 fn materials() -> Vec<Bsdf> {
     let c = Texture::Constant;
     let diffuse = Bsdf::Diffuse(Diffuse {
@@ -54,6 +56,7 @@ fn materials() -> Vec<Bsdf> {
                 sample_visible: true,
             },
         }),
+        Bsdf::Phase(Phase::HenyeyGreenstein { g: 0.4 }),
     ]
 }
 
@@ -101,6 +104,12 @@ fn random_gather(rng: &mut Rng, centre: Vec3, n_bsdfs: usize) -> GatherTree {
     GatherTree::build(points, &materials(), 10.0)
 }
 
+const VOLUME_PHASES: [Phase; 3] = [
+    Phase::Isotropic,
+    Phase::HenyeyGreenstein { g: 0.7 },
+    Phase::HenyeyGreenstein { g: -0.7 },
+];
+
 /// 1 to 24 lights of `kind` around `centre`.
 fn random_lights(rng: &mut Rng, kind: LightType, centre: Vec3) -> PointLights {
     let mut lights = PointLights::default();
@@ -108,6 +117,7 @@ fn random_lights(rng: &mut Rng, kind: LightType, centre: Vec3) -> PointLights {
     let spread = [0.01f32, 0.3, 1.5][(rng.next_u32() % 3) as usize];
     let base = unit(rng);
     let jitter = [0.0f32, 0.3, 3.0][(rng.next_u32() % 3) as usize];
+    let (phase_pick, phase_step) = ((rng.next_u32() % 3) as usize, (rng.next_u32() % 2) as usize);
     for _ in 0..n {
         let position = centre + unit(rng) * spread * rng.next_f32();
         let normal = (base + unit(rng) * jitter * rng.next_f32()).normalize();
@@ -131,6 +141,14 @@ fn random_lights(rng: &mut Rng, kind: LightType, centre: Vec3) -> PointLights {
             LightType::Directional => lights.directional.push(DirectionalLight {
                 direction: -normal,
                 intensity,
+            }),
+            // Volume VPLs travelling along the normals, one phase or a mix of isotropic and
+            // HG g = ±0.7.
+            LightType::Volume => lights.volume.push(VolumeLight {
+                position,
+                travel: normal,
+                intensity,
+                phase: VOLUME_PHASES[(phase_pick + lights.volume.len() * phase_step) % 3],
             }),
         }
     }
@@ -171,10 +189,10 @@ fn truth(
 fn pair_bound_holds_for_random_gather_and_light_clusters() {
     let bsdfs = materials();
     let mut rng = Rng::new(2006, 7);
-    let mut lit = [0usize; 4];
+    let mut lit = [0usize; 5];
     let mut interior_both = 0;
-    for trial in 0..1200 {
-        let kind = LightType::ALL[trial % 4];
+    for trial in 0..1500 {
+        let kind = LightType::ALL[trial % 5];
         let gc = unit(&mut rng) * 3.0 * rng.next_f32();
         let lc = gc + unit(&mut rng) * (0.3 + 5.0 * rng.next_f32());
         let gt = random_gather(&mut rng, gc, bsdfs.len());
@@ -199,7 +217,7 @@ fn pair_bound_holds_for_random_gather_and_light_clusters() {
                 ln.count
             );
             if t > 0.0 {
-                lit[trial % 4] += 1;
+                lit[trial % 5] += 1;
                 interior_both += (!gn.is_leaf() && !ln.is_leaf()) as usize;
             }
         }
@@ -271,8 +289,8 @@ fn pair_bound_holds_with_moving_lights() {
     let mut rng = Rng::new(2006, 11);
     let mut lit = 0usize;
     let mut matched = 0usize;
-    for trial in 0..800 {
-        let kind = LightType::ALL[trial % 4];
+    for trial in 0..1000 {
+        let kind = LightType::ALL[trial % 5];
         let gc = unit(&mut rng) * 3.0 * rng.next_f32();
         let lc = gc + unit(&mut rng) * (0.3 + 5.0 * rng.next_f32());
         let gt0 = random_gather(&mut rng, gc, bsdfs.len());
@@ -292,6 +310,7 @@ fn pair_bound_holds_with_moving_lights() {
             LightType::Oriented => lights.oriented.len(),
             LightType::Directional => lights.directional.len(),
             LightType::Indirect => lights.indirect.len(),
+            LightType::Volume => lights.volume.len(),
         };
         let times: Vec<u32> = (0..n)
             .map(|_| match rng.next_u32() % 3 {
@@ -305,6 +324,7 @@ fn pair_bound_holds_with_moving_lights() {
             LightType::Oriented => lights.times.oriented = times,
             LightType::Directional => lights.times.directional = times,
             LightType::Indirect => lights.times.indirect = times,
+            LightType::Volume => lights.times.volume = times,
         }
         let trees = LightTrees::build(&lights, &BuildOptions::agglomerative(10.0));
         let lt = trees.get(kind);

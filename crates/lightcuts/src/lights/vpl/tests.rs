@@ -30,6 +30,11 @@ fn closed_box(rho: f32, emitter: &str) -> Scene {
 
 /// [`super::trace`] with the scene's own distant lights (directional emitters, sun, env).
 fn trace(scene: &Scene, opts: &VplOptions) -> Vec<OrientedLight> {
+    trace_all(scene, opts).surface
+}
+
+/// [`trace`], surface and volume VPLs.
+fn trace_all(scene: &Scene, opts: &VplOptions) -> Vpls {
     let direct = crate::lights::from_scene(
         scene,
         &crate::lights::LightOptions {
