@@ -2,7 +2,8 @@
 //! exp(−σ_t d)), medium tracking through nested boundaries, null surfaces that cast no
 //! shadow, single scattering along eye rays against a quadrature, loading errors, and
 //! `scenes/smoke-box` rendered by brute force and lightcuts against Mitsuba 3's `volpath`
-//! (scripts/smoke_box_reference.sh).
+//! (scripts/smoke_box_reference.sh), direct and indirect light (VPLs on surfaces and in the
+//! smoke).
 
 mod common;
 
@@ -446,9 +447,8 @@ fn smoke_fog_matches_mitsuba_volpath() {
 }
 
 /// Indirect light (max_depth 4, VPLs) through the smoke made a pure absorber (albedo 0), where
-/// attenuating the particles is the whole story, against Mitsuba 3 volpath at max_depth 4.
-/// (With a scattering medium our VPLs miss the light the medium scatters towards surfaces; see
-/// `lights/vpl.rs`.)
+/// attenuating the particles is the whole story (and no particle scatters: no volume VPLs),
+/// against Mitsuba 3 volpath at max_depth 4.
 #[test]
 fn absorbing_smoke_indirect_light_matches_mitsuba_volpath() {
     let scene = smoke_scene_with("smoke-box", &[("albedo", "0")]);
@@ -463,9 +463,87 @@ fn absorbing_smoke_indirect_light_matches_mitsuba_volpath() {
         },
     );
     assert!(lights.indirect.len() > 100_000, "{}", lights.indirect.len());
+    assert!(lights.volume.is_empty(), "{}", lights.volume.len());
     let img = common::render_lightcuts(&scene, &lights, 16);
     let c = film::compare_images(&img, &reference("smoke-box-absorbing-gi")).unwrap();
     eprintln!("absorbing smoke, GI, lightcuts vs Mitsuba volpath: {c:?}");
     assert!(c.mean_rel_error < 0.03, "{c:?}");
     assert!(c.brightness_bias.abs() < 0.02, "{c:?}");
+}
+
+/// The scattering smoke's point lights for indirect light (max_depth 4): surface and volume
+/// VPLs from `paths` particle paths.
+fn smoke_gi_lights(scene: &Scene, paths: usize) -> PointLights {
+    lights::from_scene(
+        scene,
+        &LightOptions {
+            area_samples: 1024,
+            vpl_paths: paths,
+            max_depth: 4,
+            ..Default::default()
+        },
+    )
+}
+
+/// Indirect light (max_depth 4) in the scattering smoke box against Mitsuba 3 volpath: light
+/// the smoke scatters reaches the walls and other smoke points through volume VPLs. Lightcuts
+/// and Multidimensional Lightcuts over the same lights; without the volume VPLs the image is
+/// measurably too dark (the test can fail).
+#[test]
+fn scattering_smoke_indirect_light_matches_mitsuba_volpath() {
+    use lightcuts::cuts::ProductOptions;
+    use lightcuts::integrators::Mdlc;
+    use lightcuts::lighttree::{BuildOptions, LightTrees};
+    let scene = smoke_box();
+    let lights = smoke_gi_lights(&scene, 100_000);
+    assert!(lights.volume.len() > 10_000, "{}", lights.volume.len());
+    let reference = reference("smoke-box-gi");
+    let img = common::render_lightcuts(&scene, &lights, 16);
+    let c = film::compare_images(&img, &reference).unwrap();
+    eprintln!("scattering smoke, GI, lightcuts vs Mitsuba volpath: {c:?}");
+    assert!(c.mean_rel_error < 0.03, "{c:?}");
+    assert!(c.brightness_bias.abs() < 0.02, "{c:?}");
+
+    let mdlc = |lights: &PointLights| {
+        let trees = LightTrees::build(
+            lights,
+            &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
+        );
+        let m = Mdlc::new(lights, &trees, ProductOptions::default(), false);
+        let opts = lightcuts::render::RenderOptions {
+            spp: 16,
+            seed: 3,
+            threads: 0,
+        };
+        let stop = std::sync::atomic::AtomicBool::new(false);
+        let out = lightcuts::render::render_pixels(&scene, &m, &opts, &|_, _| {}, &stop)
+            .unwrap_or_else(|e| panic!("{e}"));
+        film::compare_images(&out.image, &reference).unwrap()
+    };
+    let c = mdlc(&lights);
+    eprintln!("scattering smoke, GI, mdlc vs Mitsuba volpath: {c:?}");
+    assert!(c.mean_rel_error < 0.03, "{c:?}");
+    assert!(c.brightness_bias.abs() < 0.02, "{c:?}");
+
+    let mut surface_only = lights.clone();
+    surface_only.volume.clear();
+    let c = mdlc(&surface_only);
+    eprintln!("scattering smoke, GI without volume VPLs, mdlc: {c:?}");
+    assert!(c.brightness_bias < -0.02, "{c:?}");
+}
+
+/// Lightcuts against the exact sum over the same surface and volume VPLs (brute force), on a
+/// window through the smoke onto the floor and the block behind it.
+#[test]
+fn scattering_smoke_lightcuts_match_brute_over_the_same_vpls() {
+    let mut scene = smoke_box();
+    scene.film.crop = Some((20, 28, 12, 12));
+    let lights = smoke_gi_lights(&scene, 10_000);
+    assert!(lights.volume.len() > 1_000, "{}", lights.volume.len());
+    let a = common::render_lightcuts(&scene, &lights, 2);
+    let b = common::render_with(&scene, &Brute { lights: &lights }, 2, 1).image;
+    let c = film::compare_images(&a, &b).unwrap();
+    eprintln!("scattering smoke GI, lightcuts vs brute (same lights, same samples): {c:?}");
+    assert!(c.mean_rel_error < 0.01, "{c:?}");
+    assert!(c.brightness_bias.abs() < 0.005, "{c:?}");
 }

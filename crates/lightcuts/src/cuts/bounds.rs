@@ -663,4 +663,66 @@ mod tests {
         }
         assert!(clamped_cases > 1_000, "{clamped_cases}");
     }
+
+    /// Volume lights (isotropic, HG g = ±0.7, and mixes of them in one node): the clamped
+    /// G = p / max(d², min_dist2) of every light never exceeds [`volume_bound`] over the
+    /// node's box and its cone of phase peaks; and the bound is not vacuous for receivers away
+    /// from tight clusters.
+    #[test]
+    fn volume_bound_holds_for_isotropic_and_hg_phases() {
+        use crate::lights::VolumeLight;
+        let sets: [&[Phase]; 5] = [
+            &[Phase::Isotropic],
+            &[Phase::HenyeyGreenstein { g: 0.7 }],
+            &[Phase::HenyeyGreenstein { g: -0.7 }],
+            &[Phase::Isotropic, Phase::HenyeyGreenstein { g: 0.7 }],
+            &[
+                Phase::HenyeyGreenstein { g: 0.7 },
+                Phase::HenyeyGreenstein { g: -0.7 },
+                Phase::Isotropic,
+            ],
+        ];
+        let mut rng = Rng::new(2005, 6);
+        let (mut checked, mut tight, mut far) = (0usize, 0usize, 0usize);
+        for case in 0..8_000 {
+            let phases = sets[case % sets.len()];
+            let (positions, bounds, x) = random_cluster(&mut rng, case);
+            let travels = random_normals(&mut rng, positions.len());
+            let lights: Vec<VolumeLight> = positions
+                .iter()
+                .zip(&travels)
+                .enumerate()
+                .map(|(k, (&position, &travel))| VolumeLight {
+                    position,
+                    travel,
+                    intensity: Rgb::ONE,
+                    phase: phases[k % phases.len()],
+                })
+                .collect();
+            let peaks: Vec<Vec3> = lights.iter().map(|l| l.phase.peak(l.travel)).collect();
+            let (axis, cc) = cover(&peaks);
+            let nd = node(bounds, axis, cc);
+            let min_d2 = [0.0f32, 1e-4, 0.04][(rng.next_u32() % 3) as usize];
+            let bound = volume_bound(&nd, x, min_d2, phases);
+            let mut best = 0.0f32;
+            for l in &lights {
+                if let Some((geom, _)) = l.clamped_geometry(x, min_d2) {
+                    checked += 1;
+                    best = best.max(geom.g);
+                    assert!(
+                        geom.g <= bound,
+                        "case {case} {phases:?}: {} > {bound} ({x:?}, {bounds:?}, cone {axis:?} \
+                         {cc})",
+                        geom.g
+                    );
+                }
+            }
+            if case % 3 == 2 && bound.is_finite() {
+                far += 1;
+                tight += (best > 0.25 * bound) as usize;
+            }
+        }
+        assert!(checked > 20_000, "{checked}");
+        assert!(tight * 2 > far, "{tight} of {far} within 4x");
+    }
 }
