@@ -1,6 +1,6 @@
 //! Virtual point lights (VPLs) for indirect light (instant radiosity; Lightcuts §1): particles
 //! traced from the emitters through diffuse, glossy and delta bounces leave an oriented light
-//! at every surface with a diffuse part.
+//! at every surface with a diffuse part, and a volume light wherever they scatter in a medium.
 //!
 //! **What a VPL carries.** A particle is a flux sample: emitter chosen ∝ power, ray sampled by
 //! its [`EmissionSampler`], flux Φ = (ray flux) / (p_emitter · paths), so that summed over the
@@ -19,20 +19,29 @@
 //! **Depth.** Mitsuba's `max_depth` counts path segments (2 = direct light only, −1 =
 //! unlimited). A VPL at the k-th particle vertex closes a path of k (light → vertex k) + 1
 //! (VPL → shading point) + 1 (shading point → eye) = k + 2 segments, so VPLs are kept for
-//! k ≤ max_depth − 2. Delta bounces on the eye side (before the shading point) are not counted.
+//! k ≤ max_depth − 2. A scattering event in a medium is a vertex as a surface bounce is (as in
+//! Mitsuba's `volpath`). Delta bounces on the eye side (before the shading point) are not
+//! counted.
 //!
 //! **Continuation.** The next direction is chosen by the delta lobe ([`Bsdf::sample_delta`],
 //! probability 1/2 for BSDFs with both kinds, 1 for delta-only ones) or cosine-sampled on the
 //! side of the incident particle (either side, 1/2 each, for transmissive BSDFs) and weighted
-//! by eval · π / |cos θ_o| (reciprocity: eval(ω_i, ω_o) = f · |cos θ_o|). Russian roulette
-//! from the third vertex keeps the throughput's expectation.
+//! by eval · π / |cos θ_o| (reciprocity: eval(ω_i, ω_o) = f · |cos θ_o|). In a medium it is
+//! sampled from the phase function (weight 1). Russian roulette from the third vertex, surface
+//! or medium, keeps the throughput's expectation.
 //!
 //! **Media.** Particles track the medium they travel in as eye rays do (starting in the
-//! camera's medium, the one the scene's lights are assumed to be in too), pass `null`
-//! surfaces, and their flux is attenuated by the transmittance of each segment, so that VPLs
-//! on surfaces carry the light that media let through. Particles do not scatter in media:
-//! light scattered by a medium and then reaching a surface or another medium point (every
-//! path with a medium vertex on the light side) is not represented.
+//! camera's medium, the one the scene's lights are assumed to be in too) and pass `null`
+//! surfaces. Inside a medium each segment gets a free flight
+//! ([`Homogeneous::free_flight`](crate::media::Homogeneous::free_flight)): a distance drawn
+//! from the exponential of one colour channel picked uniformly (density the channel mixture),
+//! and either the particle reaches the surface with its flux times T / P(pass), so that VPLs on
+//! surfaces carry what media let through, or it scatters first, its flux times T σ_s / pdf
+//! (the albedo for grey media), and leaves a **volume VPL** there ([`VolumeLight`]: flux Φ, the
+//! direction it travelled, the medium's phase function), which lights a receiver y with
+//! Φ · p(x→y, −travel) · T · V / d² times the receiver's BSDF·cos or phase. Both weights keep
+//! each channel's expectation (unbiased) and stay below 3. Media that do not scatter
+//! (albedo 0) attenuate only and leave no volume VPL.
 //!
 //! Deterministic for a seed: path i draws from its own stream, whatever the thread count.
 
