@@ -374,7 +374,8 @@ fn smoke_box_lightcuts_match_brute_over_the_same_lights() {
 }
 
 /// Particles cross a slab of medium between a point light and a floor: with one bounce
-/// (max_depth 3) every VPL sits on the floor, and its power is the unattenuated one times
+/// (max_depth 3) every surface VPL sits on the floor (particles that scatter in the slab end
+/// there as volume VPLs), and its power is the unattenuated one times
 /// e^{−σ_t·(slab thickness)/cos θ}. The ratio of total VPL power with and without the medium
 /// must match the quadrature of that factor over the floor, weighted by the light's
 /// irradiance cos θ / d².
