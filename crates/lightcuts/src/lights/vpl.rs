@@ -309,7 +309,7 @@ fn next_vertex(flux: &mut Rgb, start: Rgb, vertex: &mut usize, rng: &mut Rng) ->
         }
         *flux *= 1.0 / q;
     }
-    !(flux.is_black() || !flux.is_finite())
+    !flux.is_black() && flux.is_finite()
 }
 
 /// The next direction (local) and the flux weight f · |cos θ_o| / pdf.

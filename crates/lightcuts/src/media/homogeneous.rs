@@ -264,13 +264,13 @@ mod tests {
                 match m.free_flight(d, rng.next_f32(), rng.next_f32()) {
                     FreeFlight::Scatter { t, weight } => {
                         assert!(t >= 0.0 && t < d);
-                        for c in 0..3 {
-                            scat[c] += weight.0[c] as f64;
+                        for (acc, w) in scat.iter_mut().zip(weight.0) {
+                            *acc += w as f64;
                         }
                     }
                     FreeFlight::Pass { weight } => {
-                        for c in 0..3 {
-                            pass[c] += weight.0[c] as f64;
+                        for (acc, w) in pass.iter_mut().zip(weight.0) {
+                            *acc += w as f64;
                         }
                     }
                 }

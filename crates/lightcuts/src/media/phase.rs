@@ -95,8 +95,7 @@ impl Phase {
     /// peak: +z, the same for all, so that clusters of isotropic volume lights keep a point cone.
     pub fn peak(&self, travel: Vec3) -> Vec3 {
         match *self {
-            Phase::Isotropic => Vec3::Z,
-            Phase::HenyeyGreenstein { g } if g == 0.0 => Vec3::Z,
+            Phase::Isotropic | Phase::HenyeyGreenstein { g: 0.0 } => Vec3::Z,
             Phase::HenyeyGreenstein { g } if g < 0.0 => -travel,
             Phase::HenyeyGreenstein { .. } => travel,
         }
