@@ -19,7 +19,7 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use super::bounds::{clamped_oriented_bound, cos_bound, geometric_bound, to_local_box};
+use super::bounds::{cos_bound, light_bound, to_local_box};
 use super::cut::{descend, RepPath, Representatives};
 #[cfg(test)]
 use super::response::light_geometry;
@@ -227,10 +227,7 @@ fn bound_matched(
                 bounds: dirs,
                 ..*ln
             };
-            match kind {
-                LightType::Indirect => clamped_oriented_bound(&diff, Vec3::ZERO, min_dist2),
-                _ => geometric_bound(kind, &diff, Vec3::ZERO),
-            }
+            light_bound(lt, &diff, Vec3::ZERO, min_dist2)
         }
     };
     if g_ub == 0.0 {
@@ -382,7 +379,7 @@ struct Cutter<'a> {
     gt: &'a GatherTree,
     /// Light representatives drawn per pair (∝ intensity at the gather point's instant)
     /// instead of the build-time ones; see [`ProductOptions::representatives`].
-    per_pair: [bool; 4],
+    per_pair: [bool; LightType::ALL.len()],
 }
 
 impl Cutter<'_> {
@@ -474,7 +471,7 @@ impl Cutter<'_> {
 }
 
 /// Per light type: whether representatives are drawn per pair.
-fn per_pair(r: Representatives) -> [bool; 4] {
+fn per_pair(r: Representatives) -> [bool; LightType::ALL.len()] {
     LightType::ALL.map(|k| match r {
         Representatives::Fixed => false,
         Representatives::PerSample | Representatives::Auto => true,
@@ -677,7 +674,7 @@ impl Cutter<'_> {
         for p in cut.iter().filter(|p| p.live) {
             out.value += p.estimate;
             out.bound_sum += p.bound;
-            if p.kind == LightType::Indirect {
+            if p.kind.is_indirect() {
                 count_indirect(stats, p.estimate, p.clamp_ratio);
             }
         }

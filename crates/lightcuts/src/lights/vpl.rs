@@ -1,6 +1,6 @@
 //! Virtual point lights (VPLs) for indirect light (instant radiosity; Lightcuts §1): particles
 //! traced from the emitters through diffuse, glossy and delta bounces leave an oriented light
-//! at every surface with a diffuse part.
+//! at every surface with a diffuse part, and a volume light wherever they scatter in a medium.
 //!
 //! **What a VPL carries.** A particle is a flux sample: emitter chosen ∝ power, ray sampled by
 //! its [`EmissionSampler`], flux Φ = (ray flux) / (p_emitter · paths), so that summed over the
@@ -19,20 +19,29 @@
 //! **Depth.** Mitsuba's `max_depth` counts path segments (2 = direct light only, −1 =
 //! unlimited). A VPL at the k-th particle vertex closes a path of k (light → vertex k) + 1
 //! (VPL → shading point) + 1 (shading point → eye) = k + 2 segments, so VPLs are kept for
-//! k ≤ max_depth − 2. Delta bounces on the eye side (before the shading point) are not counted.
+//! k ≤ max_depth − 2. A scattering event in a medium is a vertex as a surface bounce is (as in
+//! Mitsuba's `volpath`). Delta bounces on the eye side (before the shading point) are not
+//! counted.
 //!
 //! **Continuation.** The next direction is chosen by the delta lobe ([`Bsdf::sample_delta`],
 //! probability 1/2 for BSDFs with both kinds, 1 for delta-only ones) or cosine-sampled on the
 //! side of the incident particle (either side, 1/2 each, for transmissive BSDFs) and weighted
-//! by eval · π / |cos θ_o| (reciprocity: eval(ω_i, ω_o) = f · |cos θ_o|). Russian roulette
-//! from the third vertex keeps the throughput's expectation.
+//! by eval · π / |cos θ_o| (reciprocity: eval(ω_i, ω_o) = f · |cos θ_o|). In a medium it is
+//! sampled from the phase function (weight 1). Russian roulette from the third vertex, surface
+//! or medium, keeps the throughput's expectation.
 //!
 //! **Media.** Particles track the medium they travel in as eye rays do (starting in the
-//! camera's medium, the one the scene's lights are assumed to be in too), pass `null`
-//! surfaces, and their flux is attenuated by the transmittance of each segment, so that VPLs
-//! on surfaces carry the light that media let through. Particles do not scatter in media:
-//! light scattered by a medium and then reaching a surface or another medium point (every
-//! path with a medium vertex on the light side) is not represented.
+//! camera's medium, the one the scene's lights are assumed to be in too) and pass `null`
+//! surfaces. Inside a medium each segment gets a free flight
+//! ([`Homogeneous::free_flight`](crate::media::Homogeneous::free_flight)): a distance drawn
+//! from the exponential of one colour channel picked uniformly (density the channel mixture),
+//! and either the particle reaches the surface with its flux times T / P(pass), so that VPLs on
+//! surfaces carry what media let through, or it scatters first, its flux times T σ_s / pdf
+//! (the albedo for grey media), and leaves a **volume VPL** there ([`VolumeLight`]: flux Φ, the
+//! direction it travelled, the medium's phase function), which lights a receiver y with
+//! Φ · p(x→y, −travel) · T · V / d² times the receiver's BSDF·cos or phase. Both weights keep
+//! each channel's expectation (unbiased) and stay below 3. Media that do not scatter
+//! (albedo 0) attenuate only and leave no volume VPL.
 //!
 //! Deterministic for a seed: path i draws from its own stream, whatever the thread count.
 
@@ -41,12 +50,13 @@ use std::f32::consts::{FRAC_1_PI, PI};
 use rayon::prelude::*;
 
 use super::emission::{sources_at, EmissionSampler};
-use super::{DirectionalLight, LightTimes, OrientedLight};
+use super::{DirectionalLight, LightTimes, OrientedLight, VolumeLight};
 use crate::color::Rgb;
 use crate::integrators::eye_path::surface;
 use crate::math::distribution::Distribution1D;
 use crate::math::sampling::{hash64, square_to_cosine_hemisphere, Rng};
 use crate::math::{offset_origin, Frame, Ray, Vec3};
+use crate::media::FreeFlight;
 use crate::scene::Scene;
 
 /// Mask pass-throughs followed along one particle segment before giving up.
@@ -72,28 +82,45 @@ pub fn max_vertex(max_depth: i64) -> usize {
     }
 }
 
+/// What the particles leave: VPLs on surfaces and in media.
+#[derive(Clone, Debug, Default)]
+pub struct Vpls {
+    pub surface: Vec<OrientedLight>,
+    pub volume: Vec<VolumeLight>,
+    /// With motion, the instant of each light (parallel to the lists; empty otherwise).
+    pub surface_times: Vec<u32>,
+    pub volume_times: Vec<u32>,
+}
+
+impl Vpls {
+    fn extend(&mut self, other: Vpls) {
+        self.surface.extend(other.surface);
+        self.volume.extend(other.volume);
+    }
+}
+
 /// Traces `opts.paths` particle paths and returns their VPLs.
 /// `distant`: the scene's directional point lights (directional emitters, sun, environment).
-pub fn trace(scene: &Scene, opts: &VplOptions, distant: &[DirectionalLight]) -> Vec<OrientedLight> {
+pub fn trace(scene: &Scene, opts: &VplOptions, distant: &[DirectionalLight]) -> Vpls {
     trace_at(scene, opts, distant, 0)
 }
 
 /// [`trace`] for a scene with motion: the paths are shared out over the instants, each traced
 /// in the geometry and from the emitters of its instant, so that its VPLs exist at that
-/// instant only and each instant's VPLs carry the full indirect light. Returns the VPLs and
-/// their instants (an empty list without motion). `distant_times`: the instants of
+/// instant only and each instant's VPLs carry the full indirect light. Returns the VPLs with
+/// their instants (empty lists without motion). `distant_times`: the instants of
 /// `distant` (as `PointLights::times`).
 pub fn trace_timed(
     scene: &Scene,
     opts: &VplOptions,
     distant: &[DirectionalLight],
     distant_times: &[u32],
-) -> (Vec<OrientedLight>, Vec<u32>) {
+) -> Vpls {
     if !scene.motion.is_moving() {
-        return (trace(scene, opts, distant), Vec::new());
+        return trace(scene, opts, distant);
     }
     let count = scene.instants() as usize;
-    let (mut vpls, mut times) = (Vec::new(), Vec::new());
+    let mut vpls = Vpls::default();
     for k in 0..count {
         let at_k: Vec<DirectionalLight> = (0..distant.len())
             .filter(|&i| LightTimes::present(distant_times, i, k as u32))
@@ -105,34 +132,31 @@ pub fn trace_timed(
             ..*opts
         };
         let v = trace_at(scene, &opts_k, &at_k, k as u32);
-        times.resize(times.len() + v.len(), k as u32);
+        let (ns, nv) = (vpls.surface.len(), vpls.volume.len());
+        vpls.surface_times.resize(ns + v.surface.len(), k as u32);
+        vpls.volume_times.resize(nv + v.volume.len(), k as u32);
         vpls.extend(v);
     }
-    (vpls, times)
+    vpls
 }
 
 /// [`trace`] at time instant `time`.
-fn trace_at(
-    scene: &Scene,
-    opts: &VplOptions,
-    distant: &[DirectionalLight],
-    time: u32,
-) -> Vec<OrientedLight> {
+fn trace_at(scene: &Scene, opts: &VplOptions, distant: &[DirectionalLight], time: u32) -> Vpls {
     let last = max_vertex(opts.max_depth);
     let srcs = sources_at(scene, distant, time);
     let powers: Vec<f64> = srcs.iter().map(|s| s.power().luminance() as f64).collect();
     let Some(pick) = Distribution1D::new(&powers) else {
-        return Vec::new();
+        return Vpls::default();
     };
     if last == 0 || opts.paths == 0 {
-        return Vec::new();
+        return Vpls::default();
     }
     let key = hash64(opts.seed ^ 0x7e1_u64);
     const CHUNK: usize = 1024;
-    let chunks: Vec<Vec<OrientedLight>> = (0..opts.paths.div_ceil(CHUNK))
+    let chunks: Vec<Vpls> = (0..opts.paths.div_ceil(CHUNK))
         .into_par_iter()
         .map(|c| {
-            let mut out = Vec::new();
+            let mut out = Vpls::default();
             for i in c * CHUNK..((c + 1) * CHUNK).min(opts.paths) {
                 let mut rng = Rng::new(key, i as u64);
                 let (e, _) = pick.sample(rng.next_f32() as f64);
@@ -149,7 +173,11 @@ fn trace_at(
             out
         })
         .collect();
-    chunks.concat()
+    let mut all = Vpls::default();
+    for c in chunks {
+        all.extend(c);
+    }
+    all
 }
 
 /// One particle path from `src` at instant `time`, its flux divided by `norm` (= p_emitter ·
@@ -160,7 +188,7 @@ fn trace_path(
     (norm, time): (f32, u32),
     last: usize,
     rng: &mut Rng,
-    out: &mut Vec<OrientedLight>,
+    out: &mut Vpls,
 ) {
     let (u_pos, u_dir) = (rng.next_2d(), rng.next_2d());
     let Some(er) = src.sample(u_pos, u_dir) else {
@@ -173,15 +201,45 @@ fn trace_path(
     let mut passes = 0;
     let mut medium = scene.media.camera;
     while vertex <= last {
-        let Some(hit) = surface(scene, &ray, f32::INFINITY, time) else {
-            return;
-        };
+        let hit = surface(scene, &ray, f32::INFINITY, time);
         if let Some(m) = scene.media.get(medium) {
-            flux *= m.model.transmittance(hit.t * ray.d.length());
+            let len = ray.d.length();
+            let d_max = hit.as_ref().map_or(f32::INFINITY, |h| h.t * len);
+            match m.model.free_flight(d_max, rng.next_f32(), rng.next_f32()) {
+                FreeFlight::Pass { weight } => flux *= weight,
+                FreeFlight::Scatter { t, weight } => {
+                    // A medium vertex: a volume VPL, then on in a direction from the phase.
+                    flux *= weight;
+                    let travel = ray.d * (1.0 / len);
+                    let p = ray.o + travel * t;
+                    if flux.is_finite() && !flux.is_black() {
+                        out.volume.push(VolumeLight {
+                            position: p,
+                            travel,
+                            intensity: flux,
+                            phase: m.model.phase,
+                        });
+                    }
+                    if vertex == last {
+                        return;
+                    }
+                    // Sampled ∝ the phase (weight 1): p(ω_o, −travel), to_view = −travel.
+                    let d = m.model.phase.sample(-travel, rng.next_2d());
+                    if !next_vertex(&mut flux, start, &mut vertex, rng) {
+                        return;
+                    }
+                    passes = 0;
+                    ray = Ray::new(p, d);
+                    continue;
+                }
+            }
             if flux.is_black() {
                 return;
             }
         }
+        let Some(hit) = hit else {
+            return;
+        };
         let bsdf = &scene.bsdfs[scene.shapes[hit.shape].bsdf];
         let opacity = bsdf.opacity(hit.uv);
         if opacity < 1.0 {
@@ -214,7 +272,7 @@ fn trace_path(
                 };
                 let intensity = flux * rho * FRAC_1_PI;
                 if intensity.is_finite() {
-                    out.push(OrientedLight {
+                    out.surface.push(OrientedLight {
                         position: hit.p,
                         normal,
                         intensity,
@@ -229,15 +287,7 @@ fn trace_path(
             return;
         };
         flux *= weight;
-        vertex += 1;
-        if vertex >= RR_VERTEX {
-            let q = (flux.max_component() / start.max_component().max(1e-30)).min(0.95);
-            if !(q > 0.0) || rng.next_f32() >= q {
-                return;
-            }
-            flux *= 1.0 / q;
-        }
-        if flux.is_black() || !flux.is_finite() {
+        if !next_vertex(&mut flux, start, &mut vertex, rng) {
             return;
         }
         let d = frame.to_world(wo).normalize();
@@ -246,6 +296,20 @@ fn trace_path(
         }
         ray = Ray::new(offset_origin(hit.p, hit.ng, d), d);
     }
+}
+
+/// Moves on to the next vertex: Russian roulette from [`RR_VERTEX`] on (survival ∝ the flux
+/// left of the start, dividing by it keeps the expectation); false where the path ends.
+fn next_vertex(flux: &mut Rgb, start: Rgb, vertex: &mut usize, rng: &mut Rng) -> bool {
+    *vertex += 1;
+    if *vertex >= RR_VERTEX {
+        let q = (flux.max_component() / start.max_component().max(1e-30)).min(0.95);
+        if !(q > 0.0) || rng.next_f32() >= q {
+            return false;
+        }
+        *flux *= 1.0 / q;
+    }
+    !flux.is_black() && flux.is_finite()
 }
 
 /// The next direction (local) and the flux weight f · |cos θ_o| / pdf.
