@@ -49,6 +49,16 @@ def render(scene, out, integrator, spp, extra):
         return json.load(f)
 
 
+def render_median(scene, out, integrator, spp, extra, repeat):
+    """`render` `repeat` times: the stats of the run with the median CPU seconds (short
+    renders on a shared machine vary by tens of percent from run to run)."""
+    runs = sorted((render(scene, out, integrator, spp, extra) for _ in range(repeat)),
+                  key=lambda r: r["cpu_seconds"])
+    best = runs[len(runs) // 2]
+    best["cpu_seconds_runs"] = [r["cpu_seconds"] for r in runs]
+    return best
+
+
 def compare(a, b):
     p = subprocess.run([LC, "compare", a, b, "--json"], check=True, capture_output=True, text=True)
     return json.loads(p.stdout)
@@ -77,6 +87,7 @@ def main():
     ap.add_argument("--height", type=int, default=96)
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--crop", default="56,36,16,12", help="x,y,w,h of the error crop")
+    ap.add_argument("--repeat", type=int, default=3, help="mdlc runs per row (median CPU s)")
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "mdlc-effects.json"))
     a = ap.parse_args()
     load_start = os.getloadavg()
@@ -96,7 +107,7 @@ def main():
         t = ["--time-samples", str(instants)]
         key = re.sub(r"[^a-z]+", "-", name).strip("-")
         o = lambda s: os.path.join(tmp, f"{key}-{s}.exr")
-        md = render(scene, o("mdlc"), "mdlc", spp, size + t)
+        md = render_median(scene, o("mdlc"), "mdlc", spp, size + t, a.repeat)
         render(scene, o("mdlc-c"), "mdlc", spp, crop + t)
         ex = render(scene, o("exact-c"), "mdlc-brute", spp, crop + t)
         render(scene, o("brute-c"), "brute", spp, crop + t)
@@ -115,7 +126,8 @@ def main():
         m = md["render"].get("mdlc") or {}
         row = {
             "effects": name, "spp": spp, "instants": instants,
-            "mdlc_cpu_s": md["cpu_seconds"], "lightcuts_cpu_s": lc["cpu_seconds"],
+            "mdlc_cpu_s": md["cpu_seconds"], "mdlc_cpu_s_runs": md["cpu_seconds_runs"],
+            "lightcuts_cpu_s": lc["cpu_seconds"],
             "lightcuts_setting": " ".join(chosen),
             "speedup_at_equal_error": lc["cpu_seconds"] / md["cpu_seconds"],
             "gather_points_per_pixel": m.get("gather_points_per_pixel"),
@@ -136,9 +148,12 @@ def main():
     # Motion alone on the plain scene: 256 gather points at 256 instants against 256 at 1
     # instant (the same anti-aliasing) and against 1 gather point at 1 instant.
     base = rows_spec[0][1]
-    one = render(base, os.path.join(tmp, "m1.exr"), "mdlc", 1, size + ["--time-samples", "1"])
-    aa = render(base, os.path.join(tmp, "m256-1.exr"), "mdlc", 256, size + ["--time-samples", "1"])
-    many = render(base, os.path.join(tmp, "m256.exr"), "mdlc", 256, size + ["--time-samples", "256"])
+    one = render_median(base, os.path.join(tmp, "m1.exr"), "mdlc", 1,
+                        size + ["--time-samples", "1"], a.repeat)
+    aa = render_median(base, os.path.join(tmp, "m256-1.exr"), "mdlc", 256,
+                       size + ["--time-samples", "1"], a.repeat)
+    many = render_median(base, os.path.join(tmp, "m256.exr"), "mdlc", 256,
+                         size + ["--time-samples", "256"], a.repeat)
     cut_s = lambda r: r["render"].get("mdlc", {}).get("cut_seconds")
     motion = {
         "one_instant_cpu_s": one["cpu_seconds"], "instants_256_cpu_s": many["cpu_seconds"],
@@ -158,7 +173,7 @@ def main():
         motion["ratio_cut"] = motion["instants_256_cut_s"] / motion["one_instant_cut_s"]
     print("motion alone:", json.dumps(motion))
     out = {
-        "command": f"python3 scripts/mdlc_effects.py --width {a.width} --height {a.height} --spp {a.spp}",
+        "command": f"python3 scripts/mdlc_effects.py --width {a.width} --height {a.height} --spp {a.spp} --repeat {a.repeat}",
         "load_start": load_start, "load_end": os.getloadavg(), "rows": rows, "motion_alone": motion,
     }
     with open(a.out, "w") as f:
