@@ -3,10 +3,13 @@
 //! its gather node or its light node, from the roots (gather root, each light tree's root).
 //!
 //! Estimate of a pair: S_G ⊙ M·G·V(g_rep, l_rep) ⊙ I_L(t), t the gather representative's
-//! instant and l_rep the light node's representative for that instant (`rep_at`), so only
-//! same-instant pairs interact; one shadow ray, reused by the child pair that keeps both
-//! representatives. The gather representative is drawn per pair (∝ strength, by descending
-//! the gather tree): with one fixed per gather node, every light cluster paired with it
+//! instant and l_rep a light of the light node present then, so only same-instant pairs
+//! interact; one shadow ray, reused by the child pair that keeps both representatives. l_rep
+//! is drawn per pair ∝ intensity for clusters of static lights (a build-time one is shared by
+//! every pair and pixel that meets the cluster, and its error became a −1.1% bias with fog
+//! and moving lights), the per-instant build-time one (`rep_at`) where moving lights lie
+//! below. The gather representative is drawn per pair (∝ strength, from the gather tree's
+//! prefix sums): with one fixed per gather node, every light cluster paired with it
 //! would share its visibility, and a pixel across a shadow edge would carry that one point's
 //! error in hundreds of pairs at once (measured: 4.9% mean error against the exact pairs on a
 //! 1000-light room at 16 spp); drawn per pair, those errors are independent and average out.
