@@ -59,7 +59,7 @@ pub enum Representatives {
 }
 
 impl Representatives {
-    pub(super) fn per_sample(self, kind: LightType) -> bool {
+    fn per_sample(self, kind: LightType) -> bool {
         match self {
             Representatives::Fixed => false,
             Representatives::PerSample => true,

@@ -62,11 +62,12 @@ pub struct ProductOptions {
     /// Levels below each final pair, on both sides, whose unshadowed light estimates it
     /// (0: the pair's representatives alone, as in the 2006 paper); see `Cutter::smoothed`.
     pub estimate_depth: u8,
-    /// Light representatives: the build-time ones (`Fixed`), or drawn per pair node ∝
-    /// intensity at its gather point's instant (`PerSample`; `Auto`: per pair for every
-    /// light type here). Fixed ones are shared by every gather point of the pixel and by its
-    /// neighbours, so a cluster's representative error repeats over the pair nodes and the
-    /// pixels that use it instead of averaging out.
+    /// Light representatives: the build-time ones everywhere (`Fixed`), or, for clusters of
+    /// static lights of every type, drawn per pair node ∝ intensity (`PerSample` and `Auto`
+    /// alike; clusters with moving lights keep their per-instant build-time ones). Fixed ones
+    /// are shared by every gather point of the pixel and by its neighbours, so a cluster's
+    /// representative error repeats over the pair nodes and the pixels that use it instead
+    /// of averaging out.
     pub representatives: Representatives,
 }
 
@@ -335,8 +336,8 @@ struct Pair {
     l: u32,
     /// Representatives: gather point index and light index.
     g_rep: u32,
-    l_rep: u32,
-    /// Where `l_rep` lies below `l` (for the child pairs that keep it).
+    /// The light representative (`l_path.rep`) and where it lies below `l` (for the child
+    /// pairs that keep it).
     l_path: RepPath,
     /// M·G·V of the representatives at unit intensity, the VPL clamp ratio, and what their
     /// shadow ray found (`None`: M·G was zero, no ray).
@@ -380,9 +381,9 @@ struct Cutter<'a> {
     lights: &'a PointLights,
     trees: &'a LightTrees,
     gt: &'a GatherTree,
-    /// Light representatives drawn per pair (∝ intensity at the gather point's instant)
-    /// instead of the build-time ones; see [`ProductOptions::representatives`].
-    per_pair: [bool; LightType::ALL.len()],
+    /// Representatives of static light clusters drawn per pair (∝ intensity) instead of the
+    /// build-time ones; see [`ProductOptions::representatives`].
+    per_pair: bool,
 }
 
 impl Cutter<'_> {
@@ -404,7 +405,7 @@ impl Cutter<'_> {
         // lights of moving emitters below keep the per-instant ones fixed at build time
         // (already different from instant to instant), which also spares their time tables
         // a search per level of a descent.
-        let per_pair = self.per_pair[kind as usize] && !lt.is_timed(l);
+        let per_pair = self.per_pair && !lt.is_timed(l);
         // The light path below this pair's light node that the parent's light lies on, if
         // any (the same node after a gather split; one child after a light split).
         let inherited = |p: &Pair| -> Option<RepPath> {
@@ -416,7 +417,7 @@ impl Cutter<'_> {
                 None
             } else {
                 let t = self.gt.points[p.g_rep as usize].sp.time;
-                (lt.rep_at(l, t) == p.l_rep).then(|| RepPath::fixed(lt, l, t))
+                (lt.rep_at(l, t) == p.l_path.rep).then(|| RepPath::fixed(lt, l, t))
             }
         };
         let keeps =
@@ -441,7 +442,9 @@ impl Cutter<'_> {
         });
         let l_rep = l_path.rep;
         let (response, clamp_ratio, vis) = match parent {
-            Some(p) if p.g_rep == g_rep && p.l_rep == l_rep => (p.response, p.clamp_ratio, p.vis),
+            Some(p) if p.g_rep == g_rep && p.l_path.rep == l_rep => {
+                (p.response, p.clamp_ratio, p.vis)
+            }
             _ => light_response(self.scene, self.lights, &gp.sp, kind, l_rep, stats),
         };
         Pair {
@@ -449,7 +452,6 @@ impl Cutter<'_> {
             g,
             l,
             g_rep,
-            l_rep,
             l_path,
             response,
             clamp_ratio,
@@ -473,14 +475,6 @@ impl Cutter<'_> {
     }
 }
 
-/// Per light type: whether representatives are drawn per pair.
-fn per_pair(r: Representatives) -> [bool; LightType::ALL.len()] {
-    LightType::ALL.map(|k| match r {
-        Representatives::Fixed => false,
-        Representatives::PerSample | Representatives::Auto => true,
-    } || r.per_sample(k))
-}
-
 /// The product cut of one pixel over its gather tree `gt` and every light tree.
 pub fn product_cut(
     scene: &Scene,
@@ -496,7 +490,7 @@ pub fn product_cut(
         lights,
         trees,
         gt,
-        per_pair: per_pair(opts.representatives),
+        per_pair: opts.representatives != Representatives::Fixed,
     };
     c.cut(opts, rng, stats).0
 }
@@ -529,39 +523,30 @@ impl Cutter<'_> {
         };
         let (gs, ng) = nodes_below(p.g, depth, g_children);
         let (ls, nl) = nodes_below(p.l, depth, l_children);
-        let per_pair = self.per_pair[p.kind as usize];
-        // Per-pair representatives: the sub-node holding the pair's light keeps it; the
-        // others draw theirs, once for static sub-clusters, per gather point's instant for
-        // the others.
-        let own = per_pair
+        // Per-pair representatives for sub-clusters of static lights: the one holding the
+        // pair's light keeps it, the others draw theirs (the same for every gather sub-node,
+        // static lights being present at every instant). Sub-clusters with moving lights use
+        // the per-instant representatives fixed at build time, which already differ from
+        // instant to instant.
+        let own = self
+            .per_pair
             .then(|| p.l_path.node_below(lt, p.l, depth))
             .flatten();
         let t0 = gt.points[p.g_rep as usize].sp.time;
-        let mut static_reps = [u32::MAX; 4];
-        if per_pair {
-            for (k, &l) in ls[..nl].iter().enumerate() {
+        let mut static_reps = [None; 4];
+        if self.per_pair {
+            for (rep, &l) in static_reps.iter_mut().zip(&ls[..nl]) {
                 if !lt.is_timed(l) {
-                    static_reps[k] = if own == Some(l) {
-                        p.l_rep
+                    *rep = Some(if own == Some(l) {
+                        p.l_path.rep
                     } else {
                         descend(lt, l, t0, rng).rep
-                    };
+                    });
                 }
             }
         }
-        let rep_for = |k: usize, l: u32, time: u32| {
-            if !per_pair {
-                lt.rep_at(l, time)
-            } else if static_reps[k] != u32::MAX {
-                static_reps[k]
-            } else if own == Some(l) && time == t0 {
-                p.l_rep
-            } else {
-                // Moving lights' sub-clusters: the per-instant representatives fixed at build
-                // time already differ from instant to instant.
-                lt.rep_at(l, time)
-            }
-        };
+        let rep_for =
+            |k: usize, l: u32, time: u32| static_reps[k].unwrap_or_else(|| lt.rep_at(l, time));
         let mut total = Rgb::ZERO;
         for &g in &gs[..ng] {
             let mut sum = Rgb::ZERO;
