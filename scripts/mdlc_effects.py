@@ -7,7 +7,9 @@ Rows, each adding one effect to the one before (scenes/motion-wheel, 4800 point 
 direct only (1 eye sample per pixel, pinhole, no medium, 1 instant) → + anti-aliasing (`--spp`
 gather points per pixel) → + depth of field (`thinlens`, aperture 0.08, focus on the wheel)
 → + fog (homogeneous medium as the sensor's exterior, volume gather points) → + motion blur
-(256 instants). Variants are written from scene.xml by text edits into a temporary folder.
+(256 instants): scene.xml, all-effects.xml (scene.xml with thinlens and fog, written by
+scripts/motion_wheel.py) and, for the depth-of-field row, scene.xml with the thinlens alone
+(a text edit into a temporary folder).
 Every row: `--integrator mdlc` over the whole image (CPU seconds from the stats, the cut's
 share too), and on a crop `mdlc-brute` (the exact sum over the same gather–light pairs) for
 mdlc's error; plain lightcuts run once per eye sample (`--integrator lightcuts`, the same
@@ -64,18 +66,12 @@ def compare(a, b):
     return json.loads(p.stdout)
 
 
-def variant(tmp, name, dof, fog):
+def variant(tmp, name):
+    """scene.xml with the thinlens of all-effects.xml but no fog (the depth-of-field row)."""
     xml = open(os.path.join(WHEEL, "scene.xml")).read()
-    if dof:
-        xml = xml.replace('<sensor type="perspective">',
-                          '<sensor type="thinlens">\n    <float name="aperture_radius" value="0.08"/>'
-                          '\n    <float name="focus_distance" value="4.3"/>')
-    if fog:
-        xml = xml.replace("  </sensor>",
-                          '    <medium type="homogeneous" name="exterior">\n'
-                          '      <float name="sigma_t" value="0.12"/>\n'
-                          '      <rgb name="albedo" value="0.85 0.85 0.85"/>\n'
-                          '      <phase type="isotropic"/>\n    </medium>\n  </sensor>', 1)
+    xml = xml.replace('<sensor type="perspective">',
+                      '<sensor type="thinlens">\n    <float name="aperture_radius" value="0.08"/>'
+                      '\n    <float name="focus_distance" value="4.3"/>')
     path = os.path.join(tmp, name + ".xml")
     open(path, "w").write(xml)
     return path
@@ -95,12 +91,13 @@ def main():
     shutil.copy(os.path.join(WHEEL, "wheel.obj"), tmp)
     size = ["--width", str(a.width), "--height", str(a.height)]
     crop = size + ["--crop", a.crop]
+    base, everything = os.path.join(WHEEL, "scene.xml"), os.path.join(WHEEL, "all-effects.xml")
     rows_spec = [
-        ("direct only", variant(tmp, "base", False, False), 1, 1),
-        ("+ anti-aliasing", variant(tmp, "base", False, False), a.spp, 1),
-        ("+ depth of field", variant(tmp, "dof", True, False), a.spp, 1),
-        ("+ fog (medium)", variant(tmp, "dof-fog", True, True), a.spp, 1),
-        ("+ motion blur (256 instants)", variant(tmp, "dof-fog", True, True), a.spp, 256),
+        ("direct only", base, 1, 1),
+        ("+ anti-aliasing", base, a.spp, 1),
+        ("+ depth of field", variant(tmp, "dof"), a.spp, 1),
+        ("+ fog (medium)", everything, a.spp, 1),
+        ("+ motion blur (256 instants)", everything, a.spp, 256),
     ]
     rows = []
     for name, scene, spp, instants in rows_spec:

@@ -7,6 +7,11 @@ wheel.obj  a wheel in the xy plane, centred on the origin (its axle along z), so
 scene.xml  the wheel turning 100 degrees over the shutter in front of a back wall, over a
            floor, lit by a grid of 192 static point lights, a static area lamp, a point light
            moving across the floor and a spot light sweeping over it.
+all-effects.xml
+           the same with depth of field (thinlens, aperture 0.08, focused on the wheel) and
+           fog as the sensor's medium (homogeneous, sigma_t 0.12, albedo 0.85, isotropic):
+           every effect multidimensional lightcuts handles at once (tests/mdlc.rs,
+           cuts/product/tests.rs; the last rows of scripts/mdlc_effects.py).
 """
 import math
 import sys
@@ -165,3 +170,19 @@ scene = f"""<?xml version="1.0" encoding="utf-8"?>
 with open(f"{folder}/scene.xml", "w") as f:
     f.write(scene)
 print(f"{folder}/scene.xml: {len(grid)} static point lights")
+
+effects = scene.replace(
+    '<sensor type="perspective">',
+    '<sensor type="thinlens">\n    <float name="aperture_radius" value="0.08"/>'
+    '\n    <float name="focus_distance" value="4.3"/>', 1,
+).replace(
+    "  </sensor>",
+    '    <medium type="homogeneous" name="exterior">\n'
+    '      <float name="sigma_t" value="0.12"/>\n'
+    '      <rgb name="albedo" value="0.85 0.85 0.85"/>\n'
+    '      <phase type="isotropic"/>\n    </medium>\n  </sensor>', 1,
+)
+assert effects.count("thinlens") == 1 and effects.count("homogeneous") == 1
+with open(f"{folder}/all-effects.xml", "w") as f:
+    f.write(effects)
+print(f"{folder}/all-effects.xml: thinlens and fog")

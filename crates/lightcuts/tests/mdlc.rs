@@ -230,29 +230,9 @@ fn mdlc_matches_exact_pairs_with_motion_blur() {
 /// were drawn per pair (`--representatives fixed` still shows it).
 #[test]
 fn mdlc_matches_exact_pairs_with_all_effects() {
-    let dir = std::env::temp_dir().join(format!("lightcuts-mdlc-all-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let wheel = common::repo_root().join("scenes/motion-wheel");
-    std::fs::copy(wheel.join("wheel.obj"), dir.join("wheel.obj")).unwrap();
-    let xml = std::fs::read_to_string(wheel.join("scene.xml"))
-        .unwrap()
-        .replace(
-            r#"<sensor type="perspective">"#,
-            r#"<sensor type="thinlens">
-    <float name="aperture_radius" value="0.08"/><float name="focus_distance" value="4.3"/>"#,
-        )
-        .replacen(
-            "  </sensor>",
-            r#"    <medium type="homogeneous" name="exterior">
-      <float name="sigma_t" value="0.12"/><rgb name="albedo" value="0.85 0.85 0.85"/>
-      <phase type="isotropic"/>
-    </medium>
-  </sensor>"#,
-            1,
-        );
-    assert!(xml.contains("thinlens") && xml.contains("homogeneous"));
-    let path = dir.join("all-effects.xml");
-    std::fs::write(&path, xml).unwrap();
+    // `scenes/motion-wheel/all-effects.xml`: scene.xml with thinlens and fog
+    // (scripts/motion_wheel.py writes both).
+    let path = common::repo_root().join("scenes/motion-wheel/all-effects.xml");
     let s = load(
         &path,
         &LoadOptions {

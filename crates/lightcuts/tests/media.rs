@@ -365,12 +365,18 @@ fn smoke_box_lightcuts_match_brute_over_the_same_lights() {
     // A window through the smoke onto the floor and the block behind it (cheap for brute).
     let mut windowed = scene;
     windowed.film.crop = Some((16, 24, 24, 24));
-    let a = common::render_lightcuts(&windowed, &lights, 4);
-    let b = common::render_with(&windowed, &Brute { lights: &lights }, 4, 1).image;
+    check_lightcuts_against_brute(&windowed, &lights, 4, "lightcuts vs brute");
+}
+
+/// Lightcuts against the exact sum over the same lights and eye samples: mean relative error
+/// under 1%, |bias| under 0.5%.
+fn check_lightcuts_against_brute(scene: &Scene, lights: &PointLights, spp: u32, what: &str) {
+    let a = common::render_lightcuts(scene, lights, spp);
+    let b = common::render_with(scene, &Brute { lights }, spp, 1).image;
     let c = film::compare_images(&a, &b).unwrap();
-    eprintln!("lightcuts vs brute (same lights, same samples): {c:?}");
-    assert!(c.mean_rel_error < 0.01, "{c:?}");
-    assert!(c.brightness_bias.abs() < 0.005, "{c:?}");
+    eprintln!("{what} (same lights, same samples): {c:?}");
+    assert!(c.mean_rel_error < 0.01, "{what}: {c:?}");
+    assert!(c.brightness_bias.abs() < 0.005, "{what}: {c:?}");
 }
 
 /// Particles cross a slab of medium between a point light and a floor: with one bounce
@@ -541,10 +547,10 @@ fn scattering_smoke_lightcuts_match_brute_over_the_same_vpls() {
     scene.film.crop = Some((20, 28, 12, 12));
     let lights = smoke_gi_lights(&scene, 10_000);
     assert!(lights.volume.len() > 1_000, "{}", lights.volume.len());
-    let a = common::render_lightcuts(&scene, &lights, 2);
-    let b = common::render_with(&scene, &Brute { lights: &lights }, 2, 1).image;
-    let c = film::compare_images(&a, &b).unwrap();
-    eprintln!("scattering smoke GI, lightcuts vs brute (same lights, same samples): {c:?}");
-    assert!(c.mean_rel_error < 0.01, "{c:?}");
-    assert!(c.brightness_bias.abs() < 0.005, "{c:?}");
+    check_lightcuts_against_brute(
+        &scene,
+        &lights,
+        2,
+        "scattering smoke GI, lightcuts vs brute",
+    );
 }

@@ -88,7 +88,7 @@ fn with_pixel_cut(
         lights,
         trees,
         gt: &gt,
-        per_pair: per_pair(ProductOptions::default().representatives),
+        per_pair: ProductOptions::default().representatives != Representatives::Fixed,
     };
     let mut st = SampleStats::default();
     let (res, pairs) = c.cut(&ProductOptions::default(), &mut rng, &mut st);
@@ -173,64 +173,41 @@ fn mdlc_pixel_diagnostics() {
     });
 }
 
-/// Pair-level bias (by hand: `MDLC_BIAS=scene.xml,x,y cargo test --release -p lightcuts --lib
-/// mdlc_pair_bias -- --ignored --nocapture`): each final pair's estimate (fresh draws, no
-/// smoothing) averaged over many draws against its exact value.
+/// Each pair estimate is unbiased over its representatives' draws: summed over a pixel's
+/// final cut (fresh draws, no smoothing, 300 per pair), the mean estimate meets the exact
+/// sum. With the build-time light representatives shared by every pair it does not: on this
+/// pixel of the wheel with fog and moving lights they are 2% too dark (static clusters
+/// paired with gather clusters holding volume points), which this test also checks, so that
+/// it shows the per-pair draws are what removes it.
 #[test]
-#[ignore]
-fn mdlc_pair_bias() {
-    let arg = std::env::var("MDLC_BIAS").unwrap_or_default();
-    let parts: Vec<&str> = arg.split(',').collect();
-    let Some(path) = parts.first().filter(|p| !p.is_empty()) else {
-        println!("set MDLC_BIAS=scene.xml,x,y");
-        return;
+fn pair_estimates_are_unbiased_over_their_draws() {
+    // The wheel with depth of field, fog as the sensor's medium and 256 instants.
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenes/motion-wheel/all-effects.xml");
+    let scene = load(&path, (48, 36), 1024);
+    let relative_bias = |per_pair: bool| {
+        let mut bias = 0.0;
+        with_pixel_cut(&scene, (24, 15), |c, _, pairs| {
+            let c = Cutter { per_pair, ..*c };
+            let mut rng = Rng::new(77, 1);
+            let (mut mean, mut exact_sum) = (0.0f64, 0.0f64);
+            for p in pairs.iter().filter(|p| p.live) {
+                exact_sum += exact(&c, p.kind, p.g, p.l).luminance() as f64;
+                let n = 300;
+                for _ in 0..n {
+                    let mut st = SampleStats::default();
+                    let e = c.pair(p.kind, p.g, p.l, None, &mut rng, &mut st).estimate;
+                    mean += e.luminance() as f64 / n as f64;
+                }
+            }
+            bias = mean / exact_sum - 1.0;
+        });
+        bias
     };
-    let px = (parts[1].parse().unwrap(), parts[2].parse().unwrap());
-    let scene = load(std::path::Path::new(path), (48, 36), 1024);
-    with_pixel_cut(&scene, px, |c, _, pairs| {
-        let mut rng = Rng::new(77, 1);
-        let mut cats = std::collections::BTreeMap::new();
-        let (mut sum_mean, mut sum_exact, mut timed_mean, mut timed_exact) =
-            (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-        for p in pairs.iter().filter(|p| p.live) {
-            let ex = exact(c, p.kind, p.g, p.l).luminance() as f64;
-            let n = 300;
-            let mut m = 0.0f64;
-            for _ in 0..n {
-                let mut st = SampleStats::default();
-                m += c
-                    .pair(p.kind, p.g, p.l, None, &mut rng, &mut st)
-                    .estimate
-                    .luminance() as f64;
-            }
-            m /= n as f64;
-            sum_mean += m;
-            sum_exact += ex;
-            let gn = &c.gt.nodes[p.g as usize];
-            let vol = c.gt.points[gn.start as usize..(gn.start + gn.count) as usize]
-                .iter()
-                .filter(|g| {
-                    g.sp.medium.is_some() && matches!(c.scene.bsdfs[g.sp.bsdf], Bsdf::Phase(_))
-                })
-                .count();
-            let key = (
-                gn.time_min == gn.time_max,
-                c.trees.get(p.kind).is_timed(p.l),
-                vol > 0,
-            );
-            let e = cats.entry(key).or_insert((0.0f64, 0.0f64, 0usize));
-            e.0 += m;
-            e.1 += ex;
-            e.2 += 1;
-            if p.timed {
-                timed_mean += m;
-                timed_exact += ex;
-            }
-        }
-        println!("all pairs: mean {sum_mean:.6} exact {sum_exact:.6} ({:+.3}%); timed: {timed_mean:.6} vs {timed_exact:.6} ({:+.3}%)",
-            100.0 * (sum_mean / sum_exact - 1.0), 100.0 * (timed_mean / timed_exact - 1.0));
-        for (k, v) in &cats {
-            println!("(one instant, light timed, volume points) {k:?}: {} pairs, mean {:.6} exact {:.6} diff {:+.6}", v.2, v.0, v.1, v.0 - v.1);
-        }
-    });
+    let (drawn, fixed) = (relative_bias(true), relative_bias(false));
+    eprintln!(
+        "pair estimates against the exact sums: per-pair draws {drawn:+.4}, build-time {fixed:+.4}"
+    );
+    assert!(drawn.abs() < 0.005, "per-pair representatives: {drawn}");
+    assert!(fixed < -0.01, "build-time representatives: {fixed}");
 }
