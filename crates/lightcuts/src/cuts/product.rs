@@ -59,8 +59,9 @@ pub struct ProductOptions {
     /// Most pair nodes in a cut.
     pub max_cut: usize,
     pub rule: RefineRule,
-    /// Levels below each final pair, on both sides, whose unshadowed light estimates it
-    /// (0: the pair's representatives alone, as in the 2006 paper); see `Cutter::smoothed`.
+    /// Levels below each final pair whose unshadowed light estimates it: this many on the
+    /// gather side, at most [`LIGHT_ESTIMATE_DEPTH`] on the light side (0: the pair's
+    /// representatives alone, as in the 2006 paper); see `Cutter::smoothed`.
     pub estimate_depth: u8,
     /// Light representatives: the build-time ones everywhere (`Fixed`), or, for clusters of
     /// static lights of every type, drawn per pair node ∝ intensity (`PerSample` and `Auto`
@@ -87,6 +88,14 @@ impl Default for ProductOptions {
         }
     }
 }
+
+/// Light-side levels of a final pair's estimate (`ProductOptions::estimate_depth` caps it).
+/// The gather side's sub-nodes each cast a shadow ray, and visibility across a gather
+/// cluster is what the single representative estimates worst; the light side adds M·G
+/// evaluations only. One level there (4 × 2 terms) instead of two (4 × 4): on the mixed room
+/// over 27 seeds, pixels over 2% 0.63% → 0.47% and mean error 0.27% → 0.31% (noise both);
+/// the all-effects motion-wheel 15% faster.
+const LIGHT_ESTIMATE_DEPTH: u8 = 1;
 
 /// A normal cone at least this narrow (cos of its half-angle; 0.26°) counts as one normal.
 const FLAT_CONE_COS: f32 = 0.99999;
@@ -520,7 +529,8 @@ pub fn product_cut(
 impl Cutter<'_> {
     /// The final estimate of a pair of the cut: the visibility its representatives' shadow
     /// ray found times the unshadowed S·M·G·I summed over the (gather, light) node pairs
-    /// `depth` levels below it on each side (up to 4 × 4), each with its own representatives
+    /// `depth` levels below it on the gather side and up to [`LIGHT_ESTIMATE_DEPTH`] on the
+    /// light side (up to 4 × 2), each with its own representatives
     /// (the pair's own where they lie below). The single pair representative leaves the
     /// cosine, distance and material variation across both clusters to one point pair; these
     /// M·G evaluations (no rays) average it. Each term is at most its share of the pair's
@@ -543,8 +553,9 @@ impl Cutter<'_> {
             let nd = &lt.nodes[n as usize];
             (!nd.is_leaf()).then_some(nd.children)
         };
+        let light_depth = depth.min(LIGHT_ESTIMATE_DEPTH);
         let (gs, ng) = nodes_below(p.g, depth, g_children);
-        let (ls, nl) = nodes_below(p.l, depth, l_children);
+        let (ls, nl) = nodes_below(p.l, light_depth, l_children);
         // Per-pair representatives for sub-clusters of static lights: the one holding the
         // pair's light keeps it, the others draw theirs (the same for every gather sub-node,
         // static lights being present at every instant). Sub-clusters with moving lights use
@@ -552,7 +563,7 @@ impl Cutter<'_> {
         // instant to instant.
         let own = self
             .per_pair
-            .then(|| p.l_path.node_below(lt, p.l, depth))
+            .then(|| p.l_path.node_below(lt, p.l, light_depth))
             .flatten();
         let t0 = gt.points[p.g_rep as usize].sp.time;
         let mut static_reps = [None; 4];
