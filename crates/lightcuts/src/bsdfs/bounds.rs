@@ -19,8 +19,8 @@ use super::microfacet::{MicrofacetDistribution, MicrofacetType};
 use super::plastic::rough_reflectance;
 use super::{Bsdf, Plastic, RoughConductor, RoughDielectric, RoughPlastic};
 use crate::color::Rgb;
-use crate::cuts::bounds::{cos_bound, cos_bound_z};
-use crate::math::{Bounds3, Vec2, Vec3};
+use crate::cuts::bounds::{cos_bound, cos_bound_z, to_local_box};
+use crate::math::{Bounds3, Frame, Vec2, Vec3};
 
 /// Relative margin applied to every non-zero glossy bound (f32 rounding of the exact
 /// evaluation, whose D is very steep for small α).
@@ -134,10 +134,22 @@ fn unit_direction_box(b: &Bounds3) -> Bounds3 {
     }
 }
 
-/// [lower, upper] bounds of the cosine between unit `v` and the directions of box `b`.
+/// [lower, upper] bounds of the cosine between unit `v` and the directions of box `b`: the
+/// upper bounds about v and about −v ([`cos_bound`]) from one rotation of the box, −v's
+/// frame being v's with z negated.
 fn cos_range(v: Vec3, b: &Bounds3) -> (f32, f32) {
-    let hi = cos_bound(v, b).clamp(-1.0, 1.0);
-    let lo = (-cos_bound(-v, b)).clamp(-1.0, 1.0);
+    if b.is_empty() {
+        return (1.0, -1.0);
+    }
+    if b.contains(Vec3::ZERO) {
+        return (-1.0, 1.0);
+    }
+    let local = match v == Vec3::Z {
+        true => *b,
+        false => to_local_box(&Frame::from_normal(v), b),
+    };
+    let hi = cos_bound_z(&local).clamp(-1.0, 1.0);
+    let lo = (-cos_bound_z(&flip_box(&local))).clamp(-1.0, 1.0);
     (lo, hi)
 }
 
@@ -436,7 +448,8 @@ fn rough_plastic_bound(b: &RoughPlastic, uv: Vec2, wi: Vec3, dirs: &Bounds3) -> 
     // Diffuse base through the coat.
     let tables = plastic_tables(d, b.eta);
     let c_hi = cos_bound_z(&up).clamp(0.0, 1.0);
-    let c_lo = (-cos_bound(-Vec3::Z, &up)).clamp(0.0, 1.0);
+    // About −z: the box mirrored in z, about +z.
+    let c_lo = (-cos_bound_z(&flip_box(&up))).clamp(0.0, 1.0);
     let inv_eta2 = 1.0 / (b.eta * b.eta);
     let diff = coated_diffuse(
         b.diffuse_reflectance.eval(uv),
@@ -550,6 +563,41 @@ mod tests {
                     t.max_cos_transmittance_scan(lo, hi),
                 );
                 assert_eq!(fast, scan, "{lo} .. {hi}");
+            }
+        }
+    }
+
+    /// `cos_range` brackets the cosine between v and every direction of the box (both
+    /// ends from one rotation of the box), including v = ±z and boxes near the origin.
+    #[test]
+    fn cos_range_brackets_every_direction_in_the_box() {
+        let mut rng = Rng::new(21, 4);
+        for i in 0..5_000 {
+            let v = match i % 7 {
+                0 => Vec3::Z,
+                1 => -Vec3::Z,
+                _ => unit(&mut rng),
+            };
+            let (a, b) = (
+                unit(&mut rng) * 2.0,
+                unit(&mut rng) * (0.05 + rng.next_f32()),
+            );
+            let bx = Bounds3 {
+                min: a.min(a + b),
+                max: a.max(a + b),
+            };
+            let (lo, hi) = cos_range(v, &bx);
+            for _ in 0..20 {
+                let t = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
+                let p = bx.min + (bx.max - bx.min) * t;
+                if p.length_squared() < 1e-12 {
+                    continue;
+                }
+                let c = v.dot(p.normalize());
+                assert!(
+                    lo <= c + 1e-5 && c <= hi + 1e-5,
+                    "{v:?} {bx:?} {p:?}: {c} not in {lo}..{hi}"
+                );
             }
         }
     }
