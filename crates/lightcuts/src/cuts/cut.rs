@@ -133,6 +133,11 @@ impl RepPath {
 
 /// Draws a light below `node` ∝ intensity by descending the tree, recording the path.
 pub(super) fn descend(t: &LightTree, node: u32, time: u32, rng: &mut Rng) -> RepPath {
+    // Below a node without moving lights every node is static: its own intensity holds at
+    // every instant, and the time tables need not be consulted at each step.
+    if !t.is_timed(node) {
+        return descend_static(t, node, rng);
+    }
     let (mut n, mut bits, mut len) = (node, 0u64, 0u8);
     while !t.nodes[n as usize].is_leaf() {
         if len == 64 {
@@ -152,6 +157,34 @@ pub(super) fn descend(t: &LightTree, node: u32, time: u32, rng: &mut Rng) -> Rep
         rep: t.rep_at(n, time),
         bits,
         len,
+    }
+}
+
+/// [`descend`] below a node of static lights only: children weighed by their own
+/// intensities, the representative the leaf's light.
+fn descend_static(t: &LightTree, node: u32, rng: &mut Rng) -> RepPath {
+    let (mut n, mut bits, mut len) = (node, 0u64, 0u8);
+    loop {
+        let nd = &t.nodes[n as usize];
+        if nd.is_leaf() {
+            return RepPath {
+                rep: nd.rep,
+                bits: if len <= 64 { bits } else { 0 },
+                len: if len <= 64 { len } else { 0 },
+            };
+        }
+        let c = nd.children;
+        let (wa, wb) = (
+            t.nodes[c as usize].weight(),
+            t.nodes[c as usize + 1].weight(),
+        );
+        let p_a = if wa + wb > 0.0 { wa / (wa + wb) } else { 0.5 };
+        let right = rng.next_f32() >= p_a;
+        if len < 64 {
+            bits |= (right as u64) << len;
+        }
+        len = len.saturating_add(1);
+        n = c + right as u32;
     }
 }
 
