@@ -184,8 +184,8 @@ struct RenderArgs {
     representatives: RepKind,
     /// Lightcuts, fixed representatives: each cluster of the final cut is estimated from the
     /// representatives of its nodes this many levels down (up to 2^N of them, a shadow ray
-    /// each); 0 = its representative alone (Lightcuts 2005). mdlc: the final pairs, on both
-    /// sides, at most 2.
+    /// each); 0 = its representative alone (Lightcuts 2005). mdlc: the final pairs' levels
+    /// on the gather side (at most 2, a shadow ray each), at most 1 on the light side.
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(0..=4))]
     estimate_depth: u8,
     /// Lightcuts: where a cut stops at --max-cut (in shadow), its clusters are estimated from
