@@ -173,18 +173,13 @@ fn descend_static(t: &LightTree, node: u32, rng: &mut Rng) -> RepPath {
                 len: if len <= 64 { len } else { 0 },
             };
         }
-        let c = nd.children;
-        let (wa, wb) = (
-            t.nodes[c as usize].weight(),
-            t.nodes[c as usize + 1].weight(),
-        );
-        let p_a = if wa + wb > 0.0 { wa / (wa + wb) } else { 0.5 };
-        let right = rng.next_f32() >= p_a;
+        // Children ∝ their weights (as [`step`]), the share precomputed at build time.
+        let right = rng.next_f32() >= t.left_share(n);
         if len < 64 {
             bits |= (right as u64) << len;
         }
         len = len.saturating_add(1);
-        n = c + right as u32;
+        n = nd.children + right as u32;
     }
 }
 

@@ -113,6 +113,9 @@ pub struct LightTree {
     /// Volume tree: the distinct phase functions of its lights (their cluster bound is the
     /// largest of them); empty for the other types.
     pub phases: Vec<Phase>,
+    /// Per node, the first child's share of the children's weight (0.5 where both are
+    /// black; unused at leaves): the static step of a per-pair draw, one load per level.
+    left_share: Vec<f32>,
 }
 
 impl LightTree {
@@ -152,12 +155,20 @@ impl LightTree {
             .rep_at(node, time)
             .unwrap_or(self.nodes[node as usize].rep)
     }
+    /// The probability that a draw ∝ intensity below interior node `node` of static lights
+    /// takes its first child.
+    #[inline]
+    pub fn left_share(&self, node: u32) -> f32 {
+        self.left_share[node as usize]
+    }
     /// [`LightNode::weight`] of the lights present at `time`.
     pub fn weight_at(&self, node: u32, time: u32) -> f32 {
         common::weight(self.intensity_at(node, time))
     }
     pub fn bytes(&self) -> usize {
-        self.nodes.len() * std::mem::size_of::<LightNode>() + self.time.bytes()
+        self.nodes.len() * std::mem::size_of::<LightNode>()
+            + self.left_share.len() * 4
+            + self.time.bytes()
     }
     /// Sum of [`LightNode::size`] over all nodes (the quality measure the builders minimise),
     /// with c = `scene_diagonal` for the oriented tree and 0 for the others.
@@ -252,11 +263,27 @@ impl LightTrees {
             } else {
                 Vec::new()
             };
+            let left_share = nodes
+                .iter()
+                .map(|n| match n.is_leaf() {
+                    true => 0.5,
+                    false => {
+                        let c = n.children as usize;
+                        let (wa, wb) = (nodes[c].weight(), nodes[c + 1].weight());
+                        if wa + wb > 0.0 {
+                            wa / (wa + wb)
+                        } else {
+                            0.5
+                        }
+                    }
+                })
+                .collect();
             LightTree {
                 kind,
                 nodes,
                 time,
                 phases,
+                left_share,
             }
         };
         LightTrees {
