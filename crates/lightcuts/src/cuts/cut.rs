@@ -650,3 +650,65 @@ mod diagnostics {
         );
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lights::OmniLight;
+    use crate::lighttree::{BuildMethod, BuildOptions};
+    use crate::math::Vec3;
+
+    /// A per-pair draw below a node of static lights (`descend`, through the precomputed
+    /// first-child shares) picks each light ∝ its intensity (χ² over 24 lights, one of them
+    /// black and never drawn), and its recorded path leads to the light drawn.
+    #[test]
+    fn static_descent_draws_lights_proportional_to_intensity() {
+        let mut rng = Rng::new(5, 17);
+        let mut lights = PointLights::default();
+        for k in 0..24 {
+            let s = if k == 7 {
+                0.0
+            } else {
+                0.1 + 3.0 * rng.next_f32()
+            };
+            lights.omni.push(OmniLight {
+                position: Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 10.0,
+                intensity: Rgb::new(s, 0.5 * s, 0.25 * s),
+                spot: None,
+            });
+        }
+        let trees = LightTrees::build(
+            &lights,
+            &BuildOptions {
+                method: BuildMethod::Agglomerative,
+                seed: 3,
+                scene_diagonal: 10.0,
+            },
+        );
+        let t = &trees.omni;
+        let draws = 200_000;
+        let mut counts = [0u32; 24];
+        for _ in 0..draws {
+            let path = descend(t, 0, 0, &mut rng);
+            let mut n = 0u32;
+            for k in 0..path.len {
+                n = t.nodes[n as usize].children + ((path.bits >> k) & 1) as u32;
+            }
+            assert_eq!(t.nodes[n as usize].rep, path.rep, "path and light disagree");
+            counts[path.rep as usize] += 1;
+        }
+        let total: f32 = lights.omni.iter().map(|l| l.intensity.sum()).sum();
+        let mut chi2 = 0.0f64;
+        for (k, l) in lights.omni.iter().enumerate() {
+            let expected = draws as f64 * (l.intensity.sum() / total) as f64;
+            if expected == 0.0 {
+                assert_eq!(counts[k], 0, "a black light was drawn");
+                continue;
+            }
+            let d = counts[k] as f64 - expected;
+            chi2 += d * d / expected;
+        }
+        // 22 degrees of freedom: the 0.999 quantile is 48.3.
+        assert!(chi2 < 48.3, "χ² = {chi2}");
+    }
+}

@@ -658,14 +658,16 @@ fn lighttree_time_matched_sum_equals_the_per_instant_sum() {
 fn lighttree_static_trees_have_no_time_tables() {
     let lights = random_lights(200, 3, false);
     let trees = LightTrees::build(&lights, &opts(BuildMethod::Agglomerative, 0));
+    // The nodes and their first-child shares (an f32 each), nothing more.
+    let untimed = |t: &LightTree| t.nodes.len() * (std::mem::size_of::<LightNode>() + 4);
     for t in trees.iter() {
-        assert_eq!(t.bytes(), t.nodes.len() * std::mem::size_of::<LightNode>());
+        assert_eq!(t.bytes(), untimed(t));
     }
     // Timed trees: at most one entry per timed light and level (plus the node slots).
     let timed = random_timed_lights(200, 3, 16);
     let trees = LightTrees::build(&timed, &opts(BuildMethod::Agglomerative, 0));
     for t in trees.iter() {
-        let extra = t.bytes() - t.nodes.len() * std::mem::size_of::<LightNode>();
+        let extra = t.bytes() - untimed(t);
         let timed_count = common::times(&timed, t.kind)
             .iter()
             .filter(|&&x| x != crate::lights::ALWAYS)
