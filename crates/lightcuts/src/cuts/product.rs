@@ -458,8 +458,12 @@ impl Cutter<'_> {
         let keeps =
             |p: &Pair| (gn.start..gn.start + gn.count).contains(&p.g_rep) && inherited(p).is_some();
         let g_rep = match (parent, matched) {
-            // The parent's point was drawn for the parent's light cluster: with moving
-            // lights a new draw for this one (∝ strength × its light at the point's instant).
+            // A gather split keeps the light cluster: the parent's point, drawn ∝ S_g I_L(t_g)
+            // over the parent's points, is so drawn over this child's when it lies here.
+            (Some(p), Some(_)) if p.l == l && keeps(p) => p.g_rep,
+            // After a light split the parent's point was drawn for the parent's light
+            // cluster: with moving lights a new draw for this one (∝ strength × its light at
+            // the point's instant).
             (_, Some(m)) => draw_gather_timed(self.gt, g, lt, l, m, rng),
             (Some(p), None) if keeps(p) => p.g_rep,
             _ => draw_gather(self.gt, g, rng),
