@@ -78,8 +78,9 @@ impl Default for ProductOptions {
             // The 2006 paper's 2% leaves 3–8% of the pixels over 2% error in tests/mdlc.rs
             // (anti-aliasing, motion blur). On the mixed room with a tent filter (64 spp,
             // a 432-pixel window) 1% leaves 0.99% of them over 2% on average (seeds 3–9),
-            // 0.8% 0.65% (seeds 3–29; 3 of 27 windows over 1%), 0.6% 0.37% (none over 1%,
-            // a cut 22% larger).
+            // 0.8% 0.54% (seeds 3–49; 2 of 47 windows over 1%); with the final estimate's
+            // two light-side levels of before, 0.6% gave 0.37% (seeds 3–29, none over 1%, a
+            // cut 22% larger).
             max_error: 0.008,
             max_cut: 1000,
             rule: RefineRule::Angular,
@@ -93,8 +94,8 @@ impl Default for ProductOptions {
 /// The gather side's sub-nodes each cast a shadow ray, and visibility across a gather
 /// cluster is what the single representative estimates worst; the light side adds M·G
 /// evaluations only. One level there (4 × 2 terms) instead of two (4 × 4): on the mixed room
-/// over 27 seeds, pixels over 2% 0.63% → 0.47% and mean error 0.27% → 0.31% (noise both);
-/// the all-effects motion-wheel 15% faster.
+/// over seeds 3–49, pixels over 2% 0.69% → 0.54% and mean error 0.27% → 0.31% (within the
+/// seed-to-seed noise both); the all-effects motion-wheel 15% faster.
 const LIGHT_ESTIMATE_DEPTH: u8 = 1;
 
 /// A normal cone at least this narrow (cos of its half-angle; 0.26°) counts as one normal.
