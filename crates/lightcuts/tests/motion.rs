@@ -246,10 +246,11 @@ fn static_scenes_keep_empty_time_arrays() {
     let lights = point_lights(&scene);
     assert!(lights.times.omni.is_empty() && lights.times.oriented.is_empty());
     let trees = LightTrees::build(&lights, &BuildOptions::agglomerative(5.0));
+    // The nodes and each node's first-child share (an f32), no time tables.
     assert_eq!(
         trees.bytes(),
         trees.iter().map(|t| t.nodes.len()).sum::<usize>()
-            * std::mem::size_of::<lightcuts::lighttree::LightNode>()
+            * (std::mem::size_of::<lightcuts::lighttree::LightNode>() + 4)
     );
 }
 
