@@ -133,69 +133,59 @@ impl RepPath {
 
 /// Draws a light below `node` ∝ intensity by descending the tree, recording the path.
 pub(super) fn descend(t: &LightTree, node: u32, time: u32, rng: &mut Rng) -> RepPath {
+    if t.is_timed(node) {
+        return walk(
+            t,
+            node,
+            rng,
+            |n, rng| step(t, n, time, rng),
+            |n| t.rep_at(n, time),
+        );
+    }
     // Below a node without moving lights every node is static: its own intensity holds at
-    // every instant, and the time tables need not be consulted at each step.
-    if !t.is_timed(node) {
-        return descend_static(t, node, rng);
-    }
-    let (mut n, mut bits, mut len) = (node, 0u64, 0u8);
-    while !t.nodes[n as usize].is_leaf() {
-        if len == 64 {
-            // Too deep to record: finish without a path (its children will not reuse it).
-            return RepPath {
-                rep: descend_leaf(t, n, time, rng),
-                bits: 0,
-                len: 0,
-            };
-        }
-        let right = step(t, n, time, rng);
-        bits |= (right as u64) << len;
-        len += 1;
-        n = t.nodes[n as usize].children + right as u32;
-    }
-    RepPath {
-        rep: t.rep_at(n, time),
-        bits,
-        len,
-    }
+    // every instant, so each level reads the first-child share precomputed at build time
+    // instead of the time tables.
+    walk(
+        t,
+        node,
+        rng,
+        |n, rng| rng.next_f32() >= t.left_share(n),
+        |n| t.nodes[n as usize].rep,
+    )
 }
 
-/// [`descend`] below a node of static lights only: children weighed by their own
-/// intensities, the representative the leaf's light.
-fn descend_static(t: &LightTree, node: u32, rng: &mut Rng) -> RepPath {
-    let (mut n, mut bits, mut len) = (node, 0u64, 0u8);
-    loop {
-        let nd = &t.nodes[n as usize];
-        if nd.is_leaf() {
-            return RepPath {
-                rep: nd.rep,
-                bits: if len <= 64 { bits } else { 0 },
-                len: if len <= 64 { len } else { 0 },
-            };
-        }
-        // Children ∝ their weights (as [`step`]), the share precomputed at build time.
-        let right = rng.next_f32() >= t.left_share(n);
+/// Descends from `node` to a leaf, `go_right(n)` choosing at each interior node, recording
+/// the path; a path deeper than 64 levels is not recorded (its children will not reuse it).
+fn walk(
+    t: &LightTree,
+    node: u32,
+    rng: &mut Rng,
+    go_right: impl Fn(u32, &mut Rng) -> bool,
+    leaf_rep: impl Fn(u32) -> u32,
+) -> RepPath {
+    let (mut n, mut bits, mut len) = (node, 0u64, 0u32);
+    while !t.nodes[n as usize].is_leaf() {
+        let right = go_right(n, rng);
         if len < 64 {
             bits |= (right as u64) << len;
         }
-        len = len.saturating_add(1);
-        n = nd.children + right as u32;
+        len += 1;
+        n = t.nodes[n as usize].children + right as u32;
+    }
+    let recorded = len <= 64;
+    RepPath {
+        rep: leaf_rep(n),
+        bits: if recorded { bits } else { 0 },
+        len: if recorded { len as u8 } else { 0 },
     }
 }
 
-/// At interior node `n`, true to go right: children chosen ∝ intensity.
+/// At interior node `n`, true to go right: children chosen ∝ intensity at `time`.
 fn step(t: &LightTree, n: u32, time: u32, rng: &mut Rng) -> bool {
     let c = t.nodes[n as usize].children;
     let (wa, wb) = (t.weight_at(c, time), t.weight_at(c + 1, time));
     let p_a = if wa + wb > 0.0 { wa / (wa + wb) } else { 0.5 };
     rng.next_f32() >= p_a
-}
-
-fn descend_leaf(t: &LightTree, mut n: u32, time: u32, rng: &mut Rng) -> u32 {
-    while !t.nodes[n as usize].is_leaf() {
-        n = t.nodes[n as usize].children + step(t, n, time, rng) as u32;
-    }
-    t.rep_at(n, time)
 }
 
 /// A node of the current cut.

@@ -164,7 +164,12 @@ fn time_matched(gt: &GatherTree, g: u32, lt: &LightTree, l: u32) -> Option<Rgb> 
 /// Σ_g S_g ⊙ I_L(t_g) in every case: [`time_matched`] where that applies, else S_G ⊙ I_L at
 /// the node's instant (one instant; or static lights, the same at every instant).
 fn met_light(gt: &GatherTree, g: u32, lt: &LightTree, l: u32) -> Rgb {
-    time_matched(gt, g, lt, l).unwrap_or_else(|| {
+    met_light_from(gt, g, lt, l, time_matched(gt, g, lt, l))
+}
+
+/// [`met_light`] with the pair's [`time_matched`] already known.
+fn met_light_from(gt: &GatherTree, g: u32, lt: &LightTree, l: u32, matched: Option<Rgb>) -> Rgb {
+    matched.unwrap_or_else(|| {
         let gn = &gt.nodes[g as usize];
         gn.strength * lt.intensity_at(l, gn.time_min)
     })
@@ -433,7 +438,7 @@ impl Cutter<'_> {
         let lt = self.trees.get(kind);
         let gn = &self.gt.nodes[g as usize];
         let matched = time_matched(self.gt, g, lt, l);
-        let light = matched.unwrap_or_else(|| gn.strength * lt.intensity_at(l, gn.time_min));
+        let light = met_light_from(self.gt, g, lt, l, matched);
         if light.is_black() {
             return None;
         }

@@ -130,13 +130,6 @@ impl LightTree {
             .intensity_at(node, time)
             .unwrap_or(self.nodes[node as usize].intensity)
     }
-    /// Upper bound on [`LightTree::intensity_at`] over all instants (for receivers, such as a
-    /// gather cluster, that span several instants).
-    pub fn intensity_max(&self, node: u32) -> Rgb {
-        self.time
-            .intensity_max(node)
-            .unwrap_or(self.nodes[node as usize].intensity)
-    }
     /// True when lights of moving emitters lie below `node` (its intensity depends on the
     /// instant).
     pub fn is_timed(&self, node: u32) -> bool {

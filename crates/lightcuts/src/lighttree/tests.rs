@@ -573,7 +573,6 @@ fn lighttree_timed_intensity_and_reps_match_the_lights_present() {
                     if let Some(dense) = tree.time.is_dense(node) {
                         kinds_of_table[dense as usize] += 1;
                     }
-                    let mut max = [0f32; 3];
                     for t in 0..instants {
                         let present: Vec<u32> = ids
                             .iter()
@@ -588,9 +587,6 @@ fn lighttree_timed_intensity_and_reps_match_the_lights_present() {
                             close(got, sum, 1e-5),
                             "{kind:?} node {node} t {t}: {got:?} vs {sum:?}"
                         );
-                        for (m, v) in max.iter_mut().zip(sum.0) {
-                            *m = m.max(v);
-                        }
                         let rep = tree.rep_at(node, t);
                         assert!(ids.contains(&rep), "{kind:?} node {node}: rep not below");
                         if common::weight(sum) > 0.0 {
@@ -600,11 +596,6 @@ fn lighttree_timed_intensity_and_reps_match_the_lights_present() {
                             );
                         }
                     }
-                    let m = tree.intensity_max(node);
-                    assert!(
-                        close(m, Rgb::new(max[0], max[1], max[2]), 1e-5),
-                        "{m:?} vs {max:?}"
-                    );
                 }
             }
         }

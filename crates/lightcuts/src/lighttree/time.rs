@@ -45,8 +45,6 @@ struct Span {
     /// Sum and representative of the static lights below ([`NONE`]: there are none).
     static_intensity: Rgb,
     static_rep: u32,
-    /// Componentwise maximum over all instants of the intensity present.
-    max: Rgb,
 }
 
 /// The tables of one tree (see the module notes); empty for a static tree.
@@ -147,17 +145,12 @@ impl TimeTables {
     }
 
     fn push_span(&mut self, node: u32, static_intensity: Rgb, static_rep: u32, e: Vec<TimeEntry>) {
-        let max = e.iter().fold(static_intensity, |m, e| {
-            let i = e.intensity.0;
-            Rgb::new(m.0[0].max(i[0]), m.0[1].max(i[1]), m.0[2].max(i[2]))
-        });
         self.slot[node as usize] = self.spans.len() as u32;
         self.spans.push(Span {
             first: self.entries.len() as u32,
             len: e.len() as u32,
             static_intensity,
             static_rep,
-            max,
         });
         self.entries.extend(e);
     }
@@ -218,12 +211,6 @@ impl TimeTables {
     #[inline]
     pub fn is_timed(&self, node: u32) -> bool {
         self.span(node).is_some()
-    }
-
-    /// Largest intensity present at any instant; `None`: the node's own.
-    #[inline]
-    pub fn intensity_max(&self, node: u32) -> Option<Rgb> {
-        self.span(node).map(|s| s.max)
     }
 
     /// Representative at `time`; `None`: the node's own (also where no light below is

@@ -287,14 +287,7 @@ fn cut_holds_no_pair_without_light_at_its_instants() {
             assert_eq!(res.size, live.len());
             for p in live {
                 let lt = c.trees.get(p.kind);
-                let gn = &c.gt.nodes[p.g as usize];
-                let light = time_matched(c.gt, p.g, lt, p.l).unwrap_or_else(|| {
-                    if gn.time_min == gn.time_max {
-                        lt.intensity_at(p.l, gn.time_min)
-                    } else {
-                        lt.intensity_max(p.l)
-                    }
-                });
+                let light = met_light(c.gt, p.g, lt, p.l);
                 assert!(!light.is_black(), "pixel {px:?}: pair g {} l {}", p.g, p.l);
                 pairs_seen += 1;
             }
