@@ -29,6 +29,19 @@ fn dense_start(e: &[TimeEntry]) -> Option<u32> {
     ((b.instant - a.instant) as usize + 1 == e.len()).then_some(a.instant)
 }
 
+/// The entry of `time` in `e`, by index where `dense` is `e`'s [`dense_start`], else by a
+/// search.
+#[inline]
+fn find(e: &[TimeEntry], dense: Option<u32>, time: u32) -> Option<&TimeEntry> {
+    match dense {
+        Some(first) => e.get(time.checked_sub(first)? as usize),
+        None => e
+            .binary_search_by_key(&time, |e| e.instant)
+            .ok()
+            .map(|i| &e[i]),
+    }
+}
+
 /// One instant of a node's table: the lights below present then (static ones included).
 #[derive(Clone, Copy, Debug)]
 struct TimeEntry {
@@ -181,12 +194,7 @@ impl TimeTables {
 
     fn entry(&self, s: &Span, time: u32) -> Option<&TimeEntry> {
         let e = &self.entries[s.first as usize..(s.first + s.len) as usize];
-        if let Some(first) = dense_start(e) {
-            return e.get(time.checked_sub(first)? as usize);
-        }
-        e.binary_search_by_key(&time, |e| e.instant)
-            .ok()
-            .map(|i| &e[i])
+        find(e, dense_start(e), time)
     }
 
     /// Intensity of the lights below `node` present at `time`; `None`: the node's own.
@@ -235,9 +243,10 @@ impl TimeTables {
         let (mut timed, mut covered) = (Rgb::ZERO, Rgb::ZERO);
         // Look each receiver instant up (by index in a dense table), unless a sparse table
         // is the shorter list: then search each entry's instant among the receivers.
-        if strengths.len() <= e.len() || dense_start(e).is_some() {
+        let dense = dense_start(e);
+        if strengths.len() <= e.len() || dense.is_some() {
             for &(t, st) in strengths {
-                if let Some(x) = self.entry(s, t) {
+                if let Some(x) = find(e, dense, t) {
                     timed += st * x.intensity;
                     covered += st;
                 }
