@@ -504,3 +504,83 @@ fn spot_and_directional_emitters_move_per_instant() {
     let trees = LightTrees::build(&lights, &BuildOptions::agglomerative(5.0));
     assert!(trees.directional.rep_at(0, 0) == 0 && trees.directional.rep_at(0, 1) == 1);
 }
+
+/// Six moving cubes, each turned, scaled (one mirrored) and moved by its own keyframes:
+/// the four largest-listed are traced in object space (`scene::motion`), the rest through
+/// the per-instant BVH. Every ray at every instant must find what a BVH over that instant's
+/// world-space meshes finds: the same shape, distance and barycentrics (a ray within 1e-4 of
+/// a triangle edge may take the neighbouring triangle of the same shape), and the same
+/// occlusion.
+#[test]
+fn object_space_tracing_hits_what_the_world_meshes_do() {
+    use lightcuts::accel::Accel;
+    let mut shapes = String::new();
+    for i in 0..6 {
+        let x = -1.2 + 0.5 * i as f32;
+        let mirror = if i == 1 { "<scale x=\"-1\"/>" } else { "" };
+        let key = |t: f32, angle: f32, dy: f32| {
+            format!(
+                "<transform time=\"{t}\">{mirror}<scale x=\"0.2\" y=\"{}\" z=\"0.15\"/>\
+                 <rotate y=\"1\" z=\"0.3\" angle=\"{angle}\"/><translate x=\"{x}\" y=\"{}\"/></transform>",
+                0.1 + 0.05 * i as f32,
+                0.4 + dy
+            )
+        };
+        shapes.push_str(&format!(
+            "<shape type=\"cube\"><animation name=\"to_world\">{}{}</animation>\
+             <bsdf type=\"diffuse\"/></shape>\n",
+            key(0.0, 10.0 * i as f32, 0.0),
+            key(1.0, 10.0 * i as f32 + 70.0, 0.3)
+        ));
+    }
+    let xml = scene_xml(&box_anim(), &light_anim(), 0).replace("</scene>", &(shapes + "</scene>"));
+    let instants = 5;
+    let scene = load(&write("rigid.xml", &xml), Some(instants));
+    let mut rng = lightcuts::math::sampling::Rng::new(11, 3);
+    let (mut hits, mut edge) = (0, 0);
+    for time in 0..instants {
+        let world: Vec<_> = (0..scene.meshes.len())
+            .map(|s| scene.mesh_at(s, time).clone())
+            .collect();
+        let reference = Accel::build(&world);
+        for _ in 0..2000 {
+            let o = Vec3::new(
+                rng.next_f32() * 3.0 - 1.5,
+                1.5 + rng.next_f32(),
+                rng.next_f32() * 2.0 - 1.0,
+            );
+            let target = Vec3::new(
+                rng.next_f32() * 3.0 - 1.5,
+                rng.next_f32() * 0.8,
+                rng.next_f32() * 0.8 - 0.4,
+            );
+            let ray = Ray::new(o, target - o);
+            let want = reference.intersect(&ray, 1.0);
+            let got = scene.intersect_at(&ray, 1.0, time).map(|(h, _)| h);
+            assert_eq!(
+                reference.occluded(&ray, 1.0),
+                scene.occluded_at(&ray, 1.0, time),
+                "{ray:?} at {time}"
+            );
+            match (want, got) {
+                (None, None) => {}
+                (Some(w), Some(g)) => {
+                    hits += 1;
+                    assert_eq!(w.mesh, g.mesh, "{ray:?} at {time}");
+                    assert!((w.t - g.t).abs() <= 1e-5 * w.t.max(1.0), "{w:?} {g:?}");
+                    let near_edge = [w.b1, w.b2, 1.0 - w.b1 - w.b2].iter().any(|&b| b < 1e-4);
+                    if w.tri != g.tri && near_edge {
+                        edge += 1;
+                        continue;
+                    }
+                    assert_eq!(w.tri, g.tri, "{w:?} {g:?}");
+                    assert!((w.b1 - g.b1).abs() < 1e-4 && (w.b2 - g.b2).abs() < 1e-4);
+                }
+                (w, g) => panic!("{ray:?} at {time}: reference {w:?}, scene {g:?}"),
+            }
+        }
+    }
+    // Most rays aim at the cubes' region: the comparison covers many hits.
+    assert!(hits > 4000, "{hits} hits");
+    assert!(edge < 10, "{edge} edge cases");
+}

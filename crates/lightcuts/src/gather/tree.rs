@@ -140,28 +140,30 @@ impl GatherTree {
                 }
             })
             .collect();
-        let mut order: Vec<u32> = (0..n as u32).collect();
+        // Each point's split key (position, scale · normal) next to its index, permuted with
+        // it: the passes over a node's points then read one contiguous slice instead of
+        // gathering from the (much larger) points.
+        let mut items: Vec<([f32; 6], u32)> = tree
+            .points
+            .iter()
+            .enumerate()
+            .map(|(i, g)| {
+                let (p, n) = (g.sp.p, g.sp.frame.n * scale);
+                ([p.x, p.y, p.z, n.x, n.y, n.z], i as u32)
+            })
+            .collect();
         tree.nodes.push(tree.leaf_placeholder());
         // (node, start, count) still to split.
         let mut stack = vec![(0usize, 0usize, n)];
         while let Some((node, start, count)) = stack.pop() {
-            let idx = &mut order[start..start + count];
+            let idx = &mut items[start..start + count];
             if count > 1 {
-                let key = |i: u32, axis: usize| {
-                    let sp = &tree.points[i as usize].sp;
-                    if axis < 3 {
-                        sp.p[axis]
-                    } else {
-                        sp.frame.n[axis - 3] * scale
-                    }
-                };
                 // The six extents in one pass; the widest (the first of equals) is split.
                 let (mut lo6, mut hi6) = ([f32::MAX; 6], [f32::MIN; 6]);
-                for &i in idx.iter() {
+                for (k, _) in idx.iter() {
                     for a in 0..6 {
-                        let k = key(i, a);
-                        lo6[a] = lo6[a].min(k);
-                        hi6[a] = hi6[a].max(k);
+                        lo6[a] = lo6[a].min(k[a]);
+                        hi6[a] = hi6[a].max(k[a]);
                     }
                 }
                 let (axis, lo, hi) =
@@ -178,16 +180,14 @@ impl GatherTree {
                 let mid = 0.5 * (lo + hi);
                 let mut half = 0;
                 for j in 0..count {
-                    if key(idx[j], axis) < mid {
+                    if idx[j].0[axis] < mid {
                         idx.swap(j, half);
                         half += 1;
                     }
                 }
                 if half == 0 || half == count {
                     half = count / 2;
-                    idx.select_nth_unstable_by(half, |&a, &b| {
-                        key(a, axis).total_cmp(&key(b, axis))
-                    });
+                    idx.select_nth_unstable_by(half, |a, b| a.0[axis].total_cmp(&b.0[axis]));
                 }
                 let c = tree.nodes.len();
                 tree.nodes.push(tree.leaf_placeholder());
@@ -199,6 +199,7 @@ impl GatherTree {
             tree.nodes[node].start = start as u32;
             tree.nodes[node].count = count as u32;
         }
+        let order: Vec<u32> = items.iter().map(|&(_, i)| i).collect();
         // Points in tree order, so that every node's points are contiguous.
         let points: Vec<GatherPoint> = order.iter().map(|&i| tree.points[i as usize]).collect();
         let forms: Vec<_> = order.iter().map(|&i| forms[i as usize]).collect();

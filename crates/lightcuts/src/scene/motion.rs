@@ -3,19 +3,23 @@
 //!
 //! Shapes, point/spot/directional emitters and the sensor may have an `<animation
 //! name="to_world">` (Mitsuba 0.6). Instant k is at time t_k = open + (k + ½)/T · (close −
-//! open). Static shapes stay in the scene's one BVH; each instant has a second BVH over the
-//! moving shapes' world-space meshes at that instant, and a ray at instant k sees the closest
-//! hit of the two. With T = 1 (nothing animated, or a shutter of zero length) every animation
+//! open). Static shapes stay in the scene's one BVH. A moving shape whose every instant is an
+//! invertible affine map of its object-space mesh (any keyframed `to_world`) is traced in
+//! object space: one BVH, the ray taken there by the instant's inverse (an affine map keeps
+//! the ray parameter t and the barycentrics, so the hits are the same). Other moving shapes
+//! get a BVH per instant over their world-space meshes. A ray at instant k sees the closest
+//! hit of all of them. With T = 1 (nothing animated, or a shutter of zero length) every animation
 //! is evaluated once and the scene is static: nothing here is then used.
 
 use crate::accel::{Accel, Hit};
 use crate::emitters::{self, Emitter};
 use crate::error::{Diagnostics, Error, Location, Result};
-use crate::math::{AnimatedTransform, Ray, Transform};
+use crate::math::{AnimatedTransform, Ray, Transform, Vec4};
 use crate::scene::Scene;
 use crate::scene_description::Plugin;
 use crate::sensors::Camera;
 use crate::shapes::TriangleMesh;
+use glam::Affine3A;
 
 /// Instants used when the scene moves and `--time-samples` is not given.
 pub const DEFAULT_TIME_SAMPLES: u32 = 256;
@@ -31,10 +35,66 @@ pub struct Motion {
     moving_shapes: Vec<usize>,
     /// World-space mesh of each moving shape at each instant: `meshes[instant][slot]`.
     meshes: Vec<Vec<TriangleMesh>>,
-    /// BVH over `meshes[instant]` (hits name the slot).
+    /// Per instant, a BVH over the moving shapes that are not [`Rigid`] (hits name the slot);
+    /// empty when all are.
     accels: Vec<Accel>,
+    /// Moving shapes traced in their object space.
+    rigid: Vec<Rigid>,
     /// Moving emitters: index in `Scene::emitters` and the emitter at each instant.
     emitters: Vec<(usize, Vec<Emitter>)>,
+}
+
+/// A moving shape traced in object space: its BVH, and per instant the map from world to
+/// object space. One small BVH instead of one per instant: 256 per-instant BVHs of a
+/// 1412-triangle wheel (about 21 MB) do not stay in cache, and a shadow ray against them cost
+/// about twice one against a static BVH.
+struct Rigid {
+    slot: usize,
+    /// Over the object-space mesh (hits name mesh 0), triangles in the world meshes' vertex
+    /// order.
+    accel: Accel,
+    to_object: Vec<Affine3A>,
+}
+
+/// Moving shapes traced in object space at most: each one costs every ray at that instant a
+/// BVH traversal of its own, where the per-instant BVH holds any number.
+const MAX_RIGID: usize = 4;
+
+impl Rigid {
+    /// `None` unless every instant's transform is affine with a finite inverse, and mirrors
+    /// the mesh at all of them or at none (the world meshes' vertex order must be one).
+    fn new(slot: usize, mesh: &TriangleMesh, at: &[Transform], outward: bool) -> Option<Rigid> {
+        let flips = at.first()?.flips_handedness();
+        let mut to_object = Vec::with_capacity(at.len());
+        for t in at {
+            let affine = t.m.row(3) == Vec4::W && t.inv.row(3) == Vec4::W;
+            if !affine || !t.inv.is_finite() || t.flips_handedness() != flips {
+                return None;
+            }
+            to_object.push(Affine3A::from_mat4(t.inv));
+        }
+        let mut local = mesh.clone();
+        if outward && flips {
+            // As `TriangleMesh::transform` orders the world meshes' vertices.
+            for tri in &mut local.indices {
+                tri.swap(1, 2);
+            }
+        }
+        Some(Rigid {
+            slot,
+            accel: Accel::build(std::slice::from_ref(&local)),
+            to_object,
+        })
+    }
+
+    /// The ray at instant `time` in object space (the same parameter t).
+    fn ray(&self, ray: &Ray, time: u32) -> Option<Ray> {
+        let m = self.to_object.get(time as usize)?;
+        Some(Ray::new(
+            m.transform_point3(ray.o),
+            m.transform_vector3(ray.d),
+        ))
+    }
 }
 
 impl Motion {
@@ -105,30 +165,49 @@ impl Scene {
     /// (`hit.mesh` is the shape index).
     pub fn intersect_at(&self, ray: &Ray, t_max: f32, time: u32) -> Option<(Hit, &TriangleMesh)> {
         let fixed = self.accel.intersect(ray, t_max);
-        let Some(moving) = self.motion.accels.get(time as usize) else {
-            return fixed.map(|h| (h, &self.meshes[h.mesh as usize]));
-        };
-        let limit = fixed.map_or(t_max, |h| h.t);
-        match moving.intersect(ray, limit) {
+        let motion = &self.motion;
+        // The closest moving hit so far: (hit naming the slot).
+        let mut moving: Option<Hit> = None;
+        let limit =
+            |fixed: &Option<Hit>, moving: &Option<Hit>| moving.or(*fixed).map_or(t_max, |h| h.t);
+        if let Some(a) = motion.accels.get(time as usize) {
+            moving = a.intersect(ray, limit(&fixed, &moving)).or(moving);
+        }
+        for r in &motion.rigid {
+            let Some(local) = r.ray(ray, time) else {
+                continue;
+            };
+            if let Some(h) = r.accel.intersect(&local, limit(&fixed, &moving)) {
+                moving = Some(Hit {
+                    mesh: r.slot as u32,
+                    ..h
+                });
+            }
+        }
+        match moving {
             Some(h) => {
                 let slot = h.mesh as usize;
                 let hit = Hit {
-                    mesh: self.motion.moving_shapes[slot] as u32,
+                    mesh: motion.moving_shapes[slot] as u32,
                     ..h
                 };
-                Some((hit, &self.motion.meshes[time as usize][slot]))
+                Some((hit, &motion.meshes[time as usize][slot]))
             }
             None => fixed.map(|h| (h, &self.meshes[h.mesh as usize])),
         }
     }
     /// Whether geometry at instant `time` blocks `ray` before `t_max`.
     pub fn occluded_at(&self, ray: &Ray, t_max: f32, time: u32) -> bool {
+        let motion = &self.motion;
         self.accel.occluded(ray, t_max)
-            || self
-                .motion
+            || motion
                 .accels
                 .get(time as usize)
                 .is_some_and(|a| a.occluded(ray, t_max))
+            || motion.rigid.iter().any(|r| {
+                r.ray(ray, time)
+                    .is_some_and(|local| r.accel.occluded(&local, t_max))
+            })
     }
 }
 
@@ -150,6 +229,14 @@ pub fn shutter(s: &Plugin) -> Result<(f32, f32)> {
         )));
     }
     Ok((open, close))
+}
+
+/// Per instant, each moving shape's transform then (`transforms[slot][instant]` regrouped).
+fn transforms_per_instant(
+    transforms: &[Vec<Transform>],
+    instants: usize,
+) -> impl Iterator<Item = Vec<&Transform>> {
+    (0..instants).map(move |k| transforms.iter().map(|t| &t[k]).collect())
 }
 
 /// The animation of `p`'s `to_world`, if it has one: the copy of `p` to build from now (with
@@ -254,15 +341,33 @@ pub(crate) fn finish(
         });
     }
     let moving_shapes: Vec<usize> = pending.shapes.iter().map(|s| s.0).collect();
-    let per_instant: Vec<Vec<TriangleMesh>> = times
+    let transforms: Vec<Vec<Transform>> = pending
+        .shapes
         .iter()
-        .map(|&t| {
+        .map(|(_, a, _)| times.iter().map(|&t| a.eval(t as f64)).collect())
+        .collect();
+    // Object-space tracing for the largest shapes that allow it (they gain the most).
+    let mut by_size: Vec<usize> = (0..moving_shapes.len()).collect();
+    by_size.sort_by_key(|&slot| std::cmp::Reverse(meshes[moving_shapes[slot]].triangle_count()));
+    let mut rigid = Vec::new();
+    for slot in by_size {
+        if rigid.len() == MAX_RIGID {
+            break;
+        }
+        let (shape, _, outward) = &pending.shapes[slot];
+        if let Some(r) = Rigid::new(slot, &meshes[*shape], &transforms[slot], *outward) {
+            rigid.push(r);
+        }
+    }
+    let per_instant: Vec<Vec<TriangleMesh>> = transforms_per_instant(&transforms, times.len())
+        .map(|at| {
             pending
                 .shapes
                 .iter()
-                .map(|(shape, a, outward)| {
+                .zip(at)
+                .map(|((shape, _, outward), t)| {
                     let mut m = meshes[*shape].clone();
-                    m.transform(&a.eval(t as f64), *outward);
+                    m.transform(t, *outward);
                     m
                 })
                 .collect()
@@ -271,7 +376,14 @@ pub(crate) fn finish(
     for (slot, &shape) in moving_shapes.iter().enumerate() {
         meshes[shape] = per_instant[0][slot].clone();
     }
-    let accels = per_instant.iter().map(|m| Accel::build(m)).collect();
+    let accels = if rigid.len() == moving_shapes.len() {
+        Vec::new()
+    } else {
+        per_instant
+            .iter()
+            .map(|m| Accel::build_masked(m, |slot| !rigid.iter().any(|r| r.slot == slot)))
+            .collect()
+    };
     let mut moving_emitters = Vec::new();
     for (i, p, a) in &pending.emitters {
         let list = times
@@ -290,6 +402,62 @@ pub(crate) fn finish(
         moving_shapes,
         meshes: per_instant,
         accels,
+        rigid,
         emitters: moving_emitters,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::{Mat4, Vec3};
+    use crate::shapes::cube;
+
+    fn moved(x: f32) -> Transform {
+        Transform::new(Mat4::from_translation(Vec3::new(x, 0.0, 0.0)))
+    }
+
+    #[test]
+    fn only_invertible_affine_motions_without_a_change_of_handedness_are_rigid() {
+        let mesh = cube();
+        let ok = [moved(0.0), moved(1.0)];
+        assert!(Rigid::new(0, &mesh, &ok, true).is_some());
+        // Mirrored at every instant: still one vertex order.
+        let mirror = Transform::new(Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)));
+        assert!(Rigid::new(0, &mesh, &[mirror, mirror.then(&moved(1.0))], true).is_some());
+        // Mirrored at one instant only: the world meshes' vertex orders differ.
+        assert!(Rigid::new(0, &mesh, &[moved(0.0), mirror], true).is_none());
+        // Flattened (no inverse) and projective transforms.
+        let flat = Transform::new(Mat4::from_scale(Vec3::new(1.0, 0.0, 1.0)));
+        assert!(Rigid::new(0, &mesh, &[moved(0.0), flat], true).is_none());
+        let mut p = Mat4::IDENTITY;
+        p.w_axis.w = 2.0;
+        p.z_axis.w = 0.5;
+        assert!(Rigid::new(0, &mesh, &[moved(0.0), Transform::new(p)], true).is_none());
+    }
+
+    #[test]
+    fn a_rigid_ray_keeps_its_parameter() {
+        let mesh = cube();
+        let at = [
+            moved(0.0),
+            Transform::new(Mat4::from_scale_rotation_translation(
+                Vec3::new(2.0, 1.0, 0.5),
+                glam::Quat::from_rotation_y(0.7),
+                Vec3::new(3.0, -1.0, 2.0),
+            )),
+        ];
+        let r = Rigid::new(0, &mesh, &at, true).unwrap();
+        let ray = Ray::new(Vec3::new(0.3, 5.0, -2.0), Vec3::new(1.0, -2.0, 0.5));
+        let local = r.ray(&ray, 1).unwrap();
+        for t in [0.0, 0.5, 1.7] {
+            let back = at[1].point(local.at(t));
+            assert!(
+                (back - ray.at(t)).length() < 1e-5,
+                "{back:?} {:?}",
+                ray.at(t)
+            );
+        }
+        assert!(r.ray(&ray, 2).is_none());
+    }
 }
