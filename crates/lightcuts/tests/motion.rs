@@ -505,12 +505,12 @@ fn spot_and_directional_emitters_move_per_instant() {
     assert!(trees.directional.rep_at(0, 0) == 0 && trees.directional.rep_at(0, 1) == 1);
 }
 
-/// Six moving cubes, each turned, scaled (one mirrored) and moved by its own keyframes:
-/// the four largest-listed are traced in object space (`scene::motion`), the rest through
-/// the per-instant BVH. Every ray at every instant must find what a BVH over that instant's
-/// world-space meshes finds: the same shape, distance and barycentrics (a ray within 1e-4 of
-/// a triangle edge may take the neighbouring triangle of the same shape), and the same
-/// occlusion.
+/// Six moving shapes (spheres, with vertex normals, and cubes), each turned, stretched (one
+/// sphere mirrored) and moved by its own keyframes: the four largest are kept in object
+/// space (`scene::motion`), the rest in the per-instant BVH. Every ray at every instant must
+/// find what a BVH over that instant's world-space meshes finds: the same shape, distance and
+/// barycentrics (a ray within 1e-4 of a triangle edge may take the neighbouring triangle of
+/// the same shape), the same face and shading normals, and the same occlusion.
 #[test]
 fn object_space_tracing_hits_what_the_world_meshes_do() {
     use lightcuts::accel::Accel;
@@ -526,8 +526,9 @@ fn object_space_tracing_hits_what_the_world_meshes_do() {
                 0.4 + dy
             )
         };
+        let kind = if i % 2 == 1 { "sphere" } else { "cube" };
         shapes.push_str(&format!(
-            "<shape type=\"cube\"><animation name=\"to_world\">{}{}</animation>\
+            "<shape type=\"{kind}\"><animation name=\"to_world\">{}{}</animation>\
              <bsdf type=\"diffuse\"/></shape>\n",
             key(0.0, 10.0 * i as f32, 0.0),
             key(1.0, 10.0 * i as f32 + 70.0, 0.3)
@@ -540,7 +541,7 @@ fn object_space_tracing_hits_what_the_world_meshes_do() {
     let (mut hits, mut edge) = (0, 0);
     for time in 0..instants {
         let world: Vec<_> = (0..scene.meshes.len())
-            .map(|s| scene.mesh_at(s, time).clone())
+            .map(|s| scene.mesh_at(s, time).into_owned())
             .collect();
         let reference = Accel::build(&world);
         for _ in 0..2000 {
@@ -556,7 +557,7 @@ fn object_space_tracing_hits_what_the_world_meshes_do() {
             );
             let ray = Ray::new(o, target - o);
             let want = reference.intersect(&ray, 1.0);
-            let got = scene.intersect_at(&ray, 1.0, time).map(|(h, _)| h);
+            let got = scene.intersect_at(&ray, 1.0, time);
             assert_eq!(
                 reference.occluded(&ray, 1.0),
                 scene.occluded_at(&ray, 1.0, time),
@@ -564,23 +565,40 @@ fn object_space_tracing_hits_what_the_world_meshes_do() {
             );
             match (want, got) {
                 (None, None) => {}
-                (Some(w), Some(g)) => {
+                (Some(w), Some((g, shading))) => {
                     hits += 1;
                     assert_eq!(w.mesh, g.mesh, "{ray:?} at {time}");
                     assert!((w.t - g.t).abs() <= 1e-5 * w.t.max(1.0), "{w:?} {g:?}");
-                    let near_edge = [w.b1, w.b2, 1.0 - w.b1 - w.b2].iter().any(|&b| b < 1e-4);
-                    if w.tri != g.tri && near_edge {
+                    // The hit points on the world mesh: the ray taken into object space is
+                    // rounded there (about 1e-7 of the coordinates), so barycentrics on the
+                    // spheres' millimetre triangles differ by up to ~1e-4, the points by far less.
+                    let mesh = &world[w.mesh as usize];
+                    let point = |tri: u32, b1: f32, b2: f32| {
+                        let [a, b, c] = mesh.vertices(tri as usize);
+                        a * (1.0 - b1 - b2) + b * b1 + c * b2
+                    };
+                    let (pw, pg) = (point(w.tri, w.b1, w.b2), point(g.tri, g.b1, g.b2));
+                    assert!((pw - pg).length() < 1e-5, "{w:?} {g:?} at {time}");
+                    if w.tri != g.tri {
+                        // On an edge between two triangles: either may take the ray.
                         edge += 1;
                         continue;
                     }
-                    assert_eq!(w.tri, g.tri, "{w:?} {g:?}");
-                    assert!((w.b1 - g.b1).abs() < 1e-4 && (w.b2 - g.b2).abs() < 1e-4);
+                    let tri = w.tri as usize;
+                    let face = mesh.face_normal(tri).normalize();
+                    assert!((shading.face_normal(tri).normalize() - face).length() < 1e-5);
+                    let ns = mesh.shading_normal(tri, g.b1, g.b2);
+                    assert!((shading.shading_normal(tri, g.b1, g.b2) - ns).length() < 1e-5);
                 }
-                (w, g) => panic!("{ray:?} at {time}: reference {w:?}, scene {g:?}"),
+                (w, g) => panic!(
+                    "{ray:?} at {time}: reference {w:?}, scene {:?}",
+                    g.map(|g| g.0)
+                ),
             }
         }
     }
     // Most rays aim at the cubes' region: the comparison covers many hits.
     assert!(hits > 4000, "{hits} hits");
+    eprintln!("{hits} hits, {edge} on edges");
     assert!(edge < 10, "{edge} edge cases");
 }

@@ -109,7 +109,7 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
         for t in 0..t_count {
             let mesh = scene.mesh_at(a.shape, t);
             let seed = seed ^ (t as u64).wrapping_mul(0x2545_f491_4f6c_dd1d);
-            sample_area(mesh, a, per_instant, seed, &mut lights.oriented);
+            sample_area(&mesh, a, per_instant, seed, &mut lights.oriented);
             LightTimes::tag(&mut lights.times.oriented, lights.oriented.len(), t);
         }
     }

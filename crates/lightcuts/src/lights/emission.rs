@@ -6,6 +6,7 @@
 //! covering the scene that directional sources shoot from) and adding an arm to [`sources`].
 //! Distant emitters need nothing more: their directional point lights become beams.
 
+use std::borrow::Cow;
 use std::f32::consts::PI;
 
 use super::DirectionalLight;
@@ -99,15 +100,16 @@ fn square_to_sphere(u: Vec2) -> Vec3 {
 /// An area emitter: position uniform by area, direction cosine-weighted about the front
 /// normal (Mitsuba's area lights emit from the front only): flux = L_e(uv) · π · A.
 struct AreaSource<'a> {
-    mesh: &'a TriangleMesh,
+    /// Borrowed from the scene, or made for the instant (a moving shape kept in object space).
+    mesh: Cow<'a, TriangleMesh>,
     emitter: &'a AreaEmitter,
     sampler: AreaSampler,
     area: f32,
 }
 
 impl<'a> AreaSource<'a> {
-    fn new(mesh: &'a TriangleMesh, emitter: &'a AreaEmitter) -> Option<Self> {
-        let sampler = AreaSampler::new(mesh)?;
+    fn new(mesh: Cow<'a, TriangleMesh>, emitter: &'a AreaEmitter) -> Option<Self> {
+        let sampler = AreaSampler::new(&mesh)?;
         let area = sampler.total_area() as f32;
         Some(AreaSource {
             mesh,
@@ -123,7 +125,7 @@ impl EmissionSampler for AreaSource<'_> {
         self.emitter.radiance.mean() * (PI * self.area)
     }
     fn sample(&self, u_pos: Vec2, u_dir: Vec2) -> Option<EmissionRay> {
-        let mesh = self.mesh;
+        let mesh = &*self.mesh;
         let SurfacePoint {
             triangle: t,
             b1,

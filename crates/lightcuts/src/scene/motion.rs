@@ -14,16 +14,18 @@
 use crate::accel::{Accel, Hit};
 use crate::emitters::{self, Emitter};
 use crate::error::{Diagnostics, Error, Location, Result};
-use crate::math::{AnimatedTransform, Ray, Transform, Vec4};
+use crate::math::{AnimatedTransform, Bounds3, Ray, Transform, Vec2, Vec3, Vec4};
 use crate::scene::Scene;
 use crate::scene_description::Plugin;
 use crate::sensors::Camera;
 use crate::shapes::TriangleMesh;
+use crate::shapes::{face_normal_of, shading_normal_of};
 use glam::Affine3A;
+use std::borrow::Cow;
 
 /// Instants used when the scene moves and `--time-samples` is not given.
 pub const DEFAULT_TIME_SAMPLES: u32 = 256;
-/// Most instants accepted: every moving mesh is stored once per instant.
+/// Most instants accepted: a moving shape that is not [`Rigid`] is stored once per instant.
 pub const MAX_TIME_SAMPLES: u32 = 1 << 16;
 
 /// The scene's instants and what moves (see the module notes). Empty without motion.
@@ -33,7 +35,8 @@ pub struct Motion {
     pub times: Vec<f32>,
     /// Shape index of each moving shape ("slot").
     moving_shapes: Vec<usize>,
-    /// World-space mesh of each moving shape at each instant: `meshes[instant][slot]`.
+    /// World-space mesh of each moving shape at each instant, `meshes[instant][slot]`; an
+    /// empty mesh for [`Rigid`] shapes, which keep only their object-space one.
     meshes: Vec<Vec<TriangleMesh>>,
     /// Per instant, a BVH over the moving shapes that are not [`Rigid`] (hits name the slot);
     /// empty when all are.
@@ -44,15 +47,20 @@ pub struct Motion {
     emitters: Vec<(usize, Vec<Emitter>)>,
 }
 
-/// A moving shape traced in object space: its BVH, and per instant the map from world to
-/// object space. One small BVH instead of one per instant: 256 per-instant BVHs of a
-/// 1412-triangle wheel (about 21 MB) do not stay in cache, and a shadow ray against them cost
-/// about twice one against a static BVH.
+/// A moving shape kept in object space: its mesh and BVH there, and its transform at each
+/// instant. A ray at an instant is taken into object space; shading transforms the hit
+/// triangle's vertices and normals out (`HitMesh`). Against a world-space mesh and BVH per
+/// instant this keeps one of each: on the motion-wheel at 256 instants, set-up 0.25 → 0.01
+/// CPU s and peak memory 60 → 8 MiB, and a million-triangle moving mesh no longer needs 256
+/// copies.
 struct Rigid {
     slot: usize,
-    /// Over the object-space mesh (hits name mesh 0), triangles in the world meshes' vertex
-    /// order.
+    /// Object space, triangles in the world meshes' vertex order (mirrored as
+    /// `TriangleMesh::transform` would).
+    mesh: TriangleMesh,
+    /// Over `mesh` (hits name mesh 0).
     accel: Accel,
+    to_world: Vec<Transform>,
     to_object: Vec<Affine3A>,
 }
 
@@ -83,8 +91,18 @@ impl Rigid {
         Some(Rigid {
             slot,
             accel: Accel::build(std::slice::from_ref(&local)),
+            mesh: local,
+            to_world: at.to_vec(),
             to_object,
         })
+    }
+
+    /// The world-space mesh at instant `time`: what `TriangleMesh::transform` makes of the
+    /// object-space one (the vertex order is already the world's).
+    fn world_mesh(&self, time: u32) -> TriangleMesh {
+        let mut m = self.mesh.clone();
+        m.transform(&self.to_world[time as usize], false);
+        m
     }
 
     /// The ray at instant `time` in object space (the same parameter t).
@@ -94,6 +112,52 @@ impl Rigid {
             m.transform_point3(ray.o),
             m.transform_vector3(ray.d),
         ))
+    }
+}
+
+/// The mesh a hit is on, for its shading: a world-space mesh, or a [`Rigid`] shape's
+/// object-space mesh with the instant's transform, applied to the hit triangle alone exactly
+/// as `TriangleMesh::transform` applies it to every vertex (the same normals either way).
+pub struct HitMesh<'a> {
+    mesh: &'a TriangleMesh,
+    to_world: Option<&'a Transform>,
+}
+
+impl<'a> HitMesh<'a> {
+    fn world(mesh: &'a TriangleMesh) -> Self {
+        HitMesh {
+            mesh,
+            to_world: None,
+        }
+    }
+    /// Unnormalised geometric normal in world space ([`TriangleMesh::face_normal`]).
+    pub fn face_normal(&self, tri: usize) -> Vec3 {
+        match self.to_world {
+            None => self.mesh.face_normal(tri),
+            Some(t) => face_normal_of(
+                self.mesh.vertices(tri).map(|p| t.point(p)),
+                self.mesh.flip_normals,
+            ),
+        }
+    }
+    /// Shading normal in world space ([`TriangleMesh::shading_normal`]).
+    pub fn shading_normal(&self, tri: usize, b1: f32, b2: f32) -> Vec3 {
+        match self.to_world {
+            None => self.mesh.shading_normal(tri, b1, b2),
+            Some(t) => shading_normal_of(
+                self.mesh
+                    .vertex_normals(tri)
+                    .map(|ns| ns.map(|n| t.normal(n).normalize_or_zero())),
+                self.face_normal(tri),
+                self.mesh.flip_normals,
+                b1,
+                b2,
+            ),
+        }
+    }
+    /// Texture coordinates ([`TriangleMesh::uv`]; no transform changes them).
+    pub fn uv(&self, tri: usize, b1: f32, b2: f32) -> Vec2 {
+        self.mesh.uv(tri, b1, b2)
     }
 }
 
@@ -108,22 +172,38 @@ impl Motion {
     }
     /// Triangles of the moving shapes summed over all instants.
     pub fn triangle_count(&self) -> usize {
-        self.meshes
+        let rigid: usize = self.rigid.iter().map(|r| r.mesh.triangle_count()).sum();
+        let stored: usize = self
+            .meshes
             .iter()
             .flatten()
             .map(|m| m.triangle_count())
-            .sum()
+            .sum();
+        stored + rigid * self.times.len()
     }
     /// True when shape `shape` moves (for the static BVH, which leaves it out).
     pub fn moves(&self, shape: usize) -> bool {
         self.slot(shape).is_some()
     }
     /// Bounds of the moving shapes over all instants.
-    pub fn bounds(&self) -> crate::math::Bounds3 {
-        self.meshes
+    pub fn bounds(&self) -> Bounds3 {
+        let stored = self
+            .meshes
             .iter()
             .flatten()
-            .fold(crate::math::Bounds3::EMPTY, |b, m| b.union(m.bounds()))
+            .fold(Bounds3::EMPTY, |b, m| b.union(m.bounds()));
+        // Rigid shapes: their vertices at every instant, as the world meshes would have them.
+        self.rigid.iter().fold(stored, |b, r| {
+            r.to_world.iter().fold(b, |b, t| {
+                r.mesh
+                    .positions
+                    .iter()
+                    .fold(b, |b, &p| b.union_point(t.point(p)))
+            })
+        })
+    }
+    fn rigid_of(&self, slot: usize) -> Option<&Rigid> {
+        self.rigid.iter().find(|r| r.slot == slot)
     }
     fn slot(&self, shape: usize) -> Option<usize> {
         self.moving_shapes.iter().position(|&s| s == shape)
@@ -147,11 +227,15 @@ impl Scene {
             _ => self.motion.emitters.iter().any(|(i, _)| *i == index),
         }
     }
-    /// The world-space mesh of shape `shape` at instant `time`.
-    pub fn mesh_at(&self, shape: usize, time: u32) -> &TriangleMesh {
-        match self.motion.slot(shape) {
-            Some(slot) => &self.motion.meshes[time as usize][slot],
-            None => &self.meshes[shape],
+    /// The world-space mesh of shape `shape` at instant `time` (computed for a [`Rigid`] one:
+    /// for per-instant uses such as sampling an area light, not per ray).
+    pub fn mesh_at(&self, shape: usize, time: u32) -> Cow<'_, TriangleMesh> {
+        let Some(slot) = self.motion.slot(shape) else {
+            return Cow::Borrowed(&self.meshes[shape]);
+        };
+        match self.motion.rigid_of(slot) {
+            Some(r) => Cow::Owned(r.world_mesh(time)),
+            None => Cow::Borrowed(&self.motion.meshes[time as usize][slot]),
         }
     }
     /// Emitter `index` at instant `time` (area emitters: their shape is [`Scene::mesh_at`]).
@@ -163,7 +247,7 @@ impl Scene {
     }
     /// Closest hit at instant `time` among static and moving shapes, with the mesh it is on
     /// (`hit.mesh` is the shape index).
-    pub fn intersect_at(&self, ray: &Ray, t_max: f32, time: u32) -> Option<(Hit, &TriangleMesh)> {
+    pub fn intersect_at(&self, ray: &Ray, t_max: f32, time: u32) -> Option<(Hit, HitMesh<'_>)> {
         let fixed = self.accel.intersect(ray, t_max);
         let motion = &self.motion;
         // The closest moving hit so far: (hit naming the slot).
@@ -191,9 +275,16 @@ impl Scene {
                     mesh: motion.moving_shapes[slot] as u32,
                     ..h
                 };
-                Some((hit, &motion.meshes[time as usize][slot]))
+                let mesh = match motion.rigid_of(slot) {
+                    Some(r) => HitMesh {
+                        mesh: &r.mesh,
+                        to_world: Some(&r.to_world[time as usize]),
+                    },
+                    None => HitMesh::world(&motion.meshes[time as usize][slot]),
+                };
+                Some((hit, mesh))
             }
-            None => fixed.map(|h| (h, &self.meshes[h.mesh as usize])),
+            None => fixed.map(|h| (h, HitMesh::world(&self.meshes[h.mesh as usize]))),
         }
     }
     /// Whether geometry at instant `time` blocks `ray` before `t_max`.
@@ -365,7 +456,11 @@ pub(crate) fn finish(
                 .shapes
                 .iter()
                 .zip(at)
-                .map(|((shape, _, outward), t)| {
+                .enumerate()
+                .map(|(slot, ((shape, _, outward), t))| {
+                    if rigid.iter().any(|r| r.slot == slot) {
+                        return TriangleMesh::default();
+                    }
                     let mut m = meshes[*shape].clone();
                     m.transform(t, *outward);
                     m
@@ -374,7 +469,10 @@ pub(crate) fn finish(
         })
         .collect();
     for (slot, &shape) in moving_shapes.iter().enumerate() {
-        meshes[shape] = per_instant[0][slot].clone();
+        meshes[shape] = match rigid.iter().find(|r| r.slot == slot) {
+            Some(r) => r.world_mesh(0),
+            None => per_instant[0][slot].clone(),
+        };
     }
     let accels = if rigid.len() == moving_shapes.len() {
         Vec::new()

@@ -15,6 +15,43 @@ pub struct TriangleMesh {
     pub flip_normals: bool,
 }
 
+/// [`TriangleMesh::face_normal`] of a triangle with corners `[a, b, c]`.
+pub(crate) fn face_normal_of([a, b, c]: [Vec3; 3], flip_normals: bool) -> Vec3 {
+    let n = (b - a).cross(c - a);
+    if flip_normals {
+        -n
+    } else {
+        n
+    }
+}
+
+/// [`TriangleMesh::shading_normal`] from a triangle's vertex normals (if any) and its face
+/// normal.
+pub(crate) fn shading_normal_of(
+    normals: Option<[Vec3; 3]>,
+    face: Vec3,
+    flip_normals: bool,
+    b1: f32,
+    b2: f32,
+) -> Vec3 {
+    let n = match normals {
+        Some([na, nb, nc]) => {
+            let n = (na * (1.0 - b1 - b2) + nb * b1 + nc * b2).normalize_or_zero();
+            if flip_normals {
+                -n
+            } else {
+                n
+            }
+        }
+        None => face.normalize_or_zero(),
+    };
+    if n == Vec3::ZERO {
+        face.normalize_or_zero()
+    } else {
+        n
+    }
+}
+
 impl TriangleMesh {
     pub fn triangle_count(&self) -> usize {
         self.indices.len()
@@ -57,13 +94,13 @@ impl TriangleMesh {
 
     /// Unnormalised geometric normal (length = 2 × area), honouring `flip_normals`.
     pub fn face_normal(&self, tri: usize) -> Vec3 {
-        let [a, b, c] = self.vertices(tri);
-        let n = (b - a).cross(c - a);
-        if self.flip_normals {
-            -n
-        } else {
-            n
-        }
+        face_normal_of(self.vertices(tri), self.flip_normals)
+    }
+
+    /// The vertex normals of `tri`, when the mesh has them.
+    pub fn vertex_normals(&self, tri: usize) -> Option<[Vec3; 3]> {
+        let ns = self.normals.as_ref()?;
+        Some(self.indices[tri].map(|i| ns[i as usize]))
     }
 
     pub fn area(&self, tri: usize) -> f32 {
@@ -77,25 +114,13 @@ impl TriangleMesh {
     /// Interpolated shading normal at barycentrics (`b1`, `b2`) of `tri`, normalised and
     /// honouring `flip_normals`; the normalised face normal when the mesh has none.
     pub fn shading_normal(&self, tri: usize, b1: f32, b2: f32) -> Vec3 {
-        let n = match &self.normals {
-            Some(ns) => {
-                let [a, b, c] = self.indices[tri];
-                let n =
-                    ns[a as usize] * (1.0 - b1 - b2) + ns[b as usize] * b1 + ns[c as usize] * b2;
-                let n = n.normalize_or_zero();
-                if self.flip_normals {
-                    -n
-                } else {
-                    n
-                }
-            }
-            None => self.face_normal(tri).normalize_or_zero(),
-        };
-        if n == Vec3::ZERO {
-            self.face_normal(tri).normalize_or_zero()
-        } else {
-            n
-        }
+        shading_normal_of(
+            self.vertex_normals(tri),
+            self.face_normal(tri),
+            self.flip_normals,
+            b1,
+            b2,
+        )
     }
 
     /// Interpolated texture coordinates at barycentrics (`b1`, `b2`) of `tri`. Without UVs,

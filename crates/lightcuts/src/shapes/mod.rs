@@ -20,6 +20,7 @@ use crate::scene_description::Plugin;
 pub use cube::cube;
 pub use cylinder::{cylinder, CYLINDER_SEGMENTS};
 pub use disk::{disk, DISK_SEGMENTS};
+pub(crate) use mesh::{face_normal_of, shading_normal_of};
 pub use mesh::{AreaSampler, SurfacePoint, TriangleMesh};
 pub use obj::read_obj;
 pub use ply::read_ply;
