@@ -44,7 +44,8 @@ use crate::scene::Scene;
 pub enum RefineRule {
     /// The cluster that looks larger from the other: box diagonal over the distance between
     /// the boxes, plus the angular spread of its normals (gather) or light normals (oriented
-    /// lights); directional lights: the spread of their directions. A gather node whose bound
+    /// lights) or what a split narrows a spot cluster's cone by (omni); directional lights: the
+    /// spread of their directions. A gather node whose bound
     /// uses the direction-free glossy maximum is split first (only that tightens it).
     Angular,
     /// Always the light side while it is not a leaf (the gather side only then): what a
@@ -296,7 +297,8 @@ fn cone_angle(c: f32) -> f32 {
 }
 
 /// True to refine the pair in the gather tree, false in the light tree (see [`RefineRule`]).
-fn refine_gather(rule: RefineRule, kind: LightType, gn: &GatherNode, ln: &LightNode) -> bool {
+fn refine_gather(rule: RefineRule, lt: &LightTree, gn: &GatherNode, ln: &LightNode) -> bool {
+    let kind = lt.kind;
     if gn.is_leaf() {
         return false;
     }
@@ -328,11 +330,35 @@ fn refine_gather(rule: RefineRule, kind: LightType, gn: &GatherNode, ln: &LightN
             let light_cone = if kind.is_oriented() {
                 cone_angle(ln.cone_cos)
             } else {
-                0.0
+                spot_spread(lt, ln)
             };
             dg / d + normals > dl / d + light_cone
         }
     }
+}
+
+/// What splitting an omni node narrows its cone of spot emission by: its angle less the wider
+/// of its children's. A spot's own cutoff stays in every cluster that holds it, so only the
+/// spread of the spots' axes counts: a spot turning over the shutter (one light per instant)
+/// is a cluster of one position whose cone spans the whole turn, and a receiver inside that
+/// union but outside its instant's cone gets nothing, which only light splits find (with gather
+/// splits alone, a back wall's pixel took one pair per gather point for it).
+fn spot_spread(lt: &LightTree, ln: &LightNode) -> f32 {
+    if ln.cone_cos <= -1.0 || ln.cone_axis == Vec3::ZERO {
+        return 0.0;
+    }
+    let (a, b) = (
+        &lt.nodes[ln.children as usize],
+        &lt.nodes[ln.children as usize + 1],
+    );
+    let child = |c: &LightNode| {
+        if c.cone_axis == Vec3::ZERO {
+            std::f32::consts::PI
+        } else {
+            cone_angle(c.cone_cos)
+        }
+    };
+    (cone_angle(ln.cone_cos) - child(a).max(child(b))).max(0.0)
 }
 
 /// The nodes `depth` (≤ 2) levels below `node` (a leaf met earlier stands for itself), for
@@ -682,7 +708,7 @@ impl Cutter<'_> {
             let lt = trees.get(parent.kind);
             let gn = &gt.nodes[parent.g as usize];
             let ln = &lt.nodes[parent.l as usize];
-            let children = if refine_gather(opts.rule, parent.kind, gn, ln) {
+            let children = if refine_gather(opts.rule, lt, gn, ln) {
                 [(gn.children, parent.l), (gn.children + 1, parent.l)]
             } else {
                 [(parent.g, ln.children), (parent.g, ln.children + 1)]

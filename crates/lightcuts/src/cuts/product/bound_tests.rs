@@ -375,3 +375,63 @@ fn pair_bound_holds_with_moving_lights() {
         "lit {lit}, time-matched {matched}"
     );
 }
+
+/// The refinement rule for spots (`spot_spread`): 16 spots at one point, either turning over
+/// 90° (a spot animated over the shutter: one light per instant) or all aimed alike. Seen from
+/// a small gather cluster, the turning ones are split on the light side (their union cone is
+/// what the bound pays for, and only a light split narrows it); the aligned ones on the gather
+/// side, as before (a light split would leave each child the same cone).
+#[test]
+fn turning_spots_are_refined_on_the_light_side() {
+    // Eight diffuse points within a centimetre on a floor (a pixel's footprint).
+    let frame = Frame::from_normal(Vec3::Y);
+    let points = (0..8)
+        .map(|i| GatherPoint {
+            sp: ShadingPoint {
+                p: Vec3::new(0.001 * i as f32, 0.0, 0.002 * (i % 3) as f32),
+                ng: Vec3::Y,
+                frame,
+                uv: Vec2::ZERO,
+                to_view: Vec3::Z,
+                to_view_world: Vec3::Y,
+                bsdf: 0,
+                weight: Rgb::ONE,
+                time: 0,
+                medium: None,
+            },
+            strength: Rgb::splat(0.125),
+        })
+        .collect();
+    let gt = GatherTree::build(points, &materials(), 10.0);
+    let build = |turn: f32| {
+        let mut lights = PointLights::default();
+        for i in 0..16 {
+            let a = turn * i as f32 / 15.0;
+            lights.omni.push(OmniLight {
+                position: Vec3::new(0.0, 3.0, 0.0),
+                intensity: Rgb::ONE,
+                spot: Some((
+                    Vec3::new(a.sin(), -a.cos(), 0.0),
+                    SpotProfile::new(20.0, 10.0),
+                )),
+            });
+        }
+        LightTrees::build(&lights, &BuildOptions::agglomerative(10.0)).omni
+    };
+    let root = &gt.nodes[0];
+    assert!(!root.is_leaf(), "a gather cluster of several points");
+    let turning = build(std::f32::consts::FRAC_PI_2);
+    assert!(!refine_gather(
+        RefineRule::Angular,
+        &turning,
+        root,
+        &turning.nodes[0]
+    ));
+    let aligned = build(0.0);
+    assert!(refine_gather(
+        RefineRule::Angular,
+        &aligned,
+        root,
+        &aligned.nodes[0]
+    ));
+}

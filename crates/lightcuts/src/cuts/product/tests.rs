@@ -295,3 +295,116 @@ fn cut_holds_no_pair_without_light_at_its_instants() {
     }
     assert!(pairs_seen > 200, "{pairs_seen}");
 }
+
+/// Diagnostic (run by hand): how loose the final pairs' bounds are on the all-effects
+/// motion-wheel, as bound / exact unshadowed sum over the pair's points and lights.
+#[test]
+#[ignore]
+fn bound_looseness_on_the_all_effects_wheel() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenes/motion-wheel/all-effects.xml");
+    let opts = crate::scene::LoadOptions {
+        width: Some(64),
+        height: Some(48),
+        time_samples: Some(256),
+        ..Default::default()
+    };
+    let scene = crate::scene::load(&path, &opts, &crate::Diagnostics::new(false)).unwrap();
+    let lights = crate::lights::from_scene(&scene, &crate::lights::LightOptions::default());
+    let diagonal = scene.bounds.diagonal().length();
+    let trees = LightTrees::build(&lights, &BuildOptions::agglomerative(diagonal));
+    // Per final pair: bound / threshold, bound / unshadowed sum, gather points, lights, timed.
+    type Row = (f32, f32, f32, u32, bool);
+    type Group = (&'static str, fn(&Row) -> bool);
+    let mut rows: Vec<Row> = vec![];
+    for k in 0..24usize {
+        let (fx, fy) = (16 + (k * 7) % 32, 12 + (k * 5) % 24);
+        let pixel = (fy * scene.film.width + fx) as u64;
+        let mut rng = Rng::new(hash64(0) ^ hash64(pixel), pixel);
+        let gather = gather_points(&scene, fx, fy, 64, &mut rng);
+        let gt = GatherTree::build(gather.points, &scene.bsdfs, diagonal);
+        let c = Cutter {
+            scene: &scene,
+            lights: &lights,
+            trees: &trees,
+            gt: &gt,
+            per_pair: true,
+        };
+        let mut st = SampleStats::default();
+        let (res, pairs) = c.cut(&ProductOptions::default(), &mut rng, &mut st);
+        let thr = res.value.luminance() * ProductOptions::default().max_error;
+        for p in pairs.iter().filter(|p| p.live && p.bound > 0.0) {
+            let lt = c.trees.get(p.kind);
+            let gn = &gt.nodes[p.g as usize];
+            let mut leaves = vec![];
+            let mut stack = vec![p.l];
+            while let Some(k) = stack.pop() {
+                let n = &lt.nodes[k as usize];
+                if n.is_leaf() {
+                    leaves.push(k);
+                } else {
+                    stack.extend([n.children, n.children + 1]);
+                }
+            }
+            let mut unshadowed = Rgb::ZERO;
+            for gp in &gt.points[gn.start as usize..(gn.start + gn.count) as usize] {
+                for &k in &leaves {
+                    let i = lt.intensity_at(k, gp.sp.time);
+                    if i.is_black() {
+                        continue;
+                    }
+                    let rep = lt.rep_at(k, gp.sp.time);
+                    if let Some((mg, _, _)) = light_unshadowed(&scene, &lights, &gp.sp, p.kind, rep)
+                    {
+                        unshadowed += gp.strength * mg * i;
+                    }
+                }
+            }
+            rows.push((
+                p.bound / thr,
+                p.bound / unshadowed.luminance().max(1e-30),
+                gn.count as f32,
+                leaves.len() as u32,
+                p.timed,
+            ));
+        }
+    }
+    rows.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let n = rows.len();
+    let q = |f: f64| rows[((n as f64 * f) as usize).min(n - 1)].1;
+    eprintln!(
+        "{n} final pairs; bound/unshadowed quantiles 10% {:.2} 25% {:.2} 50% {:.2} 75% {:.2} 90% {:.2}",
+        q(0.1), q(0.25), q(0.5), q(0.75), q(0.9)
+    );
+    // Weighted by bound (what fills the threshold).
+    let wsum: f32 = rows.iter().map(|r| r.0).sum();
+    let wmean: f32 = rows.iter().map(|r| r.0 * r.1.min(1e3)).sum::<f32>() / wsum;
+    eprintln!("bound-weighted mean looseness {wmean:.2}");
+    let zero = rows.iter().filter(|r| r.1 > 1e20).count();
+    eprintln!(
+        "final pairs with a zero sum: {zero} ({:.1}%), {:.1}% of the bounds",
+        100.0 * zero as f32 / n as f32,
+        100.0 * rows.iter().filter(|r| r.1 > 1e20).map(|r| r.0).sum::<f32>() / wsum
+    );
+    let groups: [Group; 4] = [
+        ("gather leaf", |r| r.2 == 1.0),
+        ("light leaf", |r| r.3 == 1),
+        ("both inner", |r| r.2 > 1.0 && r.3 > 1),
+        ("timed", |r| r.4),
+    ];
+    for (label, sel) in groups {
+        let sub: Vec<_> = rows.iter().filter(|r| sel(r)).collect();
+        if sub.is_empty() {
+            continue;
+        }
+        let mut v: Vec<f32> = sub.iter().map(|r| r.1).collect();
+        v.sort_by(f32::total_cmp);
+        eprintln!(
+            "{label}: {} pairs ({:.0}%), median looseness {:.2}, bound share {:.0}%",
+            v.len(),
+            100.0 * v.len() as f32 / n as f32,
+            v[v.len() / 2],
+            100.0 * sub.iter().map(|r| r.0).sum::<f32>() / wsum
+        );
+    }
+}
