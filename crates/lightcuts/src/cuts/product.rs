@@ -79,7 +79,7 @@ impl Default for ProductOptions {
             // The 2006 paper's 2% leaves 3–8% of the pixels over 2% error in tests/mdlc.rs
             // (anti-aliasing, motion blur). On the mixed room with a tent filter (64 spp,
             // a 432-pixel window) 1% leaves 0.99% of them over 2% on average (seeds 3–9),
-            // 0.8% 0.54% (seeds 3–49; 2 of 47 windows over 1%); with the final estimate's
+            // 0.8% 0.53% (seeds 3–49; 3 of 47 windows over 1%); with the final estimate's
             // two light-side levels of before, 0.6% gave 0.37% (seeds 3–29, none over 1%, a
             // cut 22% larger).
             max_error: 0.008,
