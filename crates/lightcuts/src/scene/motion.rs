@@ -6,10 +6,10 @@
 //! open). Static shapes stay in the scene's one BVH. A moving shape whose every instant is an
 //! invertible affine map of its object-space mesh (any keyframed `to_world`) is traced in
 //! object space: one BVH, the ray taken there by the instant's inverse (an affine map keeps
-//! the ray parameter t and the barycentrics, so the hits are the same). Other moving shapes
-//! get a BVH per instant over their world-space meshes. A ray at instant k sees the closest
-//! hit of all of them. With T = 1 (nothing animated, or a shutter of zero length) every animation
-//! is evaluated once and the scene is static: nothing here is then used.
+//! the ray parameter t and the barycentrics: the hits are the same up to rounding). Other
+//! moving shapes get a BVH per instant over their world-space meshes. A ray at instant k sees
+//! the closest hit of all of them. With T = 1 (nothing animated, or a shutter of zero length)
+//! every animation is evaluated once and the scene is static: nothing here is then used.
 
 use crate::accel::{Accel, Hit};
 use crate::emitters::{self, Emitter};
