@@ -223,9 +223,15 @@ pub(crate) fn cone_union(a: Vec3, cos_a: f32, b: Vec3, cos_b: f32) -> (Vec3, f32
         return (a, -1.0);
     }
     let theta_r = theta_o - theta_a;
-    // Unit vector perpendicular to a, in the plane of a and b, towards b.
+    // Unit vector perpendicular to a, in the plane of a and b, towards b. For (nearly)
+    // antiparallel axes what one projection leaves is mostly the inputs' rounding, which lies
+    // along a (b = −a of an f32 unit vector whose |a|² is 1 − 6e-8 leaves 6e-8 · a): a second
+    // projection removes it, and below 1e-6 any perpendicular will do (the pad covers it).
+    // Taking that rounding for the direction turned the axis onto a itself, and a cone
+    // around the one normal that left the other 180° outside (`cone_union_of_opposite_normals`).
     let u = bd - ad * ad.dot(bd);
-    let u = if u.length_squared() > 1e-24 {
+    let u = u - ad * ad.dot(u);
+    let u = if u.length_squared() > 1e-12 {
         u.normalize()
     } else {
         ad.any_orthonormal_vector()

@@ -483,6 +483,35 @@ fn lighttree_cone_union_contains_both() {
     }
 }
 
+/// Opposite normals of random directions (f32 unit vectors whose |n|² is not exactly 1, as
+/// those of an emitting cube's or sphere's faces), as point cones and widened, and nearly
+/// opposite ones: the union must hold both cones. It once took the rounding left by the
+/// projection for the perpendicular and put its axis on one of them.
+#[test]
+fn cone_union_of_opposite_normals() {
+    let mut rng = Rng::new(31, 7);
+    let mut misses = 0;
+    for k in 0..3000 {
+        let a = rand_dir(&mut rng);
+        let b = match k % 3 {
+            0 => -a,
+            1 => (-a + rand_dir(&mut rng) * 1e-6).normalize(),
+            _ => (-a + rand_dir(&mut rng) * 1e-3).normalize(),
+        };
+        let (ca, cb) = if k % 2 == 0 { (1.0, 1.0) } else { (0.9, 0.99) };
+        let (axis, cos) = common::cone_union(a, ca, b, cb);
+        if cos <= -1.0 {
+            continue;
+        }
+        let theta = cos.acos();
+        for (x, cx) in [(a, ca), (b, cb)] {
+            let far = axis.dot(x).clamp(-1.0, 1.0).acos() + f32::acos(cx);
+            misses += (far > theta + 1e-3) as usize;
+        }
+    }
+    assert_eq!(misses, 0, "{misses} cones left outside their union");
+}
+
 #[test]
 fn lighttree_agglomerative_beats_topdown_on_clustered_set() {
     let lights = random_lights(4000, 21, true);
