@@ -258,10 +258,28 @@ fn bound_matched(
     l: u32,
     light: Rgb,
 ) -> f32 {
+    match bound_factors(bsdfs, min_dist2, gt, g, lt, l) {
+        Some((m_ub, g_ub)) => combine(m_ub, g_ub, light),
+        None => 0.0,
+    }
+}
+
+/// The two factors of a pair's bound: the largest material value M_ub over its gather points
+/// and the directions to its lights, and G_ub; `None` where the bound is exactly 0 (a pair of
+/// leaves, or G_ub = 0). Both also bound every pair below this one (subsets of its points,
+/// lights and directions), which is what [`Cutter::pair`] uses them for.
+fn bound_factors(
+    bsdfs: &[Bsdf],
+    min_dist2: f32,
+    gt: &GatherTree,
+    g: u32,
+    lt: &LightTree,
+    l: u32,
+) -> Option<(Rgb, f32)> {
     let gn = &gt.nodes[g as usize];
     let ln = &lt.nodes[l as usize];
     if gn.is_leaf() && ln.is_leaf() {
-        return 0.0;
+        return None;
     }
     let kind = lt.kind;
     let dirs = pair_directions(kind, gn, ln);
@@ -278,11 +296,15 @@ fn bound_matched(
         }
     };
     if g_ub == 0.0 {
-        return 0.0;
+        return None;
     }
-    // The light the points meet (a light of a moving emitter only the points of its
-    // instant), times the largest material value among them.
-    let b = (material_max(bsdfs, gt, gn, &dirs) * light).luminance() * g_ub;
+    Some((material_max(bsdfs, gt, gn, &dirs), g_ub))
+}
+
+/// The bound from its factors and the light the points meet (a light of a moving emitter only
+/// the points of its instant).
+fn combine(m_ub: Rgb, g_ub: f32, light: Rgb) -> f32 {
+    let b = (m_ub * light).luminance() * g_ub;
     // Unbounded (boxes overlap, G_ub infinite): must be refined.
     if b.is_nan() {
         f32::INFINITY
@@ -404,6 +426,11 @@ struct Pair {
     vis: Option<Rgb>,
     estimate: Rgb,
     bound: f32,
+    /// The bound's factors ([`bound_factors`]): this pair's own where `tight`, else its
+    /// parent's, which bound it too (zero where the bound is exactly 0).
+    m_ub: Rgb,
+    g_ub: f32,
+    tight: bool,
     /// Its gather cluster spans instants and moving lights lie below its light node (the
     /// time-matched estimate and bound).
     timed: bool,
@@ -458,6 +485,7 @@ impl Cutter<'_> {
         g: u32,
         l: u32,
         parent: Option<&Pair>,
+        thr: f32,
         rng: &mut Rng,
         stats: &mut SampleStats,
     ) -> Option<Pair> {
@@ -517,6 +545,22 @@ impl Cutter<'_> {
             }
             _ => light_response(self.scene, self.lights, &gp.sp, kind, l_rep, stats),
         };
+        // The parent's bound factors bound this pair too: where they already put it under the
+        // threshold, its own (the costliest part of a pair: materials point by point) waits
+        // until the pair becomes the largest bound of the cut (`Cutter::cut`), if ever.
+        // (A pair of leaves is exact: its bound 0 costs nothing.)
+        let leaves = gn.is_leaf() && lt.nodes[l as usize].is_leaf();
+        let loose = parent
+            .filter(|_| !leaves)
+            .map(|p| (p.m_ub, p.g_ub, combine(p.m_ub, p.g_ub, light)))
+            .filter(|&(_, _, b)| b <= thr);
+        let (m_ub, g_ub, bound, tight) = match loose {
+            Some((m, gu, b)) => (m, gu, b, false),
+            None => {
+                let (m, gu) = self.factors(g, lt, l);
+                (m, gu, combine(m, gu, light), true)
+            }
+        };
         Some(Pair {
             kind,
             g,
@@ -527,18 +571,29 @@ impl Cutter<'_> {
             clamp_ratio,
             vis,
             estimate: light * response,
-            bound: bound_matched(
-                &self.scene.bsdfs,
-                self.lights.indirect_min_dist2,
-                self.gt,
-                g,
-                lt,
-                l,
-                light,
-            ),
+            bound,
+            m_ub,
+            g_ub,
+            tight,
             timed: matched.is_some(),
             live: true,
         })
+    }
+
+    /// [`bound_factors`] of (g, l), zeros where the bound is exactly 0.
+    fn factors(&self, g: u32, lt: &LightTree, l: u32) -> (Rgb, f32) {
+        let (bsdfs, min_dist2) = (&self.scene.bsdfs, self.lights.indirect_min_dist2);
+        bound_factors(bsdfs, min_dist2, self.gt, g, lt, l).unwrap_or((Rgb::ZERO, 0.0))
+    }
+
+    /// Gives a pair with its parent's bound factors its own (never larger: see
+    /// [`bound_factors`]).
+    fn tighten(&self, p: &mut Pair) {
+        let lt = self.trees.get(p.kind);
+        let (m_ub, g_ub) = self.factors(p.g, lt, p.l);
+        let light = met_light(self.gt, p.g, lt, p.l);
+        p.bound = combine(m_ub, g_ub, light).min(p.bound);
+        (p.m_ub, p.g_ub, p.tight) = (m_ub, g_ub, true);
     }
 }
 
@@ -690,15 +745,25 @@ impl Cutter<'_> {
             if trees.get(kind).root().is_none() {
                 continue;
             }
-            if let Some(p) = self.pair(kind, 0, 0, None, rng, stats) {
+            if let Some(p) = self.pair(kind, 0, 0, None, f32::INFINITY, rng, stats) {
                 total += p.estimate;
                 push(p, &mut cut, &mut heap);
             }
         }
         let mut size = cut.len();
         while let Some((bits, Reverse(idx))) = heap.pop() {
-            if f32::from_bits(bits) <= opts.max_error * total.luminance() {
+            let thr = opts.max_error * total.luminance();
+            if f32::from_bits(bits) <= thr {
                 break;
+            }
+            // The largest bound, but its parent's: its own decides (it may still be the largest).
+            if !cut[idx as usize].tight {
+                self.tighten(&mut cut[idx as usize]);
+                let p = &cut[idx as usize];
+                if p.bound > 0.0 {
+                    heap.push(heap_key(p.bound, idx as usize));
+                }
+                continue;
             }
             if size >= opts.max_cut {
                 out.max_cut_hit = true;
@@ -717,7 +782,7 @@ impl Cutter<'_> {
             cut[idx as usize].live = false;
             size -= 1;
             for (g, l) in children {
-                if let Some(p) = self.pair(parent.kind, g, l, Some(&parent), rng, stats) {
+                if let Some(p) = self.pair(parent.kind, g, l, Some(&parent), thr, rng, stats) {
                     total += p.estimate;
                     push(p, &mut cut, &mut heap);
                     size += 1;

@@ -435,3 +435,58 @@ fn turning_spots_are_refined_on_the_light_side() {
         &aligned.nodes[0]
     ));
 }
+
+/// What the deferred bounds of `Cutter::pair` rest on: a pair's bound factors (M_ub, G_ub)
+/// also bound each of its four children (a gather or a light split), with the child's own
+/// light: over random clusters of every light type, never below the child's truth. (Not
+/// always above the child's own bound: the two may come from different material bounds, the
+/// cone's and the point-by-point one; `Cutter::tighten` keeps the smaller.)
+#[test]
+fn a_parents_bound_factors_bound_its_children() {
+    let bsdfs = materials();
+    let mut rng = Rng::new(2005, 9);
+    let mut checked = [0usize; 5];
+    for trial in 0..1000 {
+        let kind = LightType::ALL[trial % 5];
+        let gc = unit(&mut rng) * 3.0 * rng.next_f32();
+        let lc = gc + unit(&mut rng) * (0.3 + 5.0 * rng.next_f32());
+        let gt = random_gather(&mut rng, gc, bsdfs.len());
+        let lights = random_lights(&mut rng, kind, lc);
+        let trees = LightTrees::build(&lights, &BuildOptions::agglomerative(10.0));
+        let lt = trees.get(kind);
+        let min_d2 = lights.indirect_min_dist2;
+        for _ in 0..12 {
+            let g = rng.next_u32() % gt.nodes.len() as u32;
+            let l = rng.next_u32() % lt.nodes.len() as u32;
+            let Some((m_ub, g_ub)) = bound_factors(&bsdfs, min_d2, &gt, g, lt, l) else {
+                continue;
+            };
+            let (gn, ln) = (&gt.nodes[g as usize], &lt.nodes[l as usize]);
+            let mut children = vec![];
+            if !gn.is_leaf() {
+                children.extend([(gn.children, l), (gn.children + 1, l)]);
+            }
+            if !ln.is_leaf() {
+                children.extend([(g, ln.children), (g, ln.children + 1)]);
+            }
+            for (cg, cl) in children {
+                let loose = combine(m_ub, g_ub, met_light(&gt, cg, lt, cl));
+                let t = truth(&bsdfs, &lights, &gt, cg, lt, cl);
+                assert!(
+                    t <= loose * (1.0 + 1e-4) + 1e-12,
+                    "{kind:?} trial {trial}: child ({cg}, {cl}) of ({g}, {l}): truth {t}, \
+                     parent's factors {loose}; parent: truth {}, bound {}; child bound {}; \
+                     counts {} {} light {}",
+                    truth(&bsdfs, &lights, &gt, g, lt, l),
+                    pair_bound(&bsdfs, min_d2, &gt, g, lt, l),
+                    pair_bound(&bsdfs, min_d2, &gt, cg, lt, cl),
+                    gn.count,
+                    gt.nodes[cg as usize].count,
+                    ln.count
+                );
+                checked[trial % 5] += (t > 0.0) as usize;
+            }
+        }
+    }
+    assert!(checked.iter().all(|&n| n > 300), "{checked:?}");
+}
