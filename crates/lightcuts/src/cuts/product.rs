@@ -475,6 +475,7 @@ impl Cutter<'_> {
     /// A pair node's estimate and bound. The child pair holding both of the parent's
     /// representatives keeps them and their response (no new shadow ray); the other draws a
     /// gather representative of its own, so that sibling light clusters do not share one.
+    /// `from`: the parent and the cut's threshold when it was split (for the deferred bound).
     /// `None` where the light the points below `g` meet from `l` ([`met_light`]) is zero —
     /// no light below `l` present at their instants (most lights of a moving emitter, seen
     /// from a gather cluster of few instants): the pair's sum is exactly zero, so it costs
@@ -484,11 +485,12 @@ impl Cutter<'_> {
         kind: LightType,
         g: u32,
         l: u32,
-        parent: Option<&Pair>,
-        thr: f32,
+        from: Option<(&Pair, f32)>,
         rng: &mut Rng,
         stats: &mut SampleStats,
     ) -> Option<Pair> {
+        // The parent pair, if any, and the cut's threshold when it was split.
+        let (parent, thr) = from.map_or((None, f32::INFINITY), |(p, t)| (Some(p), t));
         let lt = self.trees.get(kind);
         let gn = &self.gt.nodes[g as usize];
         let matched = time_matched(self.gt, g, lt, l);
@@ -745,7 +747,7 @@ impl Cutter<'_> {
             if trees.get(kind).root().is_none() {
                 continue;
             }
-            if let Some(p) = self.pair(kind, 0, 0, None, f32::INFINITY, rng, stats) {
+            if let Some(p) = self.pair(kind, 0, 0, None, rng, stats) {
                 total += p.estimate;
                 push(p, &mut cut, &mut heap);
             }
@@ -782,7 +784,7 @@ impl Cutter<'_> {
             cut[idx as usize].live = false;
             size -= 1;
             for (g, l) in children {
-                if let Some(p) = self.pair(parent.kind, g, l, Some(&parent), thr, rng, stats) {
+                if let Some(p) = self.pair(parent.kind, g, l, Some((&parent, thr)), rng, stats) {
                     total += p.estimate;
                     push(p, &mut cut, &mut heap);
                     size += 1;

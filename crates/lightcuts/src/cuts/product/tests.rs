@@ -197,7 +197,7 @@ fn pair_estimates_are_unbiased_over_their_draws() {
                 for _ in 0..n {
                     let mut st = SampleStats::default();
                     let e = c
-                        .pair(p.kind, p.g, p.l, None, f32::INFINITY, &mut rng, &mut st)
+                        .pair(p.kind, p.g, p.l, None, &mut rng, &mut st)
                         .map_or(Rgb::ZERO, |q| q.estimate);
                     mean += e.luminance() as f64 / n as f64;
                 }
