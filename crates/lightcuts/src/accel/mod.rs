@@ -9,12 +9,13 @@
 mod node_test;
 mod triangle;
 
+use std::mem::MaybeUninit;
 use std::time::Duration;
 
 use glam::{UVec2, Vec3A};
 use obvhs::cwbvh::builder::build_cwbvh_from_tris;
 use obvhs::cwbvh::CwBvh;
-use obvhs::faststack::{FastStack, HeapStack, StackStack};
+use obvhs::faststack::{FastStack, HeapStack};
 use obvhs::BvhBuildParams;
 
 use crate::math::{Bounds3, Ray, Vec3};
@@ -52,6 +53,60 @@ pub struct Accel {
 /// Traversal stacks up to this depth live on the call stack; deeper trees (only for
 /// pathological inputs) get a heap stack sized to fit, as a fixed stack would overflow.
 const INLINE_STACK: usize = 32;
+
+/// A traversal stack on the call stack whose slots are not zeroed first, unlike obvhs's
+/// `StackStack` (its 256-byte memset per query was 4% of an all-effects render, two queries per
+/// shadow ray). Holds `INLINE_STACK + 1` entries: a traversal keeps at most one per level of
+/// the tree plus the current one, and only trees at most `INLINE_STACK` deep use it.
+struct CallStack {
+    data: [MaybeUninit<UVec2>; INLINE_STACK + 1],
+    /// Slots `0..len` are written; slot 0 always is (see `new`).
+    len: usize,
+}
+
+impl CallStack {
+    fn new() -> Self {
+        let mut data = [MaybeUninit::uninit(); INLINE_STACK + 1];
+        // `pop_fast` on an empty stack reads slot 0 (the traversal checks `is_empty` first,
+        // but a read must never see an unwritten slot).
+        data[0].write(UVec2::ZERO);
+        CallStack { data, len: 0 }
+    }
+}
+
+impl FastStack<UVec2> for CallStack {
+    #[inline(always)]
+    fn push(&mut self, v: UVec2) {
+        // Never full for the trees that use it (see the type); a deeper push overwrites the
+        // top as `StackStack` does, rather than writing out of bounds.
+        let i = self.len.min(INLINE_STACK);
+        self.data[i].write(v);
+        self.len = i + 1;
+    }
+    #[inline(always)]
+    fn pop_fast(&mut self) -> UVec2 {
+        self.len = self.len.saturating_sub(1);
+        // SAFETY: slot `len` (< the old len, or 0) has been written: slots below `len` are
+        // written by `push`, and slot 0 by `new`.
+        unsafe { self.data[self.len].assume_init() }
+    }
+    #[inline(always)]
+    fn pop(&mut self) -> Option<UVec2> {
+        (self.len > 0).then(|| self.pop_fast())
+    }
+    #[inline(always)]
+    fn len(&self) -> usize {
+        self.len
+    }
+    #[inline(always)]
+    fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+    #[inline(always)]
+    fn clear(&mut self) {
+        self.len = 0;
+    }
+}
 
 /// The relative box widening that absorbs rounding in the slab tests (see `node_test`).
 const MARGIN_REL: f32 = 1.0 / (1u32 << 20) as f32;
@@ -169,7 +224,7 @@ impl Accel {
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
         let q = self.query(ray, t_max)?;
         if self.depth <= INLINE_STACK {
-            self.closest(StackStack::<UVec2, INLINE_STACK>::default(), &q, t_max)
+            self.closest(CallStack::new(), &q, t_max)
         } else {
             self.closest(HeapStack::new_with_capacity(self.depth + 1), &q, t_max)
         }
@@ -182,7 +237,7 @@ impl Accel {
             return false;
         };
         if self.depth <= INLINE_STACK {
-            self.any(StackStack::<UVec2, INLINE_STACK>::default(), &q, t_max)
+            self.any(CallStack::new(), &q, t_max)
         } else {
             self.any(HeapStack::new_with_capacity(self.depth + 1), &q, t_max)
         }

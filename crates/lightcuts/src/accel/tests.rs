@@ -296,3 +296,30 @@ fn shadow_rays_between_surfaces() {
     assert!(accel.occluded(&blocked, 1.0 - 1e-4));
     assert!(!accel.occluded(&free, 1.0 - 1e-4));
 }
+
+/// The call-stack traversal stack (`CallStack`): last in, first out up to its size, a push
+/// beyond it overwrites the top (as obvhs's `StackStack`), and pops of an empty stack give
+/// `None` (or slot 0, never an unwritten slot).
+#[test]
+fn call_stack_is_last_in_first_out() {
+    use obvhs::faststack::FastStack;
+    let mut s = CallStack::new();
+    assert!(s.is_empty() && s.pop().is_none());
+    assert_eq!(s.pop_fast(), UVec2::ZERO);
+    let n = INLINE_STACK as u32 + 1;
+    for i in 0..n {
+        s.push(UVec2::new(i, 0));
+    }
+    assert_eq!(s.len(), n as usize);
+    // Full: the next push replaces the top.
+    s.push(UVec2::new(99, 0));
+    assert_eq!(s.len(), n as usize);
+    assert_eq!(s.pop(), Some(UVec2::new(99, 0)));
+    for i in (0..n - 1).rev() {
+        assert_eq!(s.pop_fast(), UVec2::new(i, 0));
+    }
+    assert!(s.is_empty() && s.pop().is_none());
+    s.push(UVec2::new(7, 1));
+    s.clear();
+    assert!(s.is_empty());
+}
