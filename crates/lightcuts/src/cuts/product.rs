@@ -245,23 +245,9 @@ pub fn pair_bound(
     lt: &LightTree,
     l: u32,
 ) -> f32 {
-    bound_matched(bsdfs, min_dist2, gt, g, lt, l, met_light(gt, g, lt, l))
-}
-
-/// [`pair_bound`] with the pair's [`met_light`] already known.
-fn bound_matched(
-    bsdfs: &[Bsdf],
-    min_dist2: f32,
-    gt: &GatherTree,
-    g: u32,
-    lt: &LightTree,
-    l: u32,
-    light: Rgb,
-) -> f32 {
-    match bound_factors(bsdfs, min_dist2, gt, g, lt, l) {
-        Some((m_ub, g_ub)) => combine(m_ub, g_ub, light),
-        None => 0.0,
-    }
+    bound_factors(bsdfs, min_dist2, gt, g, lt, l).map_or(0.0, |(m_ub, g_ub)| {
+        combine(m_ub, g_ub, met_light(gt, g, lt, l))
+    })
 }
 
 /// The two factors of a pair's bound: the largest material value M_ub over its gather points
@@ -425,6 +411,8 @@ struct Pair {
     clamp_ratio: f32,
     vis: Option<Rgb>,
     estimate: Rgb,
+    /// The light its points meet ([`met_light`]): the bound's third factor.
+    light: Rgb,
     bound: f32,
     /// The bound's factors ([`bound_factors`]): this pair's own where `tight`, else its
     /// parent's, which bound it too (zero where the bound is exactly 0).
@@ -573,6 +561,7 @@ impl Cutter<'_> {
             clamp_ratio,
             vis,
             estimate: light * response,
+            light,
             bound,
             m_ub,
             g_ub,
@@ -593,8 +582,7 @@ impl Cutter<'_> {
     fn tighten(&self, p: &mut Pair) {
         let lt = self.trees.get(p.kind);
         let (m_ub, g_ub) = self.factors(p.g, lt, p.l);
-        let light = met_light(self.gt, p.g, lt, p.l);
-        p.bound = combine(m_ub, g_ub, light).min(p.bound);
+        p.bound = combine(m_ub, g_ub, p.light).min(p.bound);
         (p.m_ub, p.g_ub, p.tight) = (m_ub, g_ub, true);
     }
 }

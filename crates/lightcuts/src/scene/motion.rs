@@ -322,14 +322,6 @@ pub fn shutter(s: &Plugin) -> Result<(f32, f32)> {
     Ok((open, close))
 }
 
-/// Per instant, each moving shape's transform then (`transforms[slot][instant]` regrouped).
-fn transforms_per_instant(
-    transforms: &[Vec<Transform>],
-    instants: usize,
-) -> impl Iterator<Item = Vec<&Transform>> {
-    (0..instants).map(move |k| transforms.iter().map(|t| &t[k]).collect())
-}
-
 /// The animation of `p`'s `to_world`, if it has one: the copy of `p` to build from now (with
 /// the animation replaced by the transform at its first key, or by the identity for shapes,
 /// which are moved per instant later), and the animation when it really moves.
@@ -450,19 +442,17 @@ pub(crate) fn finish(
             rigid.push(r);
         }
     }
-    let per_instant: Vec<Vec<TriangleMesh>> = transforms_per_instant(&transforms, times.len())
-        .map(|at| {
-            pending
-                .shapes
-                .iter()
-                .zip(at)
-                .enumerate()
-                .map(|(slot, ((shape, _, outward), t))| {
-                    if rigid.iter().any(|r| r.slot == slot) {
+    let is_rigid = |slot: usize| rigid.iter().any(|r| r.slot == slot);
+    // World meshes per instant for the others (an empty placeholder in a rigid one's slot).
+    let per_instant: Vec<Vec<TriangleMesh>> = (0..times.len())
+        .map(|k| {
+            (pending.shapes.iter().enumerate())
+                .map(|(slot, (shape, _, outward))| {
+                    if is_rigid(slot) {
                         return TriangleMesh::default();
                     }
                     let mut m = meshes[*shape].clone();
-                    m.transform(t, *outward);
+                    m.transform(&transforms[slot][k], *outward);
                     m
                 })
                 .collect()
@@ -479,7 +469,7 @@ pub(crate) fn finish(
     } else {
         per_instant
             .iter()
-            .map(|m| Accel::build_masked(m, |slot| !rigid.iter().any(|r| r.slot == slot)))
+            .map(|m| Accel::build_masked(m, |slot| !is_rigid(slot)))
             .collect()
     };
     let mut moving_emitters = Vec::new();

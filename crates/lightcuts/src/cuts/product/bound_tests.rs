@@ -158,6 +158,20 @@ fn random_lights(rng: &mut Rng, kind: LightType, centre: Vec3) -> PointLights {
     lights
 }
 
+/// A random gather tree near the origin and a random light tree of `kind` 0.3 to 5.3 away.
+fn random_clusters(
+    rng: &mut Rng,
+    kind: LightType,
+    n_bsdfs: usize,
+) -> (GatherTree, PointLights, LightTrees) {
+    let gc = unit(rng) * 3.0 * rng.next_f32();
+    let lc = gc + unit(rng) * (0.3 + 5.0 * rng.next_f32());
+    let gt = random_gather(rng, gc, n_bsdfs);
+    let lights = random_lights(rng, kind, lc);
+    let trees = LightTrees::build(&lights, &BuildOptions::agglomerative(10.0));
+    (gt, lights, trees)
+}
+
 /// Σ_g Σ_l S_g M G I_l (luminance) over the points below `g` and lights below `l`, without
 /// visibility and without the same-side test (the bound must hold even so).
 fn truth(
@@ -195,11 +209,7 @@ fn pair_bound_holds_for_random_gather_and_light_clusters() {
     let mut interior_both = 0;
     for trial in 0..1500 {
         let kind = LightType::ALL[trial % 5];
-        let gc = unit(&mut rng) * 3.0 * rng.next_f32();
-        let lc = gc + unit(&mut rng) * (0.3 + 5.0 * rng.next_f32());
-        let gt = random_gather(&mut rng, gc, bsdfs.len());
-        let lights = random_lights(&mut rng, kind, lc);
-        let trees = LightTrees::build(&lights, &BuildOptions::agglomerative(10.0));
+        let (gt, lights, trees) = random_clusters(&mut rng, kind, bsdfs.len());
         let lt = trees.get(kind);
         for _ in 0..12 {
             let g = rng.next_u32() % gt.nodes.len() as u32;
@@ -448,11 +458,7 @@ fn a_parents_bound_factors_bound_its_children() {
     let mut checked = [0usize; 5];
     for trial in 0..1000 {
         let kind = LightType::ALL[trial % 5];
-        let gc = unit(&mut rng) * 3.0 * rng.next_f32();
-        let lc = gc + unit(&mut rng) * (0.3 + 5.0 * rng.next_f32());
-        let gt = random_gather(&mut rng, gc, bsdfs.len());
-        let lights = random_lights(&mut rng, kind, lc);
-        let trees = LightTrees::build(&lights, &BuildOptions::agglomerative(10.0));
+        let (gt, lights, trees) = random_clusters(&mut rng, kind, bsdfs.len());
         let lt = trees.get(kind);
         let min_d2 = lights.indirect_min_dist2;
         for _ in 0..12 {

@@ -42,12 +42,9 @@ fn mixed_room(n: usize) -> std::path::PathBuf {
     path
 }
 
-/// Exact Σ over the gather points below `g` and the lights below `l` of S_g M G V I_l.
-fn exact(c: &Cutter, kind: LightType, g: u32, l: u32) -> Rgb {
-    let lt = c.trees.get(kind);
-    let gn = &c.gt.nodes[g as usize];
-    let mut leaves = vec![];
-    let mut stack = vec![l];
+/// The leaves of light tree `lt` below node `l`.
+fn lights_below(lt: &LightTree, l: u32) -> Vec<u32> {
+    let (mut leaves, mut stack) = (vec![], vec![l]);
     while let Some(k) = stack.pop() {
         let n = &lt.nodes[k as usize];
         if n.is_leaf() {
@@ -56,6 +53,14 @@ fn exact(c: &Cutter, kind: LightType, g: u32, l: u32) -> Rgb {
             stack.extend([n.children, n.children + 1]);
         }
     }
+    leaves
+}
+
+/// Exact Σ over the gather points below `g` and the lights below `l` of S_g M G V I_l.
+fn exact(c: &Cutter, kind: LightType, g: u32, l: u32) -> Rgb {
+    let lt = c.trees.get(kind);
+    let gn = &c.gt.nodes[g as usize];
+    let leaves = lights_below(lt, l);
     let mut sum = Rgb::ZERO;
     for gp in &c.gt.points[gn.start as usize..(gn.start + gn.count) as usize] {
         for &k in &leaves {
@@ -296,11 +301,14 @@ fn cut_holds_no_pair_without_light_at_its_instants() {
     assert!(pairs_seen > 200, "{pairs_seen}");
 }
 
-/// Diagnostic (run by hand): how loose the final pairs' bounds are on the all-effects
-/// motion-wheel, as bound / exact unshadowed sum over the pair's points and lights.
+/// The spot term of the refinement rule (`spot_spread`) on a real scene: on the all-effects
+/// motion-wheel (a spot turning over the shutter), final pairs whose true unshadowed sum is
+/// zero — gather clusters inside the spot's union cone but outside its instant's — are at most
+/// 7% of the cut (measured over these 24 pixels at 64×48: 5.2% with the term, 9.0% without),
+/// and the median final bound is within 2× its pair's unshadowed sum (1.63; the deferred
+/// bounds leave some final pairs their parent's).
 #[test]
-#[ignore]
-fn bound_looseness_on_the_all_effects_wheel() {
+fn few_final_pairs_sum_to_zero_on_the_all_effects_wheel() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../scenes/motion-wheel/all-effects.xml");
     let opts = crate::scene::LoadOptions {
@@ -313,10 +321,8 @@ fn bound_looseness_on_the_all_effects_wheel() {
     let lights = crate::lights::from_scene(&scene, &crate::lights::LightOptions::default());
     let diagonal = scene.bounds.diagonal().length();
     let trees = LightTrees::build(&lights, &BuildOptions::agglomerative(diagonal));
-    // Per final pair: bound / threshold, bound / unshadowed sum, gather points, lights, timed.
-    type Row = (f32, f32, f32, u32, bool);
-    type Group = (&'static str, fn(&Row) -> bool);
-    let mut rows: Vec<Row> = vec![];
+    // bound / exact unshadowed sum of every final pair (infinite where the sum is zero).
+    let mut looseness: Vec<f32> = vec![];
     for k in 0..24usize {
         let (fx, fy) = (16 + (k * 7) % 32, 12 + (k * 5) % 24);
         let pixel = (fy * scene.film.width + fx) as u64;
@@ -331,80 +337,36 @@ fn bound_looseness_on_the_all_effects_wheel() {
             per_pair: true,
         };
         let mut st = SampleStats::default();
-        let (res, pairs) = c.cut(&ProductOptions::default(), &mut rng, &mut st);
-        let thr = res.value.luminance() * ProductOptions::default().max_error;
+        let (_, pairs) = c.cut(&ProductOptions::default(), &mut rng, &mut st);
         for p in pairs.iter().filter(|p| p.live && p.bound > 0.0) {
             let lt = c.trees.get(p.kind);
             let gn = &gt.nodes[p.g as usize];
-            let mut leaves = vec![];
-            let mut stack = vec![p.l];
-            while let Some(k) = stack.pop() {
-                let n = &lt.nodes[k as usize];
-                if n.is_leaf() {
-                    leaves.push(k);
-                } else {
-                    stack.extend([n.children, n.children + 1]);
-                }
-            }
             let mut unshadowed = Rgb::ZERO;
             for gp in &gt.points[gn.start as usize..(gn.start + gn.count) as usize] {
-                for &k in &leaves {
-                    let i = lt.intensity_at(k, gp.sp.time);
-                    if i.is_black() {
-                        continue;
-                    }
+                for k in lights_below(lt, p.l) {
                     let rep = lt.rep_at(k, gp.sp.time);
+                    let i = lt.intensity_at(k, gp.sp.time);
                     if let Some((mg, _, _)) = light_unshadowed(&scene, &lights, &gp.sp, p.kind, rep)
                     {
                         unshadowed += gp.strength * mg * i;
                     }
                 }
             }
-            rows.push((
-                p.bound / thr,
-                p.bound / unshadowed.luminance().max(1e-30),
-                gn.count as f32,
-                leaves.len() as u32,
-                p.timed,
-            ));
+            looseness.push(p.bound / unshadowed.luminance());
         }
     }
-    rows.sort_by(|a, b| a.1.total_cmp(&b.1));
-    let n = rows.len();
-    let q = |f: f64| rows[((n as f64 * f) as usize).min(n - 1)].1;
+    looseness.sort_by(f32::total_cmp);
+    let n = looseness.len();
+    let zero = looseness.iter().filter(|x| x.is_infinite()).count() as f32 / n as f32;
+    let median = looseness[n / 2];
     eprintln!(
-        "{n} final pairs; bound/unshadowed quantiles 10% {:.2} 25% {:.2} 50% {:.2} 75% {:.2} 90% {:.2}",
-        q(0.1), q(0.25), q(0.5), q(0.75), q(0.9)
+        "{n} final pairs: {:.1}% sum to zero, median bound / sum {median:.2}",
+        100.0 * zero
     );
-    // Weighted by bound (what fills the threshold).
-    let wsum: f32 = rows.iter().map(|r| r.0).sum();
-    let wmean: f32 = rows.iter().map(|r| r.0 * r.1.min(1e3)).sum::<f32>() / wsum;
-    eprintln!("bound-weighted mean looseness {wmean:.2}");
-    let zero = rows.iter().filter(|r| r.1 > 1e20).count();
-    eprintln!(
-        "final pairs with a zero sum: {zero} ({:.1}%), {:.1}% of the bounds",
-        100.0 * zero as f32 / n as f32,
-        100.0 * rows.iter().filter(|r| r.1 > 1e20).map(|r| r.0).sum::<f32>() / wsum
+    assert!(
+        zero <= 0.07,
+        "{:.1}% of the final pairs sum to zero",
+        100.0 * zero
     );
-    let groups: [Group; 4] = [
-        ("gather leaf", |r| r.2 == 1.0),
-        ("light leaf", |r| r.3 == 1),
-        ("both inner", |r| r.2 > 1.0 && r.3 > 1),
-        ("timed", |r| r.4),
-    ];
-    for (label, sel) in groups {
-        let sub: Vec<_> = rows.iter().filter(|r| sel(r)).collect();
-        if sub.is_empty() {
-            continue;
-        }
-        let mut v: Vec<f32> = sub.iter().map(|r| r.1).collect();
-        v.sort_by(f32::total_cmp);
-        eprintln!(
-            "{label}: {} pairs ({:.0}%), median looseness {:.2}, bound share {:.0}%",
-            v.len(),
-            100.0 * v.len() as f32 / n as f32,
-            v[v.len() / 2],
-            100.0 * sub.iter().map(|r| r.0).sum::<f32>() / wsum
-        );
-    }
+    assert!(median <= 2.0, "median bound / sum {median}");
 }
