@@ -170,7 +170,8 @@ struct RenderArgs {
     /// fraction of the total [default: 0.015 for lightcuts, 0.008 for mdlc].
     #[arg(long)]
     max_error: Option<f32>,
-    /// Lightcuts: most nodes in a cut.
+    /// Most nodes in a cut: per shading point (lightcuts), per gather point of the pixel
+    /// (mdlc: a pixel of N gather points stops at N × this many pairs).
     #[arg(long, default_value_t = 1000)]
     max_cut: usize,
     /// Lightcuts: how the light trees are built.

@@ -297,3 +297,60 @@ fn mdlc_smoke_box_matches_mitsuba_volpath() {
     assert!(c.mean_rel_error <= 0.03, "{c:?}");
     assert!(c.brightness_bias.abs() <= 0.02, "{c:?}");
 }
+
+/// A real scene lit mostly by VPLs: the glossy floor of Bitterli's staircase2 (max_depth
+/// unlimited, 20,000 particle paths: 45k point lights), an 8×8 window at 16 spp. Its cuts
+/// need about 1800 pairs; a cap of 1000 pairs per pixel (62 per gather point here) stops
+/// every pixel short, at twice the error. Pixels over 2% are 9% here and the bias −0.6%:
+/// those criteria are checked on the small scenes above, not on this one.
+#[test]
+fn mdlc_converges_on_a_floor_lit_by_vpls() {
+    let Some(path) = common::shared_file("bitterli-staircase2/staircase2/scene.xml") else {
+        return;
+    };
+    let opts = LoadOptions {
+        width: Some(96),
+        height: Some(64),
+        crop: Some((40, 52, 8, 8)),
+        ..Default::default()
+    };
+    let scene =
+        scene::load(&path, &opts, &Diagnostics::new(false)).unwrap_or_else(|e| panic!("{e}"));
+    let lights = lights::from_scene(
+        &scene,
+        &LightOptions {
+            vpl_paths: 20_000,
+            max_depth: scene.integrator.max_depth,
+            ..Default::default()
+        },
+    );
+    let trees = LightTrees::build(
+        &lights,
+        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
+    );
+    let s = (scene, lights, trees);
+    let (exact, _) = render_mdlc(&s, 16, ProductOptions::default(), true);
+    let (cut, stats) = render_mdlc(&s, 16, ProductOptions::default(), false);
+    let c = compare(&cut, &exact);
+    let m = stats.mdlc.clone().unwrap();
+    let per_pixel = ProductOptions {
+        max_cut: 1000 / 16,
+        ..Default::default()
+    };
+    let (capped, capped_stats) = render_mdlc(&s, 16, per_pixel, false);
+    let cc = compare(&capped, &exact);
+    eprintln!(
+        "staircase2 floor: mean {:.4} over-2% {:.4} bias {:+.4}, cut {:.0}, at the cap {:.3}; \
+         1000 per pixel: mean {:.4}, at the cap {:.3}",
+        c.mean_rel_error,
+        c.frac_over_2pct,
+        c.brightness_bias,
+        m.avg_cut_size,
+        m.frac_max_cut_hit,
+        cc.mean_rel_error,
+        capped_stats.mdlc.unwrap().frac_max_cut_hit
+    );
+    assert_eq!(m.frac_max_cut_hit, 0.0, "{m:?}");
+    assert!(c.mean_rel_error <= 0.01, "{c:?}");
+    assert!(cc.mean_rel_error >= 1.5 * c.mean_rel_error, "{cc:?}");
+}

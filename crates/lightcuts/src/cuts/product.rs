@@ -57,7 +57,10 @@ pub enum RefineRule {
 pub struct ProductOptions {
     /// Refine while the largest pair bound exceeds this fraction of the pixel's total.
     pub max_error: f32,
-    /// Most pair nodes in a cut.
+    /// Most pair nodes in a cut per gather point of the pixel: a pixel of N gather points
+    /// stops at N × `max_cut` pairs, the budget of one lightcut per gather point. (A fixed
+    /// 1000 per pixel left 42–45% of the pixels of Bitterli's veach-bidir and staircase2 at
+    /// 16 spp unconverged, at 1.3% mean error against the exact pairs; see the README.)
     pub max_cut: usize,
     pub rule: RefineRule,
     /// Levels below each final pair whose unshadowed light estimates it: this many on the
@@ -741,6 +744,7 @@ impl Cutter<'_> {
             }
         }
         let mut size = cut.len();
+        let max_cut = opts.max_cut.saturating_mul(gt.points.len().max(1));
         while let Some((bits, Reverse(idx))) = heap.pop() {
             let thr = opts.max_error * total.luminance();
             if f32::from_bits(bits) <= thr {
@@ -755,7 +759,7 @@ impl Cutter<'_> {
                 }
                 continue;
             }
-            if size >= opts.max_cut {
+            if size >= max_cut {
                 out.max_cut_hit = true;
                 break;
             }

@@ -370,3 +370,48 @@ fn few_final_pairs_sum_to_zero_on_the_all_effects_wheel() {
     );
     assert!(median <= 2.0, "median bound / sum {median}");
 }
+
+/// `max_cut` counts per gather point: a pixel of 16 gather points may hold 16 × `max_cut`
+/// pairs, as one lightcut per gather point would. (With 4 per pixel the cut stops at 5 pairs.)
+#[test]
+fn a_pixels_cut_may_hold_max_cut_pairs_per_gather_point() {
+    let (scene, lights, trees) = load(&mixed_room(300), (48, 36), 512);
+    let opts = ProductOptions {
+        max_cut: 4,
+        ..Default::default()
+    };
+    let (mut hits, mut beyond) = (0, 0);
+    for k in 0..12usize {
+        let (fx, fy) = ((k * 7) % 48, (k * 11) % 36);
+        let pixel = (fy * scene.film.width + fx) as u64;
+        let mut rng = Rng::new(hash64(0) ^ hash64(pixel), pixel);
+        let gather = gather_points(&scene, fx, fy, 16, &mut rng);
+        let n = gather.points.len();
+        let gt = GatherTree::build(
+            gather.points,
+            &scene.bsdfs,
+            scene.bounds.diagonal().length(),
+        );
+        let c = Cutter {
+            scene: &scene,
+            lights: &lights,
+            trees: &trees,
+            gt: &gt,
+            per_pair: true,
+        };
+        let (res, _) = c.cut(&opts, &mut rng, &mut SampleStats::default());
+        // A split replaces one pair by up to two: one over the budget at most.
+        assert!(
+            res.size <= 4 * n + 1,
+            "{} pairs for {n} gather points",
+            res.size
+        );
+        hits += res.max_cut_hit as usize;
+        beyond += (res.size > 5) as usize;
+    }
+    assert!(beyond >= 6, "only {beyond} of 12 cuts went past 5 pairs");
+    assert!(
+        hits >= 1,
+        "no cut used its whole budget (the test needs one that does)"
+    );
+}
