@@ -76,8 +76,18 @@ fn exact(c: &Cutter, kind: LightType, g: u32, l: u32) -> Rgb {
 /// Runs `f` on pixel (fx, fy)'s cut (16 gather points, default options, the renderer's
 /// per-pixel seed): the cutter and every pair evaluated.
 fn with_pixel_cut(
+    s: &(Scene, PointLights, LightTrees),
+    px: (usize, usize),
+    f: impl FnOnce(&Cutter, &ProductResult, &[Pair]),
+) {
+    with_pixel_cut_opts(s, px, &ProductOptions::default(), f)
+}
+
+/// [`with_pixel_cut`] with `opts`.
+fn with_pixel_cut_opts(
     (scene, lights, trees): &(Scene, PointLights, LightTrees),
     (fx, fy): (usize, usize),
+    opts: &ProductOptions,
     f: impl FnOnce(&Cutter, &ProductResult, &[Pair]),
 ) {
     let pixel = (fy * scene.film.width + fx) as u64;
@@ -93,10 +103,10 @@ fn with_pixel_cut(
         lights,
         trees,
         gt: &gt,
-        per_pair: ProductOptions::default().representatives != Representatives::Fixed,
+        per_pair: opts.representatives != Representatives::Fixed,
     };
     let mut st = SampleStats::default();
-    let (res, pairs) = c.cut(&ProductOptions::default(), &mut rng, &mut st);
+    let (res, pairs) = c.cut(opts, &mut rng, &mut st);
     f(&c, &res, &pairs);
 }
 
@@ -375,39 +385,25 @@ fn few_final_pairs_sum_to_zero_on_the_all_effects_wheel() {
 /// pairs, as one lightcut per gather point would. (With 4 per pixel the cut stops at 5 pairs.)
 #[test]
 fn a_pixels_cut_may_hold_max_cut_pairs_per_gather_point() {
-    let (scene, lights, trees) = load(&mixed_room(300), (48, 36), 512);
+    let scene = load(&mixed_room(300), (48, 36), 512);
     let opts = ProductOptions {
         max_cut: 4,
         ..Default::default()
     };
     let (mut hits, mut beyond) = (0, 0);
     for k in 0..12usize {
-        let (fx, fy) = ((k * 7) % 48, (k * 11) % 36);
-        let pixel = (fy * scene.film.width + fx) as u64;
-        let mut rng = Rng::new(hash64(0) ^ hash64(pixel), pixel);
-        let gather = gather_points(&scene, fx, fy, 16, &mut rng);
-        let n = gather.points.len();
-        let gt = GatherTree::build(
-            gather.points,
-            &scene.bsdfs,
-            scene.bounds.diagonal().length(),
-        );
-        let c = Cutter {
-            scene: &scene,
-            lights: &lights,
-            trees: &trees,
-            gt: &gt,
-            per_pair: true,
-        };
-        let (res, _) = c.cut(&opts, &mut rng, &mut SampleStats::default());
-        // A split replaces one pair by up to two: one over the budget at most.
-        assert!(
-            res.size <= 4 * n + 1,
-            "{} pairs for {n} gather points",
-            res.size
-        );
-        hits += res.max_cut_hit as usize;
-        beyond += (res.size > 5) as usize;
+        let px = ((k * 7) % 48, (k * 11) % 36);
+        with_pixel_cut_opts(&scene, px, &opts, |c, res, _| {
+            let n = c.gt.points.len();
+            // A split replaces one pair by up to two: one over the budget at most.
+            assert!(
+                res.size <= 4 * n + 1,
+                "{} pairs for {n} gather points",
+                res.size
+            );
+            hits += res.max_cut_hit as usize;
+            beyond += (res.size > 5) as usize;
+        });
     }
     assert!(beyond >= 6, "only {beyond} of 12 cuts went past 5 pairs");
     assert!(
