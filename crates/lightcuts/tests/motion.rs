@@ -246,12 +246,8 @@ fn static_scenes_keep_empty_time_arrays() {
     let lights = point_lights(&scene);
     assert!(lights.times.omni.is_empty() && lights.times.oriented.is_empty());
     let trees = LightTrees::build(&lights, &BuildOptions::agglomerative(5.0));
-    // The nodes and each node's first-child share (an f32), no time tables.
-    assert_eq!(
-        trees.bytes(),
-        trees.iter().map(|t| t.nodes.len()).sum::<usize>()
-            * (std::mem::size_of::<lightcuts::lighttree::LightNode>() + 4)
-    );
+    // No time tables.
+    assert!(trees.iter().all(|t| t.time_bytes() == 0));
 }
 
 /// Lightcuts against brute force on a scene with a moving box, a moving point light, a moving

@@ -46,8 +46,8 @@ pub enum Representatives {
     /// The one chosen at build time (Lightcuts 2005): errors are smooth but correlated over
     /// the image (a whole region shares a cluster's error).
     Fixed,
-    /// Drawn again for every shading point, by descending the cluster's subtree choosing
-    /// children ∝ intensity: the same distribution, but errors decorrelate into noise that
+    /// Drawn again for every shading point ∝ intensity among the cluster's lights (as a
+    /// descent choosing children ∝ intensity would): the same distribution, but errors decorrelate into noise that
     /// averages out over samples. The child holding the parent's light still reuses its ray.
     PerSample,
     /// Per sample for directional lights (environment maps, sky, sun), fixed for the others.
@@ -82,101 +82,83 @@ impl Default for CutOptions {
     }
 }
 
-/// Where a representative sits below its node: bit k says which child holds it at depth k.
+/// A representative light and, for one drawn per sample ([`descend`]), its leaf's
+/// depth-first position in the tree, which tells every node whether it holds the light.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct RepPath {
     pub(super) rep: u32,
-    bits: u64,
-    /// Known levels; 0 once the path is exhausted (deeper than 64 levels): no reuse then.
-    len: u8,
+    /// [`NO_LEAF`] for a representative fixed at build time.
+    pos: u32,
 }
 
+/// `RepPath::pos` of a representative whose leaf is not known.
+const NO_LEAF: u32 = u32::MAX;
+
 impl RepPath {
-    /// The representative fixed at build time, without a path.
+    /// The representative fixed at build time, without its leaf.
     pub(super) fn fixed(t: &LightTree, node: u32, time: u32) -> Self {
         RepPath {
             rep: t.rep_at(node, time),
-            bits: 0,
-            len: 0,
+            pos: NO_LEAF,
         }
     }
-    /// The node `levels` below `node` (or the leaf met before) that the light lies under,
-    /// following the path; `None` where the path is shorter.
+    /// The node `levels` below `node` (or the leaf met before) that the light lies under;
+    /// `None` where its leaf is not known.
     pub(super) fn node_below(self, t: &LightTree, node: u32, levels: u8) -> Option<u32> {
+        if self.pos == NO_LEAF {
+            return None;
+        }
         let mut n = node;
-        for k in 0..levels {
+        for _ in 0..levels {
             let nd = &t.nodes[n as usize];
             if nd.is_leaf() {
                 break;
             }
-            if k >= self.len {
-                return None;
-            }
-            n = nd.children + ((self.bits >> k) & 1) as u32;
+            n = match t.holds(nd.children, self.pos) {
+                true => nd.children,
+                false => nd.children + 1,
+            };
         }
         Some(n)
     }
-    /// True when the path is known (a light drawn by [`descend`]), so that child nodes can
+    /// True when the light's leaf is known (a light drawn by [`descend`]), so that nodes can
     /// tell whether they hold it.
     pub(super) fn has_path(self) -> bool {
-        self.len > 0
+        self.pos != NO_LEAF
     }
-    /// The path below child `side` (0 left, 1 right) of its node, if the light lies there.
-    pub(super) fn below(self, side: u32) -> Option<Self> {
-        (self.len > 0 && (self.bits & 1) as u32 == side).then_some(RepPath {
-            rep: self.rep,
-            bits: self.bits >> 1,
-            len: self.len - 1,
-        })
+    /// This representative for node `child` of its node, if the light lies below it.
+    pub(super) fn below(self, t: &LightTree, child: u32) -> Option<Self> {
+        (self.pos != NO_LEAF && t.holds(child, self.pos)).then_some(self)
     }
 }
 
-/// Draws a light below `node` ∝ intensity by descending the tree, recording the path.
+/// Draws a light below `node` ∝ intensity (at instant `time`), with its leaf.
 pub(super) fn descend(t: &LightTree, node: u32, time: u32, rng: &mut Rng) -> RepPath {
+    // A leaf draws no number: the samples after it stay those of a render without the draw
+    // (lightcuts and brute force then shade the same eye samples).
+    if t.nodes[node as usize].is_leaf() {
+        return RepPath {
+            rep: t.rep_at(node, time),
+            pos: t.leaf_position(node),
+        };
+    }
     if t.is_timed(node) {
-        return walk(
-            t,
-            node,
-            rng,
-            |n, rng| step(t, n, time, rng),
-            |n| t.rep_at(n, time),
-        );
-    }
-    // Below a node without moving lights every node is static: its own intensity holds at
-    // every instant, so each level reads the first-child share precomputed at build time
-    // instead of the time tables.
-    walk(
-        t,
-        node,
-        rng,
-        |n, rng| rng.next_f32() >= t.left_share(n),
-        |n| t.nodes[n as usize].rep,
-    )
-}
-
-/// Descends from `node` to a leaf, `go_right(n)` choosing at each interior node, recording
-/// the path; a path deeper than 64 levels is not recorded (its children will not reuse it).
-fn walk(
-    t: &LightTree,
-    node: u32,
-    rng: &mut Rng,
-    go_right: impl Fn(u32, &mut Rng) -> bool,
-    leaf_rep: impl Fn(u32) -> u32,
-) -> RepPath {
-    let (mut n, mut bits, mut len) = (node, 0u64, 0u32);
-    while !t.nodes[n as usize].is_leaf() {
-        let right = go_right(n, rng);
-        if len < 64 {
-            bits |= (right as u64) << len;
+        // Per-instant weights: a descent choosing each child ∝ its weight at `time`.
+        let mut n = node;
+        while !t.nodes[n as usize].is_leaf() {
+            n = t.nodes[n as usize].children + step(t, n, time, rng) as u32;
         }
-        len += 1;
-        n = t.nodes[n as usize].children + right as u32;
+        return RepPath {
+            rep: t.rep_at(n, time),
+            pos: t.leaf_position(n),
+        };
     }
-    let recorded = len <= 64;
+    // Below a node without moving lights every weight holds at every instant: one binary
+    // search over the leaves' running sums.
+    let pos = t.draw_static(node, rng.next_f32());
     RepPath {
-        rep: leaf_rep(n),
-        bits: if recorded { bits } else { 0 },
-        len: if recorded { len as u8 } else { 0 },
+        rep: t.leaf_light(pos),
+        pos,
     }
 }
 
@@ -383,11 +365,7 @@ fn lightcut_nodes(
         let rep = if opts.representatives.per_sample(kind) {
             descend(t, 0, sp.time, rng)
         } else {
-            RepPath {
-                rep: t.rep_at(0, sp.time),
-                bits: 0,
-                len: 0,
-            }
+            RepPath::fixed(t, 0, sp.time)
         };
         let (r, clamp_ratio, vis) = light_response(scene, lights, sp, kind, rep.rep, stats);
         let e = Entry {
@@ -418,20 +396,16 @@ fn lightcut_nodes(
         let t = tree(trees, parent.kind);
         let pnode = &t.nodes[parent.node as usize];
         total = total - parent.estimate;
-        for (side, c) in [pnode.children, pnode.children + 1].into_iter().enumerate() {
+        for c in [pnode.children, pnode.children + 1] {
             // The child that holds the parent's representative reuses its shadow ray.
             let (rep, reuse) = if opts.representatives.per_sample(parent.kind) {
-                match parent.rep.below(side as u32) {
+                match parent.rep.below(t, c) {
                     Some(path) => (path, true),
                     None => (descend(t, c, sp.time, rng), false),
                 }
             } else {
                 (
-                    RepPath {
-                        rep: t.rep_at(c, sp.time),
-                        bits: 0,
-                        len: 0,
-                    },
+                    RepPath::fixed(t, c, sp.time),
                     t.rep_at(c, sp.time) == t.rep_at(parent.node, sp.time),
                 )
             };
@@ -648,9 +622,9 @@ mod tests {
     use crate::lighttree::{BuildMethod, BuildOptions};
     use crate::math::Vec3;
 
-    /// A per-pair draw below a node of static lights (`descend`, through the precomputed
-    /// first-child shares) picks each light ∝ its intensity (χ² over 24 lights, one of them
-    /// black and never drawn), and its recorded path leads to the light drawn.
+    /// A per-pair draw below a node of static lights (`descend`, one search over the leaves'
+    /// running sums) picks each light ∝ its intensity (χ² over 24 lights, one of them black
+    /// and never drawn), and the nodes holding its leaf lead to the light drawn.
     #[test]
     fn static_descent_draws_lights_proportional_to_intensity() {
         let mut rng = Rng::new(5, 17);
@@ -680,10 +654,8 @@ mod tests {
         let mut counts = [0u32; 24];
         for _ in 0..draws {
             let path = descend(t, 0, 0, &mut rng);
-            let mut n = 0u32;
-            for k in 0..path.len {
-                n = t.nodes[n as usize].children + ((path.bits >> k) & 1) as u32;
-            }
+            let n = path.node_below(t, 0, 64).unwrap();
+            assert!(t.nodes[n as usize].is_leaf(), "the path ends above a leaf");
             assert_eq!(t.nodes[n as usize].rep, path.rep, "path and light disagree");
             counts[path.rep as usize] += 1;
         }

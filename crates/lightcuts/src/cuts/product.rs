@@ -500,7 +500,7 @@ impl Cutter<'_> {
             if p.l == l {
                 Some(p.l_path)
             } else if p.l_path.has_path() {
-                p.l_path.below(l - lt.nodes[p.l as usize].children)
+                p.l_path.below(lt, l)
             } else if per_pair {
                 None
             } else {

@@ -113,9 +113,16 @@ pub struct LightTree {
     /// Volume tree: the distinct phase functions of its lights (their cluster bound is the
     /// largest of them); empty for the other types.
     pub phases: Vec<Phase>,
-    /// Per node, the first child's share of the children's weight (0.5 where both are
-    /// black; unused at leaves): the static step of a per-pair draw, one load per level.
-    left_share: Vec<f32>,
+    /// The leaves in depth-first order (first child first): the leaves below a node are the
+    /// positions `first_leaf[node] .. first_leaf[node] + count`.
+    first_leaf: Vec<u32>,
+    /// Per leaf position, its light (the leaf's `rep`).
+    leaf_light: Vec<u32>,
+    /// Per leaf position, the summed weight of the leaves before it (one more entry: the
+    /// total): a draw ∝ intensity below any node of static lights is one binary search over
+    /// its range, instead of a load per level of a descent (a third of an mdlc render with
+    /// 200k VPLs, whose trees are dozens of levels deep).
+    leaf_cdf: Vec<f64>,
 }
 
 impl LightTree {
@@ -148,19 +155,48 @@ impl LightTree {
             .rep_at(node, time)
             .unwrap_or(self.nodes[node as usize].rep)
     }
-    /// The probability that a draw ∝ intensity below interior node `node` of static lights
-    /// takes its first child.
+    /// The depth-first position of leaf `leaf` (a node index).
+    pub fn leaf_position(&self, leaf: u32) -> u32 {
+        self.first_leaf[leaf as usize]
+    }
+    /// The light at leaf position `pos`.
+    pub fn leaf_light(&self, pos: u32) -> u32 {
+        self.leaf_light[pos as usize]
+    }
+    /// True when leaf position `pos` lies below `node`.
     #[inline]
-    pub fn left_share(&self, node: u32) -> f32 {
-        self.left_share[node as usize]
+    pub fn holds(&self, node: u32, pos: u32) -> bool {
+        pos.wrapping_sub(self.first_leaf[node as usize]) < self.nodes[node as usize].count
+    }
+    /// The leaf position below `node` (of static lights) that `u` ∈ [0, 1) picks ∝ weight,
+    /// as a descent choosing each child ∝ its weight would (uniformly where all are black).
+    pub fn draw_static(&self, node: u32, u: f32) -> u32 {
+        let lo = self.first_leaf[node as usize] as usize;
+        let n = self.nodes[node as usize].count as usize;
+        let (a, b) = (self.leaf_cdf[lo], self.leaf_cdf[lo + n]);
+        if n == 1 {
+            return lo as u32;
+        }
+        if !(b > a) {
+            return (lo + ((u * n as f32) as usize).min(n - 1)) as u32;
+        }
+        let target = a + u as f64 * (b - a);
+        // The last position whose running sum is ≤ target (black leaves have a zero width).
+        let k = self.leaf_cdf[lo + 1..lo + n].partition_point(|&c| c <= target);
+        (lo + k) as u32
     }
     /// [`LightNode::weight`] of the lights present at `time`.
     pub fn weight_at(&self, node: u32, time: u32) -> f32 {
         common::weight(self.intensity_at(node, time))
     }
+    /// Bytes of the per-instant tables (0 for a tree without lights of moving emitters).
+    pub fn time_bytes(&self) -> usize {
+        self.time.bytes()
+    }
     pub fn bytes(&self) -> usize {
         self.nodes.len() * std::mem::size_of::<LightNode>()
-            + self.left_share.len() * 4
+            + (self.first_leaf.len() + self.leaf_light.len()) * 4
+            + self.leaf_cdf.len() * 8
             + self.time.bytes()
     }
     /// Sum of [`LightNode::size`] over all nodes (the quality measure the builders minimise),
@@ -173,6 +209,32 @@ impl LightTree {
         };
         self.nodes.iter().map(|n| n.size(c) as f64).sum()
     }
+}
+
+/// Depth-first leaf order of a tree (root `nodes[0]`): per node its first leaf's position,
+/// per position the leaf's light and the running sum of the leaves' weights before it.
+fn leaf_order(nodes: &[LightNode]) -> (Vec<u32>, Vec<u32>, Vec<f64>) {
+    let mut first_leaf = vec![0u32; nodes.len()];
+    let leaves = nodes.first().map_or(0, |r| r.count as usize);
+    let (mut light, mut cdf) = (Vec::with_capacity(leaves), Vec::with_capacity(leaves + 1));
+    let mut sum = 0.0f64;
+    let mut stack = if nodes.is_empty() { vec![] } else { vec![0u32] };
+    while let Some(n) = stack.pop() {
+        let nd = &nodes[n as usize];
+        first_leaf[n as usize] = light.len() as u32;
+        if nd.is_leaf() {
+            light.push(nd.rep);
+            cdf.push(sum);
+            sum += nd.weight() as f64;
+        } else {
+            // The first child is visited first.
+            stack.extend([nd.children + 1, nd.children]);
+        }
+    }
+    if !nodes.is_empty() {
+        cdf.push(sum);
+    }
+    (first_leaf, light, cdf)
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -256,27 +318,15 @@ impl LightTrees {
             } else {
                 Vec::new()
             };
-            let left_share = nodes
-                .iter()
-                .map(|n| match n.is_leaf() {
-                    true => 0.5,
-                    false => {
-                        let c = n.children as usize;
-                        let (wa, wb) = (nodes[c].weight(), nodes[c + 1].weight());
-                        if wa + wb > 0.0 {
-                            wa / (wa + wb)
-                        } else {
-                            0.5
-                        }
-                    }
-                })
-                .collect();
+            let (first_leaf, leaf_light, leaf_cdf) = leaf_order(&nodes);
             LightTree {
                 kind,
                 nodes,
                 time,
                 phases,
-                left_share,
+                first_leaf,
+                leaf_light,
+                leaf_cdf,
             }
         };
         LightTrees {

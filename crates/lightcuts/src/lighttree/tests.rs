@@ -678,8 +678,14 @@ fn lighttree_time_matched_sum_equals_the_per_instant_sum() {
 fn lighttree_static_trees_have_no_time_tables() {
     let lights = random_lights(200, 3, false);
     let trees = LightTrees::build(&lights, &opts(BuildMethod::Agglomerative, 0));
-    // The nodes and their first-child shares (an f32 each), nothing more.
-    let untimed = |t: &LightTree| t.nodes.len() * (std::mem::size_of::<LightNode>() + 4);
+    // The nodes with their first leaf's position (a u32 each) and the leaves' lights (u32)
+    // and running sums (f64, one more than the leaves), nothing more.
+    let untimed = |t: &LightTree| {
+        let leaves = t.root().map_or(0, |r| r.count as usize);
+        t.nodes.len() * (std::mem::size_of::<LightNode>() + 4)
+            + leaves * 12
+            + if leaves > 0 { 8 } else { 0 }
+    };
     for t in trees.iter() {
         assert_eq!(t.bytes(), untimed(t));
     }
@@ -749,4 +755,66 @@ fn lighttree_timed_reps_are_proportional_to_intensity_present() {
             }
         }
     }
+}
+
+/// The depth-first leaf order: each node's leaves are its children's, one after the other,
+/// and a static draw below any node picks each leaf with its share of the node's weight (u on
+/// a fine grid: each leaf's measure within 1/K of weight / node weight), never outside the
+/// node, never a black leaf (a few lights are black).
+#[test]
+fn static_draws_below_every_node_follow_the_weights() {
+    let mut checked = 0;
+    for method in METHODS {
+        let mut lights = random_lights(300, 11, true);
+        for k in (0..lights.omni.len()).step_by(17) {
+            lights.omni[k].intensity = Rgb::ZERO;
+        }
+        let trees = LightTrees::build(&lights, &opts(method, 2));
+        for t in trees.iter().filter(|t| !t.nodes.is_empty()) {
+            let root = t.nodes[0].count;
+            for (n, nd) in t.nodes.iter().enumerate() {
+                let n = n as u32;
+                if nd.is_leaf() {
+                    assert_eq!(t.leaf_light(t.leaf_position(n)), nd.rep);
+                    continue;
+                }
+                let (a, b) = (nd.children, nd.children + 1);
+                for pos in 0..root {
+                    assert_eq!(t.holds(n, pos), t.holds(a, pos) || t.holds(b, pos));
+                    assert!(!(t.holds(a, pos) && t.holds(b, pos)));
+                }
+            }
+            // Weight of each leaf position.
+            let mut w = vec![0.0f64; root as usize];
+            for (n, nd) in t.nodes.iter().enumerate().filter(|(_, nd)| nd.is_leaf()) {
+                w[t.leaf_position(n as u32) as usize] = nd.weight() as f64;
+            }
+            const K: usize = 20_000;
+            for n in (0..t.nodes.len() as u32).step_by(7) {
+                let total = t.nodes[n as usize].weight() as f64;
+                if !(total > 0.0) {
+                    continue;
+                }
+                let mut hits = vec![0usize; root as usize];
+                for k in 0..K {
+                    let pos = t.draw_static(n, (k as f32 + 0.5) / K as f32);
+                    assert!(t.holds(n, pos), "node {n}: drawn outside");
+                    hits[pos as usize] += 1;
+                }
+                for pos in (0..root).filter(|&p| t.holds(n, p)) {
+                    let share = hits[pos as usize] as f64 / K as f64;
+                    let want = w[pos as usize] / total;
+                    assert!(
+                        (share - want).abs() <= 2.0 / K as f64 + 1e-4 * want,
+                        "node {n} leaf {pos}: {share} vs {want}"
+                    );
+                    if w[pos as usize] == 0.0 {
+                        assert_eq!(hits[pos as usize], 0, "a black light was drawn");
+                    }
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 5000, "{checked}");
 }
