@@ -9,9 +9,9 @@ mod common;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
-use lightcuts::cuts::CutOptions;
+use lightcuts::cuts::{CutOptions, ProductOptions};
 use lightcuts::film::{self, CompareStats, Image, RFilter};
-use lightcuts::integrators::{Brute, Integrator, Lightcuts};
+use lightcuts::integrators::{Brute, Integrator, Lightcuts, Mdlc};
 use lightcuts::lights::{self, LightOptions, PointLights};
 use lightcuts::lighttree::{BuildOptions, LightTrees};
 use lightcuts::render::{self, RenderOptions, RenderStats};
@@ -80,6 +80,17 @@ fn lightcuts_against_reference(
     defines: &[(&str, &str)],
     reference_rel: &str,
 ) -> CompareStats {
+    gi_against_reference(scene_path, defines, reference_rel, false)
+}
+
+/// [`lightcuts_against_reference`] with one lightcut per eye sample (`mdlc` false) or the
+/// product cut per pixel (multidimensional lightcuts, 8 gather points per pixel).
+fn gi_against_reference(
+    scene_path: &Path,
+    defines: &[(&str, &str)],
+    reference_rel: &str,
+    mdlc: bool,
+) -> CompareStats {
     let reference = film::read_image(&common::repo_root().join(reference_rel))
         .unwrap_or_else(|e| panic!("{e}"));
     let scene = load(scene_path, defines, reference.width, None);
@@ -90,16 +101,29 @@ fn lightcuts_against_reference(
         lights.indirect.len()
     );
     let trees = trees(&scene, &lights);
-    let lc = Lightcuts {
-        lights: &lights,
-        trees: &trees,
-        options: CutOptions::default(),
+    let (img, st) = if mdlc {
+        let m = Mdlc::new(&lights, &trees, ProductOptions::default(), false);
+        let opts = RenderOptions {
+            spp: 8,
+            seed: 1,
+            threads: 0,
+        };
+        let out = render::render_pixels(&scene, &m, &opts, &|_, _| {}, &AtomicBool::new(false))
+            .unwrap_or_else(|e| panic!("{e}"));
+        (out.image, out.stats)
+    } else {
+        let lc = Lightcuts {
+            lights: &lights,
+            trees: &trees,
+            options: CutOptions::default(),
+        };
+        render_with(&scene, &lc, 8)
     };
-    let (img, st) = render_with(&scene, &lc, 8);
     let s = film::compare_images(&img, &reference).unwrap_or_else(|e| panic!("{e}"));
     eprintln!(
-        "{}: max_depth {}, {} VPLs, mean rel. error {:.4}, bias {:+.4}, clamped {:.4} of indirect, avg cut {:.1}",
+        "{} ({}): max_depth {}, {} VPLs, mean rel. error {:.4}, bias {:+.4}, clamped {:.4} of indirect, avg cut {:.1}",
         scene_path.display(),
+        if mdlc { "mdlc" } else { "lightcuts" },
         scene.integrator.max_depth,
         lights.indirect.len(),
         s.mean_rel_error,
@@ -150,6 +174,32 @@ fn bitterli_cornell_box_gi_at_its_max_depth_matches_mitsuba() {
     };
     let s =
         lightcuts_against_reference(&path, &[], "scenes/references/bitterli-cornell-box-gi.exr");
+    assert_within_gi_tolerance(&s);
+}
+
+/// Multidimensional lightcuts with the same VPLs against the same two references (Mitsuba's
+/// `path`, nobody's code here): 2.20% and 1.78% mean error at 8 spp, against 3.00% and 2.26%
+/// for one lightcut per eye sample, in less than half its CPU time.
+#[test]
+fn mdlc_full_gi_matches_mitsuba() {
+    let path = common::repo_root().join("scenes/cornell-box/scene.xml");
+    let s = gi_against_reference(
+        &path,
+        &[("max_depth", "-1")],
+        "scenes/references/cornell-box-gi.exr",
+        true,
+    );
+    assert_within_gi_tolerance(&s);
+    let Some(path) = common::shared_file("bitterli-cornell-box/scenes/cornell-box/scene.xml")
+    else {
+        return;
+    };
+    let s = gi_against_reference(
+        &path,
+        &[],
+        "scenes/references/bitterli-cornell-box-gi.exr",
+        true,
+    );
     assert_within_gi_tolerance(&s);
 }
 
