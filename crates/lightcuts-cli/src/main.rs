@@ -170,8 +170,9 @@ struct RenderArgs {
     /// fraction of the total [default: 0.015 for lightcuts, 0.008 for mdlc].
     #[arg(long)]
     max_error: Option<f32>,
-    /// Most nodes in a cut: per shading point (lightcuts), per gather point of the pixel
-    /// (mdlc: a pixel of N gather points stops at N × this many pairs).
+    /// Most nodes in a cut: per shading point (lightcuts); mdlc: per gather point of the
+    /// pixel, up to four (a pixel of N gather points stops at min(N, 4) × this many pairs, or
+    /// at this many while its estimate is zero).
     #[arg(long, default_value_t = 1000)]
     max_cut: usize,
     /// Lightcuts: how the light trees are built.

@@ -300,8 +300,8 @@ fn mdlc_smoke_box_matches_mitsuba_volpath() {
 
 /// A real scene lit mostly by VPLs: the glossy floor of Bitterli's staircase2 (max_depth
 /// unlimited, 20,000 particle paths: 45k point lights), an 8×8 window at 16 spp. Its cuts
-/// need about 1800 pairs; a cap of 1000 pairs per pixel (62 per gather point here) stops
-/// every pixel short, at twice the error. Pixels over 2% are 9% here and the bias −0.6%:
+/// need about 1800 pairs; a cap of 1000 pairs per pixel (`max_cut` 250, for 4 gather points'
+/// budgets) stops every pixel short, at twice the error. Pixels over 2% are 9% here and the bias −0.6%:
 /// those criteria are checked on the small scenes above, not on this one.
 #[test]
 fn mdlc_converges_on_a_floor_lit_by_vpls() {
@@ -334,7 +334,7 @@ fn mdlc_converges_on_a_floor_lit_by_vpls() {
     let c = compare(&cut, &exact);
     let m = stats.mdlc.clone().unwrap();
     let per_pixel = ProductOptions {
-        max_cut: 1000 / 16,
+        max_cut: 250,
         ..Default::default()
     };
     let (capped, capped_stats) = render_mdlc(&s, 16, per_pixel, false);

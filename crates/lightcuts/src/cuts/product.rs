@@ -57,10 +57,9 @@ pub enum RefineRule {
 pub struct ProductOptions {
     /// Refine while the largest pair bound exceeds this fraction of the pixel's total.
     pub max_error: f32,
-    /// Most pair nodes in a cut per gather point of the pixel: a pixel of N gather points
-    /// stops at N × `max_cut` pairs, the budget of one lightcut per gather point. (A fixed
-    /// 1000 per pixel left 42–45% of the pixels of Bitterli's veach-bidir and staircase2 at
-    /// 16 spp unconverged, at 1.3% mean error against the exact pairs; see the README.)
+    /// Most pair nodes in a cut per gather point of the pixel, up to
+    /// [`MAX_CUT_GATHER_POINTS`] of them: a pixel of N gather points stops at
+    /// min(N, 4) × `max_cut` pairs, or at `max_cut` while its estimate is zero.
     pub max_cut: usize,
     pub rule: RefineRule,
     /// Levels below each final pair whose unshadowed light estimates it: this many on the
@@ -93,6 +92,16 @@ impl Default for ProductOptions {
         }
     }
 }
+
+/// Gather points whose lightcut budget a pixel's cut may use (`ProductOptions::max_cut`).
+/// One lightcut's 1000 pairs per pixel left 42% and 45% of the pixels of Bitterli's
+/// veach-bidir and staircase2 (16 spp) short of the threshold, 1.27% mean error against the
+/// exact pairs over nine windows of six public scenes; 4 gives 0.84%, 8 0.76%, one per gather
+/// point 0.73%. More buys little where cuts never converge: at a shadow's edge the bound
+/// (visibility 1) falls only as pairs reach single lights, and the bundled Cornell box at
+/// 64 spp took 5.3 CPU s with 1000, 6.0 with 4, 11.0 with one budget per gather point, for
+/// 1.77% → 1.23% mean error on those edges.
+const MAX_CUT_GATHER_POINTS: usize = 4;
 
 /// Light-side levels of a final pair's estimate (`ProductOptions::estimate_depth` caps it).
 /// The gather side's sub-nodes each cast a shadow ray, and visibility across a gather
@@ -744,7 +753,9 @@ impl Cutter<'_> {
             }
         }
         let mut size = cut.len();
-        let max_cut = opts.max_cut.saturating_mul(gt.points.len().max(1));
+        let max_cut = opts
+            .max_cut
+            .saturating_mul(gt.points.len().clamp(1, MAX_CUT_GATHER_POINTS));
         while let Some((bits, Reverse(idx))) = heap.pop() {
             let thr = opts.max_error * total.luminance();
             if f32::from_bits(bits) <= thr {
@@ -759,7 +770,9 @@ impl Cutter<'_> {
                 }
                 continue;
             }
-            if size >= max_cut {
+            // A pixel whose estimate is zero (all in shadow) cannot meet a relative threshold:
+            // it stops at one lightcut's budget.
+            if size >= max_cut || (size >= opts.max_cut && !(total.luminance() > 0.0)) {
                 out.max_cut_hit = true;
                 break;
             }

@@ -381,8 +381,9 @@ fn few_final_pairs_sum_to_zero_on_the_all_effects_wheel() {
     assert!(median <= 2.0, "median bound / sum {median}");
 }
 
-/// `max_cut` counts per gather point: a pixel of 16 gather points may hold 16 × `max_cut`
-/// pairs, as one lightcut per gather point would. (With 4 per pixel the cut stops at 5 pairs.)
+/// `max_cut` counts per gather point, up to [`MAX_CUT_GATHER_POINTS`] of them: a pixel of 16
+/// gather points may hold 4 × `max_cut` pairs (with one budget per pixel the cut stops at 5
+/// pairs), one whose estimate is zero only `max_cut`.
 #[test]
 fn a_pixels_cut_may_hold_max_cut_pairs_per_gather_point() {
     let scene = load(&mixed_room(300), (48, 36), 512);
@@ -394,11 +395,16 @@ fn a_pixels_cut_may_hold_max_cut_pairs_per_gather_point() {
     for k in 0..12usize {
         let px = ((k * 7) % 48, (k * 11) % 36);
         with_pixel_cut_opts(&scene, px, &opts, |c, res, _| {
-            let n = c.gt.points.len();
+            let n = c.gt.points.len().min(MAX_CUT_GATHER_POINTS);
+            let budget = if res.value.luminance() > 0.0 {
+                4 * n
+            } else {
+                4
+            };
             // A split replaces one pair by up to two: one over the budget at most.
             assert!(
-                res.size <= 4 * n + 1,
-                "{} pairs for {n} gather points",
+                res.size <= budget + 1,
+                "{} pairs, budget {budget}",
                 res.size
             );
             hits += res.max_cut_hit as usize;
@@ -410,4 +416,27 @@ fn a_pixels_cut_may_hold_max_cut_pairs_per_gather_point() {
         hits >= 1,
         "no cut used its whole budget (the test needs one that does)"
     );
+}
+
+/// A pixel whose estimate is zero (in a box's shadow on the Cornell box's floor, direct light
+/// only) cannot meet a relative threshold: it stops at `max_cut` pairs, not at the larger
+/// budget of its gather points (4000 pairs, for the same zero).
+#[test]
+fn a_pixel_in_shadow_stops_at_one_lightcuts_budget() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell-box/scene.xml");
+    let scene = load(&path, (128, 128), 256);
+    let max_cut = ProductOptions::default().max_cut;
+    let mut dark = 0;
+    for y in (70..100).step_by(3) {
+        for x in (16..40).step_by(3) {
+            with_pixel_cut(&scene, (x, y), |c, res, _| {
+                if !(res.value.luminance() > 0.0) && c.gt.points.len() >= MAX_CUT_GATHER_POINTS {
+                    dark += 1;
+                    assert!(res.size <= max_cut + 1, "pixel {x},{y}: {} pairs", res.size);
+                }
+            });
+        }
+    }
+    assert!(dark >= 3, "only {dark} pixels in full shadow");
 }
