@@ -301,8 +301,8 @@ fn mdlc_smoke_box_matches_mitsuba_volpath() {
 /// A real scene lit mostly by VPLs: the glossy floor of Bitterli's staircase2 (max_depth
 /// unlimited, 20,000 particle paths: 45k point lights), an 8×8 window at 16 spp. Its cuts
 /// need about 1800 pairs; a cap of 1000 pairs per pixel (`max_cut` 250, for 4 gather points'
-/// budgets) stops every pixel short, at twice the error. Pixels over 2% are 9% here and the bias −0.6%:
-/// those criteria are checked on the small scenes above, not on this one.
+/// budgets) stops every pixel short, at 2.7× the error (2.40% against 0.89%). Pixels over 2%
+/// are 6% here: that criterion is checked on the small scenes above, not on this one.
 #[test]
 fn mdlc_converges_on_a_floor_lit_by_vpls() {
     let Some(path) = common::shared_file("bitterli-staircase2/staircase2/scene.xml") else {
