@@ -178,6 +178,9 @@ fn instant(s: u32, spp: u32, shift: u32, instants: u32, rng: &mut Rng) -> u32 {
     ((u * instants as f64) as u32).min(instants - 1)
 }
 
+/// Mixed into a pixel's seed for its shading stream (see `render_tile`).
+const SHADING_STREAM: u64 = 0x5eed_5a4d_e000_0001;
+
 fn render_tile(
     scene: &Scene,
     integrator: &dyn Integrator,
@@ -203,6 +206,11 @@ fn render_tile(
             let fy = window_origin.1 + ty + y;
             let pixel_index = (fy * scene.film.width + fx) as u64;
             let mut rng = Rng::new(seed_key ^ hash64(pixel_index), pixel_index);
+            // Shading draws (per-sample representatives) take their own stream, so that the
+            // eye samples are the same whatever the integrator: lightcuts and brute force then
+            // shade the same points, and their difference is the cut's error alone.
+            let mut shade_rng =
+                Rng::new(seed_key ^ hash64(pixel_index ^ SHADING_STREAM), pixel_index);
             let mut px = SampleStats::default();
             let mut pixel_max = 0u64;
             // Rotates the instants' strata per pixel, so that they do not follow the pixel's.
@@ -224,7 +232,7 @@ fn render_tile(
                 // the medium's phase function).
                 for sp in eye.shading.iter().chain(&eye.volume) {
                     let mut ss = SampleStats::default();
-                    value += sp.weight * integrator.shade(scene, sp, &mut rng, &mut ss);
+                    value += sp.weight * integrator.shade(scene, sp, &mut shade_rng, &mut ss);
                     st.shading_points += 1;
                     st.indirect_luminance += ss.indirect as f64;
                     st.clamped_luminance += ss.clamped as f64;

@@ -6,7 +6,7 @@ mod common;
 
 use std::sync::atomic::AtomicBool;
 
-use lightcuts::cuts::CutOptions;
+use lightcuts::cuts::{CutOptions, Representatives};
 use lightcuts::film;
 use lightcuts::integrators::{Brute, Lightcuts};
 use lightcuts::lights::{self, LightOptions};
@@ -369,4 +369,69 @@ fn resolved_clusters_meet_the_per_pixel_criterion() {
         resolved.mean_rel_error < 0.6 * single.mean_rel_error,
         "resolved {resolved:?} vs representatives alone {single:?}"
     );
+}
+
+/// Per-sample representatives draw random numbers while shading; the eye samples come from a
+/// stream of their own, so a lightcut refined to single lights (threshold 0) is brute force
+/// over the same eye samples, pixel for pixel. (With one stream for both, every draw moved the
+/// next eye sample: lightcuts against brute force on `scenes/envmap-spheres` at 4 spp measured
+/// 2.53% instead of 0.35%.)
+#[test]
+fn shading_draws_leave_the_eye_samples_alone() {
+    let dir = std::env::temp_dir().join(format!("lightcuts-streams-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("scene.xml");
+    std::fs::write(&path, scene_xml()).unwrap();
+    let opts = LoadOptions {
+        width: Some(24),
+        height: Some(18),
+        ..Default::default()
+    };
+    let scene =
+        scene::load(&path, &opts, &Diagnostics::new(false)).unwrap_or_else(|e| panic!("{e}"));
+    let lights = lights::from_scene(
+        &scene,
+        &LightOptions {
+            area_samples: 400,
+            ..Default::default()
+        },
+    );
+    let trees = LightTrees::build(
+        &lights,
+        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
+    );
+    let ropts = RenderOptions {
+        spp: 2,
+        seed: 5,
+        threads: 0,
+    };
+    let cancel = AtomicBool::new(false);
+    let brute = render::render(
+        &scene,
+        &Brute { lights: &lights },
+        &ropts,
+        &|_, _| {},
+        &cancel,
+    )
+    .unwrap()
+    .image;
+    let full = Lightcuts {
+        lights: &lights,
+        trees: &trees,
+        options: CutOptions {
+            max_error: 0.0,
+            max_cut: lights.len() + 1,
+            representatives: Representatives::PerSample,
+            ..Default::default()
+        },
+    };
+    let out = render::render(&scene, &full, &ropts, &|_, _| {}, &cancel).unwrap();
+    // Every cut reached single lights (drawing a representative at each level on the way).
+    assert!(
+        out.stats.frac_max_cut_hit == 0.0,
+        "{}",
+        out.stats.frac_max_cut_hit
+    );
+    let s = film::compare_images(&out.image, &brute).unwrap();
+    assert!(s.rel_rmse < 1e-4, "{s:?}");
 }
