@@ -382,13 +382,7 @@ fn shading_draws_leave_the_eye_samples_alone() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("scene.xml");
     std::fs::write(&path, scene_xml()).unwrap();
-    let opts = LoadOptions {
-        width: Some(24),
-        height: Some(18),
-        ..Default::default()
-    };
-    let scene =
-        scene::load(&path, &opts, &Diagnostics::new(false)).unwrap_or_else(|e| panic!("{e}"));
+    let scene = common::load(&path, &[], Some((24, 18)));
     let lights = lights::from_scene(
         &scene,
         &LightOptions {
@@ -396,10 +390,7 @@ fn shading_draws_leave_the_eye_samples_alone() {
             ..Default::default()
         },
     );
-    let trees = LightTrees::build(
-        &lights,
-        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
-    );
+    let trees = common::light_trees(&scene, &lights);
     let ropts = RenderOptions {
         spp: 2,
         seed: 5,

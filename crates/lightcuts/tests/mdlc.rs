@@ -324,10 +324,7 @@ fn mdlc_converges_on_a_floor_lit_by_vpls() {
             ..Default::default()
         },
     );
-    let trees = LightTrees::build(
-        &lights,
-        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
-    );
+    let trees = common::light_trees(&scene, &lights);
     let s = (scene, lights, trees);
     let (exact, _) = render_mdlc(&s, 16, ProductOptions::default(), true);
     let (cut, stats) = render_mdlc(&s, 16, ProductOptions::default(), false);

@@ -140,15 +140,22 @@ pub fn generated_room(
 pub fn render_lightcuts(scene: &Scene, lights: &lights::PointLights, spp: u32) -> Image {
     use lightcuts::cuts::CutOptions;
     use lightcuts::integrators::Lightcuts;
-    use lightcuts::lighttree::{BuildOptions, LightTrees};
-    let trees = LightTrees::build(
-        lights,
-        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
-    );
+    let trees = light_trees(scene, lights);
     let lc = Lightcuts {
         lights,
         trees: &trees,
         options: CutOptions::default(),
     };
     render_with(scene, &lc, spp, 1).image
+}
+
+/// The default light trees (agglomerative, seed 0) of `lights` in `scene`.
+pub fn light_trees(
+    scene: &Scene,
+    lights: &lights::PointLights,
+) -> lightcuts::lighttree::LightTrees {
+    lightcuts::lighttree::LightTrees::build(
+        lights,
+        &lightcuts::lighttree::BuildOptions::agglomerative(scene.bounds.diagonal().length()),
+    )
 }
