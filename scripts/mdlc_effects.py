@@ -110,7 +110,8 @@ def main():
         render(scene, o("brute-c"), "brute", spp, crop + t)
         e_md = compare(o("mdlc-c"), o("exact-c"))
         # Plain lightcuts at equal error: the cheapest setting at most as wrong as mdlc.
-        # Fixed representatives: no random draws, so its eye samples are brute force's.
+        # Fixed representatives (as the published table was measured; any mode now shades
+        # brute force's eye samples, the shading draws having their own stream).
         fixed = ["--representatives", "fixed"]
         chosen, e_lc = LIGHTCUTS_SETTINGS[0], None
         for setting in LIGHTCUTS_SETTINGS:

@@ -12,7 +12,6 @@ use lightcuts::error::Diagnostics;
 use lightcuts::film::{self, RFilter};
 use lightcuts::integrators::{Brute, Mdlc};
 use lightcuts::lights::{self, LightOptions};
-use lightcuts::lighttree::{BuildOptions, LightTrees};
 use lightcuts::render::{self, RenderOptions};
 use lightcuts::scene::{self, LoadOptions, Scene};
 
@@ -51,19 +50,9 @@ fn render_lightcuts(scene: &Scene, spp: u32, env_lights: usize) -> film::Image {
 /// pixel (per-pair representatives).
 fn render_mdlc(scene: &Scene, spp: u32) -> film::Image {
     let lights = lights::from_scene(scene, &LightOptions::default());
-    let trees = LightTrees::build(
-        &lights,
-        &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
-    );
+    let trees = common::light_trees(scene, &lights);
     let mdlc = Mdlc::new(&lights, &trees, ProductOptions::default(), false);
-    let opts = RenderOptions {
-        spp,
-        seed: 0,
-        threads: 0,
-    };
-    render::render_pixels(scene, &mdlc, &opts, &|_, _| {}, &AtomicBool::new(false))
-        .unwrap_or_else(|e| panic!("{e}"))
-        .image
+    common::render_mdlc_with(scene, &mdlc, spp, 0).image
 }
 
 fn check(scene: &Scene, reference: &str, spp: u32) -> film::CompareStats {

@@ -103,13 +103,7 @@ fn gi_against_reference(
     let trees = trees(&scene, &lights);
     let (img, st) = if mdlc {
         let m = Mdlc::new(&lights, &trees, ProductOptions::default(), false);
-        let opts = RenderOptions {
-            spp: 8,
-            seed: 1,
-            threads: 0,
-        };
-        let out = render::render_pixels(&scene, &m, &opts, &|_, _| {}, &AtomicBool::new(false))
-            .unwrap_or_else(|e| panic!("{e}"));
+        let out = common::render_mdlc_with(&scene, &m, 8, 1);
         (out.image, out.stats)
     } else {
         let lc = Lightcuts {

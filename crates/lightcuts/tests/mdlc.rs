@@ -6,7 +6,6 @@
 mod common;
 
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
 
 use lightcuts::cuts::{ProductOptions, RefineRule};
 use lightcuts::film::{self, CompareStats, Image, RFilter};
@@ -14,7 +13,7 @@ use lightcuts::generate::{write_room_file, LightKind, RoomOptions};
 use lightcuts::integrators::Mdlc;
 use lightcuts::lights::{self, LightOptions, PointLights};
 use lightcuts::lighttree::{BuildOptions, LightTrees};
-use lightcuts::render::{self, RenderOptions, RenderStats};
+use lightcuts::render::RenderStats;
 use lightcuts::scene::{self, LoadOptions, Scene};
 use lightcuts::Diagnostics;
 
@@ -41,13 +40,7 @@ fn render_mdlc(
     exact: bool,
 ) -> (Image, RenderStats) {
     let mdlc = Mdlc::new(lights, trees, options, exact);
-    let opts = RenderOptions {
-        spp,
-        seed: 3,
-        threads: 0,
-    };
-    let out = render::render_pixels(scene, &mdlc, &opts, &|_, _| {}, &AtomicBool::new(false))
-        .unwrap_or_else(|e| panic!("{e}"));
+    let out = common::render_mdlc_with(scene, &mdlc, spp, 3);
     (out.image, out.stats)
 }
 

@@ -47,8 +47,8 @@ pub enum Representatives {
     /// the image (a whole region shares a cluster's error).
     Fixed,
     /// Drawn again for every shading point ∝ intensity among the cluster's lights (as a
-    /// descent choosing children ∝ intensity would): the same distribution, but errors decorrelate into noise that
-    /// averages out over samples. The child holding the parent's light still reuses its ray.
+    /// descent choosing children ∝ intensity would): the same distribution, but errors
+    /// decorrelate into noise that averages out over samples. The child holding the parent's light still reuses its ray.
     PerSample,
     /// Per sample for directional lights (environment maps, sky, sun), fixed for the others.
     /// A distant cluster is seen alike from the whole image, so a fixed representative's error
@@ -134,8 +134,7 @@ impl RepPath {
 
 /// Draws a light below `node` ∝ intensity (at instant `time`), with its leaf.
 pub(super) fn descend(t: &LightTree, node: u32, time: u32, rng: &mut Rng) -> RepPath {
-    // A leaf draws no number: the samples after it stay those of a render without the draw
-    // (lightcuts and brute force then shade the same eye samples).
+    // A leaf is its own draw (no random number, no search).
     if t.nodes[node as usize].is_leaf() {
         return RepPath {
             rep: t.rep_at(node, time),

@@ -757,7 +757,8 @@ impl Cutter<'_> {
             .max_cut
             .saturating_mul(gt.points.len().clamp(1, MAX_CUT_GATHER_POINTS));
         while let Some((bits, Reverse(idx))) = heap.pop() {
-            let thr = opts.max_error * total.luminance();
+            let lum = total.luminance();
+            let thr = opts.max_error * lum;
             if f32::from_bits(bits) <= thr {
                 break;
             }
@@ -772,7 +773,7 @@ impl Cutter<'_> {
             }
             // A pixel whose estimate is zero (all in shadow) cannot meet a relative threshold:
             // it stops at one lightcut's budget.
-            if size >= max_cut || (size >= opts.max_cut && !(total.luminance() > 0.0)) {
+            if size >= max_cut || (size >= opts.max_cut && !(lum > 0.0)) {
                 out.max_cut_hit = true;
                 break;
             }

@@ -173,10 +173,10 @@ impl LightTree {
     pub fn draw_static(&self, node: u32, u: f32) -> u32 {
         let lo = self.first_leaf[node as usize] as usize;
         let n = self.nodes[node as usize].count as usize;
-        let (a, b) = (self.leaf_cdf[lo], self.leaf_cdf[lo + n]);
         if n == 1 {
             return lo as u32;
         }
+        let (a, b) = (self.leaf_cdf[lo], self.leaf_cdf[lo + n]);
         if !(b > a) {
             return (lo + ((u * n as f32) as usize).min(n - 1)) as u32;
         }

@@ -678,22 +678,14 @@ fn lighttree_time_matched_sum_equals_the_per_instant_sum() {
 fn lighttree_static_trees_have_no_time_tables() {
     let lights = random_lights(200, 3, false);
     let trees = LightTrees::build(&lights, &opts(BuildMethod::Agglomerative, 0));
-    // The nodes with their first leaf's position (a u32 each) and the leaves' lights (u32)
-    // and running sums (f64, one more than the leaves), nothing more.
-    let untimed = |t: &LightTree| {
-        let leaves = t.root().map_or(0, |r| r.count as usize);
-        t.nodes.len() * (std::mem::size_of::<LightNode>() + 4)
-            + leaves * 12
-            + if leaves > 0 { 8 } else { 0 }
-    };
     for t in trees.iter() {
-        assert_eq!(t.bytes(), untimed(t));
+        assert_eq!(t.time_bytes(), 0);
     }
     // Timed trees: at most one entry per timed light and level (plus the node slots).
     let timed = random_timed_lights(200, 3, 16);
     let trees = LightTrees::build(&timed, &opts(BuildMethod::Agglomerative, 0));
     for t in trees.iter() {
-        let extra = t.bytes() - untimed(t);
+        let extra = t.time_bytes();
         let timed_count = common::times(&timed, t.kind)
             .iter()
             .filter(|&&x| x != crate::lights::ALWAYS)

@@ -63,6 +63,15 @@ pub fn load(
     scene::load(path, &opts, &diag).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// `spp` samples per pixel, this seed, every core.
+fn all_cores(spp: u32, seed: u64) -> RenderOptions {
+    RenderOptions {
+        spp,
+        seed,
+        threads: 0,
+    }
+}
+
 /// Renders the scene's window with `integrator` (all cores), panicking on error.
 pub fn render_with(
     scene: &Scene,
@@ -70,11 +79,7 @@ pub fn render_with(
     spp: u32,
     seed: u64,
 ) -> RenderOutput {
-    let opts = RenderOptions {
-        spp,
-        seed,
-        threads: 0,
-    };
+    let opts = all_cores(spp, seed);
     render::render(
         scene,
         integrator,
@@ -83,6 +88,19 @@ pub fn render_with(
         &AtomicBool::new(false),
     )
     .unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Renders the scene's window with multidimensional lightcuts (all cores; one cut per pixel),
+/// panicking on error.
+pub fn render_mdlc_with(
+    scene: &Scene,
+    mdlc: &lightcuts::integrators::Mdlc,
+    spp: u32,
+    seed: u64,
+) -> RenderOutput {
+    let opts = all_cores(spp, seed);
+    render::render_pixels(scene, mdlc, &opts, &|_, _| {}, &AtomicBool::new(false))
+        .unwrap_or_else(|e| panic!("{e}"))
 }
 
 pub fn render_brute(scene: &Scene, spp: u32, area_samples: usize, threads: usize) -> Image {

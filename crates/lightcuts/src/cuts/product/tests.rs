@@ -397,9 +397,9 @@ fn a_pixels_cut_may_hold_max_cut_pairs_per_gather_point() {
         with_pixel_cut_opts(&scene, px, &opts, |c, res, _| {
             let n = c.gt.points.len().min(MAX_CUT_GATHER_POINTS);
             let budget = if res.value.luminance() > 0.0 {
-                4 * n
+                opts.max_cut * n
             } else {
-                4
+                opts.max_cut
             };
             // A split replaces one pair by up to two: one over the budget at most.
             assert!(
