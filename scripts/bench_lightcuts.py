@@ -32,7 +32,8 @@ def bench(lc, name, scene, size, crop, common, tmp, max_error, tree):
     full = render(lc, scene, f"{tmp}/{name}-lc.exr", f"{tmp}/{name}-lc.json", common + lcopts)
     cx, cy, cw, ch = crop
     cropopt = ["--crop", f"{cx},{cy},{cw},{ch}"]
-    bf = render(lc, scene, f"{tmp}/{name}-bf-crop.exr", f"{tmp}/{name}-bf-crop.json", common + cropopt)
+    bf = render(lc, scene, f"{tmp}/{name}-bf-crop.exr", f"{tmp}/{name}-bf-crop.json",
+                common + cropopt + ["--integrator", "brute"])
     lcc = render(lc, scene, f"{tmp}/{name}-lc-crop.exr", f"{tmp}/{name}-lc-crop.json", common + cropopt + lcopts)
     err = compare(lc, f"{tmp}/{name}-lc-crop.exr", f"{tmp}/{name}-bf-crop.exr")
     scale = (w * h) / (cw * ch)

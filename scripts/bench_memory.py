@@ -66,7 +66,7 @@ def main():
             scene = os.path.join(tmp, f"mesh{n}.xml")
             with open(scene, "w") as f:
                 f.write(SCENE.format(ply=ply))
-            j = render(a.lightcuts, scene, tmp, [])
+            j = render(a.lightcuts, scene, tmp, ["--integrator", "brute"])
             rows.append({"what": f"{tris} triangles", "peak_rss_mb": j["peak_rss_bytes"] / 2**20,
                          "triangles": j["triangles"], "scene_file_mb": os.path.getsize(ply) / 2**20})
     for r in rows:

@@ -17,7 +17,7 @@ for p in 5000 50000 500000; do
     "$L" render "$root/scenes/cornell-box/scene.xml" -o "$t/lc.exr" "${common[@]}" --vpls "$p" \
         --integrator lightcuts --stats "$t/lc.json"
     "$L" render "$root/scenes/cornell-box/scene.xml" -o "$t/bf.exr" "${common[@]}" --vpls "$p" \
-        --stats "$t/bf.json"
+        --integrator brute --stats "$t/bf.json"
     "$L" compare "$t/lc.exr" "$t/bf.exr" --json > "$t/c.json"
     python3 - "$p" "$t" <<'PY'
 import json, sys

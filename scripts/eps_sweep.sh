@@ -11,7 +11,7 @@ T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 H=$((RES * 3 / 4))
 "$L" generate room --lights "$N" --res "$RES" -o "$T/room.xml" >/dev/null
 common=(--spp 1 --width "$RES" --height "$H" --quiet)
-"$L" render "$T/room.xml" -o "$T/bf.exr" "${common[@]}" --stats "$T/bf.json" 2>/dev/null
+"$L" render "$T/room.xml" -o "$T/bf.exr" "${common[@]}" --integrator brute --stats "$T/bf.json" 2>/dev/null
 echo "lights $N, ${RES}x$H, 1 spp, load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "max_error | lightcuts CPU s | brute CPU s | speedup | avg cut | max-cut share | mean rel err | p99 | pixels > 2% | bias"
 for item in $EPS; do

@@ -11,7 +11,7 @@ tmp="$(mktemp -d)"
 mkdir -p "$out"
 cargo build --release -p lightcuts-cli --manifest-path "$root/Cargo.toml"
 "$L" generate room --lights 10000 --res 64 -o "$tmp/room10k.xml"
-"$L" render "$tmp/room10k.xml" -o "$out/room10k-brute-64spp.exr" --spp 64 --seed 100 --quiet
+"$L" render "$tmp/room10k.xml" -o "$out/room10k-brute-64spp.exr" --integrator brute --spp 64 --seed 100 --quiet
 for spp in 4 16; do
   "$L" render "$tmp/room10k.xml" -o "$tmp/lc$spp.exr" --integrator lightcuts --spp $spp --seed 1 \
       --stats "$tmp/lc$spp.json" --quiet

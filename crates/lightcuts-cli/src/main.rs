@@ -147,7 +147,9 @@ struct RenderArgs {
     /// Output image (.exr: RGB plus AOV channels; .png: sRGB).
     #[arg(short, long)]
     output: PathBuf,
-    #[arg(long, value_enum, default_value = "brute")]
+    /// How each pixel is shaded: lightcuts unless asked otherwise, since brute force costs a
+    /// shadow ray per light per sample (Bitterli's Cornell box: 200k lights with its VPLs).
+    #[arg(long, value_enum, default_value = "lightcuts")]
     integrator: IntegratorKind,
     /// Eye samples per pixel (default: the scene's sampler sample_count).
     #[arg(long)]

@@ -206,6 +206,18 @@ fn render_with_stats(scene: &Path, out: &Path, stats: &Path, extra: &[&str]) -> 
     serde_json::from_str(&std::fs::read_to_string(stats).unwrap()).unwrap()
 }
 
+/// `lightcuts compare TEST REF --json`, which must succeed; its statistics.
+fn compare_json(test: &Path, reference: &Path) -> serde_json::Value {
+    let o = lightcuts(&[
+        "compare",
+        test.to_str().unwrap(),
+        reference.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
 #[test]
 fn render_writes_exr_png_and_stats_and_compare_reads_them() {
     let d = tmpdir("render");
@@ -226,15 +238,56 @@ fn render_writes_exr_png_and_stats_and_compare_reads_them() {
     assert_eq!(j["point_lights"]["omni"], 1);
     assert!(j["shadow_rays"].as_u64().unwrap() > 0);
     assert!(j["cpu_seconds"].as_f64().is_some() && j["wall_seconds"].as_f64().is_some());
-    let o = lightcuts(&[
-        "compare",
-        exr.to_str().unwrap(),
-        exr.to_str().unwrap(),
-        "--json",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let c: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert_eq!(c["rel_rmse"], 0.0);
+    assert_eq!(compare_json(&exr, &exr)["rel_rmse"], 0.0);
+}
+
+/// Without `--integrator` a render uses lightcuts (a Mitsuba user's `render scene.xml` must
+/// not turn into a shadow ray per light per sample); `--integrator brute` still gives the
+/// exact sum. A grid of 1024 point lights in front of a wall (1025 with the helper's):
+/// lightcuts casts fewer rays than brute force's 1025 per sample, and agrees with it.
+#[test]
+fn default_integrator_is_lightcuts() {
+    let d = tmpdir("default-integrator");
+    let mut lights = String::new();
+    for i in 0..1024 {
+        let (x, y) = ((i % 32) as f32 * 0.1 - 1.55, (i / 32) as f32 * 0.1 - 1.55);
+        lights += &format!(
+            r#"<emitter type="point"><point name="position" x="{x}" y="{y}" z="2"/><rgb name="intensity" value="0.02"/></emitter>"#
+        );
+    }
+    let p = write(
+        &d,
+        "scene.xml",
+        &scene(&format!(
+            r#"<shape type="rectangle"><transform name="to_world"><scale value="4"/></transform><bsdf type="diffuse"/></shape>{lights}"#
+        )),
+    );
+    let run = |name: &str, extra: &[&str]| {
+        let (out, stats) = (
+            d.join(format!("{name}.exr")),
+            d.join(format!("{name}.json")),
+        );
+        let j = render_with_stats(&p, &out, &stats, extra);
+        (out, j)
+    };
+    let direct = ["--spp", "1", "--max-depth", "2"];
+    let (default_out, default) = run("default", &direct);
+    let (brute_out, brute) = run("brute", &[&direct[..], &["--integrator", "brute"]].concat());
+    assert_eq!(default["integrator"], "lightcuts", "{default}");
+    assert_eq!(brute["integrator"], "brute", "{brute}");
+    let rays = |j: &serde_json::Value| j["shadow_rays"].as_u64().unwrap();
+    assert_eq!(brute["point_lights"]["omni"], 1025);
+    assert_eq!(rays(&brute), 1025 * brute["samples"].as_u64().unwrap());
+    assert!(
+        rays(&default) < rays(&brute) / 2,
+        "{} vs {}",
+        rays(&default),
+        rays(&brute)
+    );
+    let err = compare_json(&default_out, &brute_out)["mean_rel_error"]
+        .as_f64()
+        .unwrap();
+    assert!(err > 0.0 && err < 0.02, "mean relative error {err}");
 }
 
 /// `--integrator mdlc` and `mdlc-brute` render per pixel from the same gather points: the
@@ -267,13 +320,7 @@ fn mdlc_renders_with_gather_stats_and_matches_its_exact_pairs() {
         assert!(m["avg_cut_size"].as_f64().unwrap() > 0.0, "{m}");
         images.push(out);
     }
-    let o = lightcuts(&[
-        "compare",
-        images[0].to_str().unwrap(),
-        images[1].to_str().unwrap(),
-        "--json",
-    ]);
-    let c: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let c = compare_json(&images[0], &images[1]);
     assert!(c["mean_rel_error"].as_f64().unwrap() < 0.01, "{c}");
 }
 
@@ -348,6 +395,9 @@ fn sigint_writes_a_partial_file_and_leaves_the_output_alone() {
             "1",
             "--threads",
             "1",
+            // Brute force: slow enough (20000 rays per pixel) to be interrupted mid-render.
+            "--integrator",
+            "brute",
         ])
         .stderr(std::process::Stdio::piped())
         .spawn()
