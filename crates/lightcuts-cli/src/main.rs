@@ -144,9 +144,10 @@ struct SceneArgs {
 struct RenderArgs {
     #[command(flatten)]
     scene: SceneArgs,
-    /// Output image (.exr: RGB plus AOV channels; .png: sRGB).
+    /// Output image (.exr: RGB plus AOV channels; .png: sRGB). Default, as Mitsuba's: the
+    /// scene's file name with .exr, next to it.
     #[arg(short, long)]
-    output: PathBuf,
+    output: Option<PathBuf>,
     /// How each pixel is shaded: lightcuts unless asked otherwise, since brute force costs a
     /// shadow ray per light per sample (Bitterli's Cornell box: 200k lights with its VPLs).
     #[arg(long, value_enum, default_value = "lightcuts")]
@@ -309,8 +310,12 @@ fn light_options(a: &SceneArgs, seed: u64, scene: &Scene) -> LightOptions {
     }
 }
 
-fn cmd_render(a: RenderArgs) -> Result<()> {
-    check_output_extension(&a.output)?;
+fn cmd_render(mut a: RenderArgs) -> Result<()> {
+    let output = a
+        .output
+        .take()
+        .unwrap_or_else(|| a.scene.scene.with_extension("exr"));
+    check_output_extension(&output)?;
     // From the start, so that a signal during loading also ends in a partial file.
     interrupt::install();
     let load_start = std::time::Instant::now();
@@ -432,15 +437,15 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
     bar.finish_and_clear();
     if interrupt::requested() {
         // Never over the requested output: finished tiles go to OUT.partial.EXT.
-        let partial = partial_path(&a.output);
+        let partial = partial_path(&output);
         film::write_image(&partial, &out.image, a.exposure)?;
         return Err(Error::Other(format!(
             "interrupted: the finished tiles were written to {} ({} left untouched)",
             partial.display(),
-            a.output.display()
+            output.display()
         )));
     }
-    film::write_image(&a.output, &out.image, a.exposure)?;
+    film::write_image(&output, &out.image, a.exposure)?;
     if let Some(path) = &a.cut_image {
         let cuts = out.image.channel("cut_size").unwrap_or(&[]);
         let max = cuts.iter().fold(1.0f32, |m, &c| m.max(c));
@@ -449,7 +454,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
     let s = &out.stats;
     eprintln!(
         "{}: {}×{} px, {} spp, {} point lights, {:.2} s wall, {:.2} s CPU, {} shadow rays",
-        a.output.display(),
+        output.display(),
         out.image.width,
         out.image.height,
         opts.spp,
@@ -461,7 +466,7 @@ fn cmd_render(a: RenderArgs) -> Result<()> {
     if let Some(path) = &a.stats {
         let j = json!({
             "scene": scene.source,
-            "output": a.output,
+            "output": output,
             "integrator": integrator_name,
             "width": out.image.width,
             "height": out.image.height,

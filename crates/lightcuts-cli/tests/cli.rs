@@ -290,6 +290,23 @@ fn default_integrator_is_lightcuts() {
     assert!(err > 0.0 && err < 0.02, "mean relative error {err}");
 }
 
+/// Without `-o` the image goes where `mitsuba` puts it: the scene's name with .exr, next to
+/// the scene (not the working directory).
+#[test]
+fn output_defaults_to_the_scene_name_next_to_it() {
+    let d = tmpdir("default-output");
+    let p = write(
+        &d,
+        "wall.xml",
+        &scene(r#"<shape type="rectangle"><bsdf type="diffuse"/></shape>"#),
+    );
+    let o = lightcuts(&["render", p.to_str().unwrap(), "--spp", "1", "--quiet"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let exr = d.join("wall.exr");
+    assert!(exr.exists(), "no {}", exr.display());
+    assert_eq!(compare_json(&exr, &exr)["rel_rmse"], 0.0);
+}
+
 /// `--integrator mdlc` and `mdlc-brute` render per pixel from the same gather points: the
 /// stats carry the gather points, pairs and cut sizes, and the two images agree.
 #[test]
