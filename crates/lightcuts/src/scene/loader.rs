@@ -5,6 +5,7 @@
 use std::collections::HashMap;
 use std::path::Path;
 
+use super::integrator;
 use super::motion::{self, Pending};
 use super::{FilmSpec, IntegratorSpec, Scene, ShapeInfo};
 use crate::accel::Accel;
@@ -149,24 +150,7 @@ fn build<'a>(
                     sensor = Some(p);
                 }
             }
-            "integrator" => {
-                b.consumed.push(p);
-                integrator = IntegratorSpec {
-                    kind: p.kind.clone(),
-                    max_depth: p.int("max_depth", -1)?,
-                };
-                // Parameters of Mitsuba's own integrators that do not change what we compute.
-                for known in [
-                    "rr_depth",
-                    "hide_emitters",
-                    "samples_per_pass",
-                    "timeout",
-                    "emitter_samples",
-                    "bsdf_samples",
-                ] {
-                    p.prop(known);
-                }
-            }
+            "integrator" => integrator = integrator::spec(p, &mut b.consumed, diag)?,
             t if REFERENCED_ONLY.contains(&t) => {}
             t if NOT_YET.contains(&t) => diag.warn_at(
                 &p.loc,

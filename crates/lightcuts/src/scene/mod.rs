@@ -2,6 +2,7 @@
 //! emitters, the camera, film settings and the ray-casting structure. Built from a parsed
 //! description by [`load`] (see `loader.rs`).
 
+mod integrator;
 mod loader;
 pub mod motion;
 
