@@ -104,8 +104,12 @@ mod tests {
 
     /// The scene with integrator element `integrator`: its max_depth and the warnings.
     fn max_depth(integrator: &str) -> (i64, Vec<String>) {
+        max_depth_in("3.0.0", integrator)
+    }
+
+    fn max_depth_in(version: &str, integrator: &str) -> (i64, Vec<String>) {
         let xml = format!(
-            r#"<scene version="3.0.0">{integrator}
+            r#"<scene version="{version}">{integrator}
             <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="4"/>
             <integer name="height" value="4"/></film></sensor></scene>"#
         );
@@ -143,16 +147,7 @@ mod tests {
     /// Mitsuba 0.6's camelCase parameters reach the same place.
     #[test]
     fn mitsuba_06_vpl_and_max_depth() {
-        let old = |body: &str| {
-            let xml = format!(
-                r#"<scene version="0.6.0">{body}
-                <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="4"/>
-                <integer name="height" value="4"/></film></sensor></scene>"#
-            );
-            let diag = Diagnostics::default();
-            let s = load_str(&xml, Path::new("."), &LoadOptions::default(), &diag).unwrap();
-            s.integrator.max_depth
-        };
+        let old = |body: &str| max_depth_in("0.6.0", body).0;
         assert_eq!(old(r#"<integrator type="vpl"/>"#), 5);
         assert_eq!(
             old(r#"<integrator type="path"><integer name="maxDepth" value="4"/></integrator>"#),
