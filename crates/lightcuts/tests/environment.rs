@@ -75,16 +75,7 @@ fn check_with(scene: &Scene, reference: &str, spp: u32, mdlc: bool) -> film::Com
     eprintln!("{}: {s:?}", scene.source.display());
     // 3%: the acceptance bound; Mitsuba's reference keeps ~1.2% noise, our 32 spp eye
     // samples add aliasing noise on checker edges and mirror reflections.
-    assert!(
-        s.mean_rel_error <= 0.03,
-        "mean relative error {}",
-        s.mean_rel_error
-    );
-    assert!(
-        s.brightness_bias.abs() <= 0.015,
-        "brightness bias {}",
-        s.brightness_bias
-    );
+    common::assert_close(&s, 0.03, 0.015, &scene.source.display().to_string());
     s
 }
 

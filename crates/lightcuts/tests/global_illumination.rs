@@ -148,16 +148,7 @@ fn bundled_cornell_box_full_gi_matches_mitsuba() {
 
 /// The bound for full global illumination against Mitsuba: 5% mean relative error.
 fn assert_within_gi_tolerance(s: &lightcuts::film::CompareStats) {
-    assert!(
-        s.mean_rel_error <= 0.05,
-        "mean relative error {} > 5%",
-        s.mean_rel_error
-    );
-    assert!(
-        s.brightness_bias.abs() <= 0.02,
-        "brightness bias {}",
-        s.brightness_bias
-    );
+    common::assert_close(s, 0.05, 0.02, "full GI");
 }
 
 #[test]

@@ -32,14 +32,5 @@ fn bundled_cornell_box_matches_mitsuba_direct_light() {
         16,
         1024,
     );
-    assert!(
-        s.mean_rel_error <= 0.02,
-        "mean relative error {} > 2%",
-        s.mean_rel_error
-    );
-    assert!(
-        s.brightness_bias.abs() <= 0.01,
-        "brightness bias {} beyond 1%",
-        s.brightness_bias
-    );
+    common::assert_close(&s, 0.02, 0.01, "scenes/cornell-box");
 }

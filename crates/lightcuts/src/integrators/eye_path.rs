@@ -119,6 +119,12 @@ fn escaped(scene: &Scene, dir: Vec3) -> Rgb {
 
 /// Follows an eye ray (unit direction) to its first non-specular surface.
 ///
+/// Path length counts as in Mitsuba's `path`: the camera ray's hit is vertex 1, each delta
+/// bounce adds one, and with the scene's `max_depth` D ≥ 0 emission is seen at vertices up to D
+/// and a vertex shades (its lights add a segment) only below D. So at D = 2 (direct light) a
+/// glass sphere shows what its surface reflects or refracts straight from an emitter, not the
+/// lit room behind it. Null surfaces and mask pass-throughs are not vertices.
+///
 /// `time` is the sample's time instant: the geometry it sees and the instant its shading point
 /// carries. The ray starts in the camera's medium; crossing medium transitions (through `null`
 /// or refracting surfaces) switches it.
@@ -132,14 +138,27 @@ pub fn trace_eye(
     let mut out = EyeVertex::default();
     let mut weight = Rgb::ONE;
     let mut medium = scene.media.camera;
+    // Vertices a path may have (−1: unbounded); `vertex` is the index of the next hit.
+    let limit = usize::try_from(scene.integrator.max_depth).unwrap_or(usize::MAX);
+    let mut vertex = 1usize;
     // Where the current segment really starts (the surface point, not the offset origin).
     let mut from = ray.o;
     for _ in 0..MAX_SPECULAR_CHAIN {
+        if vertex > limit {
+            break;
+        }
         let hit = surface(scene, &ray, t_max, time);
+        // Volume points on this segment are vertex `vertex` too: they shade below the limit.
+        let mut scratch = Vec::new();
+        let volume = if vertex < limit {
+            &mut out.volume
+        } else {
+            &mut scratch
+        };
         if medium.is_some() {
             let seg = hit.as_ref().map_or(t_max, |s| (s.p - from).length());
             let r = Ray::new(from, ray.d);
-            weight = volume_points(scene, medium, &r, seg, weight, time, rng, &mut out.volume);
+            weight = volume_points(scene, medium, &r, seg, weight, time, rng, volume);
             if weight.is_black() {
                 break;
             }
@@ -184,7 +203,12 @@ pub fn trace_eye(
             ray = Ray::new(offset_origin(s.p, s.ng, d), d);
             from = s.p;
             t_max = f32::INFINITY;
+            vertex += 1;
             continue;
+        }
+        if vertex >= limit {
+            // Its lights would make the path one segment too long.
+            break;
         }
         let sp = ShadingPoint {
             p: s.p,

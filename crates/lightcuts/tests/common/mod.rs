@@ -63,6 +63,21 @@ pub fn load(
     scene::load(path, &opts, &diag).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// Panics unless an image's mean relative error is at most `mean` and its brightness bias
+/// within ±`bias` of the reference (`what` names it in the message).
+pub fn assert_close(s: &lightcuts::film::CompareStats, mean: f64, bias: f64, what: &str) {
+    assert!(
+        s.mean_rel_error <= mean,
+        "{what}: mean relative error {} > {mean}",
+        s.mean_rel_error
+    );
+    assert!(
+        s.brightness_bias.abs() <= bias,
+        "{what}: brightness bias {} beyond ±{bias}",
+        s.brightness_bias
+    );
+}
+
 /// `spp` samples per pixel, this seed, every core.
 fn all_cores(spp: u32, seed: u64) -> RenderOptions {
     RenderOptions {
