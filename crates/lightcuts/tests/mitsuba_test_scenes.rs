@@ -69,9 +69,11 @@ fn bsdf_spheres_match_mitsubas_references() {
     }
 }
 
-/// `moment` around `direct`: direct light only.
+/// `moment` around `direct`: direct light only. The spot projects a de Bruijn pattern
+/// (`texture`) onto a wall; ignoring it gave 73% mean error and +128% brightness.
 #[test]
 fn direct_scenes_match_mitsubas_references() {
+    assert_matches("spot_light/test_spot_direct.xml", "test_spot", 64);
     assert_matches(
         "floating_sphere/test_directional_direct.xml",
         "test_directional",

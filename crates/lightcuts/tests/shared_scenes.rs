@@ -26,7 +26,7 @@ const SUPPORTED: &[(&str, &[&str])] = &[
     ("mitsuba3-test-scenes-with-refs/tests/scenes/floating_sphere/test_directional_direct.xml", &[]),
     ("mitsuba3-test-scenes-with-refs/tests/scenes/infinite_mirrors/scene_path.xml", &[]),
     ("mitsuba3-test-scenes-with-refs/tests/scenes/projector/test_projector_constant_direct.xml", &["projector"]),
-    ("mitsuba3-test-scenes-with-refs/tests/scenes/spot_light/test_spot_direct.xml", &["texture"]),
+    ("mitsuba3-test-scenes-with-refs/tests/scenes/spot_light/test_spot_direct.xml", &[]),
     ("mitsuba3-test-scenes-with-refs/tests/scenes/texture_interp/test_texture_interp_direct.xml", &[]),
     ("mitsuba3-test-scenes-with-refs/tests/scenes/various_emitters/test_various_emitters_ptracer.xml", &["projector"]),
 ];

@@ -52,7 +52,13 @@ pub(crate) fn light_unshadowed(
     index: u32,
 ) -> Option<(Rgb, (Ray, f32), f32)> {
     let (geom, pos, ratio) = light_geometry(lights, kind, index, sp.p)?;
-    let (mg, ray) = unshadowed(scene, sp, Some(geom), pos)?;
+    let (mut mg, ray) = unshadowed(scene, sp, Some(geom), pos)?;
+    if kind == LightType::Omni && !lights.omni_texture.is_empty() {
+        mg *= lights.omni_tint(index as usize, sp.p);
+        if mg.is_black() {
+            return None;
+        }
+    }
     Some((mg, ray, ratio))
 }
 

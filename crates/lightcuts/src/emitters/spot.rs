@@ -1,15 +1,19 @@
 use crate::color::Rgb;
 use crate::error::{Diagnostics, Result};
+use crate::math::Vec2;
 use crate::math::{Transform, Vec3};
 use crate::scene_description::Plugin;
+use crate::textures::{self, Texture};
 
 /// Mitsuba `spot`: a point light shining along local +z with a smooth angular falloff.
-/// Intensity (W/sr) is the value on the axis.
+/// Intensity (W/sr) is the value on the axis, times `texture` where there is one: an image
+/// projected over the cone ([`SpotEmitter::texture_uv`]).
 #[derive(Clone, Debug)]
 pub struct SpotEmitter {
     pub to_world: Transform,
     pub intensity: Rgb,
     pub profile: SpotProfile,
+    pub texture: Option<Texture>,
 }
 
 /// Mitsuba's falloff: 1 inside `beam_width`, falling linearly *in angle* to 0 at `cutoff_angle`.
@@ -67,16 +71,16 @@ impl SpotEmitter {
                 "beam_width ({beam}) exceeds cutoff_angle ({cutoff})"
             )));
         }
-        if p.has("texture") {
-            diag.warn_at(
-                &p.loc,
-                format!("{}: spot `texture` is not supported, ignored", p.describe()),
-            )?;
-        }
+        let texture = if p.has("texture") {
+            Some(textures::color_param(p, "texture", Rgb::ONE, diag)?)
+        } else {
+            None
+        };
         Ok(SpotEmitter {
             to_world,
             intensity,
             profile: SpotProfile::new(cutoff, beam),
+            texture,
         })
     }
 
@@ -86,6 +90,14 @@ impl SpotEmitter {
 
     pub fn axis(&self) -> Vec3 {
         self.to_world.vector(Vec3::Z).normalize_or_zero()
+    }
+
+    /// Where the texture is read for light leaving along `local` (a direction in the spot's
+    /// own frame, +z the axis): as Mitsuba's spot, the cone's tangent plane z = 1 scaled so
+    /// that the cutoff circle touches the edges of the unit square.
+    pub fn texture_uv(&self, local: Vec3) -> Vec2 {
+        let f = self.profile.cutoff.tan() * local.z;
+        Vec2::new(0.5 + 0.5 * local.x / f, 0.5 + 0.5 * local.y / f)
     }
 }
 

@@ -114,8 +114,16 @@ impl Integrator for Brute<'_> {
         let mut sum = Rgb::ZERO;
         // Only the lights that exist at the sample's instant (all of them without motion).
         let (ls, times, t) = (self.lights, &self.lights.times, sp.time);
-        for l in present(&ls.omni, &times.omni, t) {
-            sum += response(scene, sp, l.geometry(sp.p), Some(l.position), stats) * l.intensity;
+        for (i, l) in ls.omni.iter().enumerate() {
+            if !LightTimes::present(&times.omni, i, t) {
+                continue;
+            }
+            let tint = ls.omni_tint(i, sp.p);
+            if tint.is_black() {
+                continue;
+            }
+            sum += response(scene, sp, l.geometry(sp.p), Some(l.position), stats)
+                * (l.intensity * tint);
         }
         for l in present(&ls.oriented, &times.oriented, t) {
             sum += response(scene, sp, l.geometry(sp.p), Some(l.position), stats) * l.intensity;

@@ -158,11 +158,21 @@ fn convert<'s>(
             intensity: p.intensity,
             spot: None,
         }),
-        Emitter::Spot(s) => lights.omni.push(OmniLight {
-            position: s.position(),
-            intensity: s.intensity,
-            spot: Some((s.axis(), s.profile)),
-        }),
+        Emitter::Spot(s) => {
+            let mut intensity = s.intensity;
+            if let Some((texture, max)) = super::SpotTexture::of(s) {
+                intensity *= max;
+                let at = lights.omni.len();
+                lights.omni_texture.resize(at, super::NO_TEXTURE);
+                lights.omni_texture.push(lights.spot_textures.len() as u32);
+                lights.spot_textures.push(texture);
+            }
+            lights.omni.push(OmniLight {
+                position: s.position(),
+                intensity,
+                spot: Some((s.axis(), s.profile)),
+            });
+        }
         Emitter::Directional(d) => lights.directional.push(DirectionalLight {
             direction: d.direction,
             intensity: d.irradiance,

@@ -165,7 +165,8 @@ impl EmissionSampler for PointSource<'_> {
 }
 
 /// A spot light: directions uniform in its cutoff cone (solid angle Ω = 2π(1 − cos θ_c)),
-/// flux = I · falloff · Ω; `power` is the bound I · Ω, which is only used to choose.
+/// flux = I · texture · falloff · Ω; `power` is the bound I · max texture · Ω, which is only
+/// used to choose.
 struct SpotSource<'a>(&'a SpotEmitter);
 
 impl SpotSource<'_> {
@@ -176,7 +177,8 @@ impl SpotSource<'_> {
 
 impl EmissionSampler for SpotSource<'_> {
     fn power(&self) -> Rgb {
-        self.0.intensity * self.solid_angle()
+        let max = self.0.texture.as_ref().map_or(Rgb::ONE, |t| t.max());
+        self.0.intensity * max * self.solid_angle()
     }
     fn sample(&self, _u_pos: Vec2, u_dir: Vec2) -> Option<EmissionRay> {
         let cos = 1.0 - u_dir.x * (1.0 - self.0.profile.cos_cutoff);
@@ -188,10 +190,13 @@ impl EmissionSampler for SpotSource<'_> {
         if !(falloff > 0.0) {
             return None;
         }
+        let dir = Frame::from_normal(axis).to_world(local).try_normalize()?;
         Some(EmissionRay {
             origin: self.0.position(),
-            dir: Frame::from_normal(axis).to_world(local).try_normalize()?,
-            flux: self.0.intensity * (falloff * self.solid_angle()),
+            dir,
+            flux: self.0.intensity
+                * super::SpotTexture::value(self.0, dir)
+                * (falloff * self.solid_angle()),
         })
     }
 }

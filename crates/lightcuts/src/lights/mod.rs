@@ -8,13 +8,18 @@ mod conversion;
 pub mod emission;
 mod environment;
 mod point_light;
+mod spot_texture;
 mod volume_light;
 pub mod vpl;
+
+use crate::color::Rgb;
+use crate::math::Vec3;
 
 pub use conversion::{from_scene, LightOptions, DEFAULT_VPL_MIN_DISTANCE};
 pub use point_light::{
     clamped_geometry, DirectionalLight, Geometry, Incident, OmniLight, OrientedLight,
 };
+pub use spot_texture::{SpotTexture, NO_TEXTURE};
 pub use volume_light::{total_power as volume_power, VolumeLight};
 
 /// All point lights of a scene, one list per type (each type gets its own light tree).
@@ -34,6 +39,10 @@ pub struct PointLights {
     pub origins: Origins,
     /// The instant each light exists at, for scenes with motion (empty lists otherwise).
     pub times: LightTimes,
+    /// Textured spots: each omni light's index into `spot_textures` ([`NO_TEXTURE`] for the
+    /// others; lights past the end of the list have none), a side array as `times` is.
+    pub omni_texture: Vec<u32>,
+    pub spot_textures: Vec<SpotTexture>,
 }
 
 /// [`LightTimes`] entry of a light present at every instant (of a static emitter).
@@ -90,6 +99,17 @@ pub struct Origins {
 }
 
 impl PointLights {
+    /// The factor in [0, 1] a textured spot's light (omni light `i`) has towards `x`: its
+    /// texture over the texture's maximum, which its intensity carries. 1 for the others.
+    #[inline]
+    pub fn omni_tint(&self, i: usize, x: Vec3) -> Rgb {
+        match self.omni_texture.get(i) {
+            Some(&t) if t != NO_TEXTURE => {
+                self.spot_textures[t as usize].tint((x - self.omni[i].position).normalize_or_zero())
+            }
+            _ => Rgb::ONE,
+        }
+    }
     /// How many lights are present at each instant (index = instant; one entry without
     /// motion): the lights a receiver at that instant pairs with.
     pub fn present_per_instant(&self) -> Vec<u64> {
