@@ -576,6 +576,7 @@ fn cmd_info(a: InfoArgs) -> Result<()> {
             lightcuts::emitters::Emitter::Area(_) => "area",
             lightcuts::emitters::Emitter::Point(_) => "point",
             lightcuts::emitters::Emitter::Spot(_) => "spot",
+            lightcuts::emitters::Emitter::Projector(_) => "projector",
             lightcuts::emitters::Emitter::Directional(_) => "directional",
             lightcuts::emitters::Emitter::SunSky(_) => "sunsky",
             lightcuts::emitters::Emitter::Environment(_) => "environment",

@@ -70,10 +70,22 @@ fn bsdf_spheres_match_mitsubas_references() {
 }
 
 /// `moment` around `direct`: direct light only. The spot projects a de Bruijn pattern
-/// (`texture`) onto a wall; ignoring it gave 73% mean error and +128% brightness.
+/// (`texture`) onto a wall; ignoring it gave 73% mean error and +128% brightness. Projectors
+/// were skipped (black images).
 #[test]
 fn direct_scenes_match_mitsubas_references() {
     assert_matches("spot_light/test_spot_direct.xml", "test_spot", 64);
+    // A projector (fov 165°) casting a constant image and a picture onto a plane.
+    assert_matches(
+        "projector/test_projector_constant_direct.xml",
+        "test_projector_constant",
+        64,
+    );
+    assert_matches(
+        "projector/test_projector_textured_direct.xml",
+        "test_projector_textured",
+        64,
+    );
     assert_matches(
         "floating_sphere/test_directional_direct.xml",
         "test_directional",

@@ -25,10 +25,10 @@ const SUPPORTED: &[(&str, &[&str])] = &[
     ("mitsuba3-test-scenes-with-refs/tests/scenes/bsdf_spheres/test_textured_diffuse_path.xml", &[]),
     ("mitsuba3-test-scenes-with-refs/tests/scenes/floating_sphere/test_directional_direct.xml", &[]),
     ("mitsuba3-test-scenes-with-refs/tests/scenes/infinite_mirrors/scene_path.xml", &[]),
-    ("mitsuba3-test-scenes-with-refs/tests/scenes/projector/test_projector_constant_direct.xml", &["projector"]),
+    ("mitsuba3-test-scenes-with-refs/tests/scenes/projector/test_projector_constant_direct.xml", &[]),
     ("mitsuba3-test-scenes-with-refs/tests/scenes/spot_light/test_spot_direct.xml", &[]),
     ("mitsuba3-test-scenes-with-refs/tests/scenes/texture_interp/test_texture_interp_direct.xml", &[]),
-    ("mitsuba3-test-scenes-with-refs/tests/scenes/various_emitters/test_various_emitters_ptracer.xml", &["projector"]),
+    ("mitsuba3-test-scenes-with-refs/tests/scenes/various_emitters/test_various_emitters_ptracer.xml", &[]),
 ];
 
 #[test]
@@ -72,6 +72,9 @@ fn supported_shared_scenes_load_and_render() {
     }
 }
 
+/// A real scene with an unsupported part fails under --strict, naming the plugin, file and
+/// line: Mitsuba's projector test scene with its integrator switched, as Mitsuba's tests do
+/// (`-D integrator=..`), to ambient occlusion, which is not light transport.
 #[test]
 fn unsupported_parts_fail_under_strict_naming_the_plugin() {
     let Some(root) = common::shared_scenes() else {
@@ -80,13 +83,25 @@ fn unsupported_parts_fail_under_strict_naming_the_plugin() {
     let path = root.join(
         "mitsuba3-test-scenes-with-refs/tests/scenes/projector/test_projector_constant_direct.xml",
     );
-    let diag = Diagnostics::new(true);
-    let err = scene::load(&path, &LoadOptions::default(), &diag)
+    let opts = LoadOptions {
+        defines: vec![("integrator".into(), "ao".into())],
+        ..Default::default()
+    };
+    let err = scene::load(&path, &opts, &Diagnostics::new(true))
         .err()
         .expect("strict load must fail");
     let msg = err.to_string();
     assert!(
-        msg.contains("projector") && msg.contains("test_projector_constant_direct.xml:"),
+        msg.contains(r#"<integrator type="ao">"#)
+            && msg.contains("test_projector_constant_direct.xml:8:"),
         "{msg}"
+    );
+    // Without --strict the same file loads, with the warning.
+    let diag = Diagnostics::new(false);
+    scene::load(&path, &opts, &diag).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        diag.warnings().iter().any(|w| w.contains("ao")),
+        "{:?}",
+        diag.warnings()
     );
 }

@@ -8,6 +8,7 @@ mod directional;
 mod environment;
 mod envmap;
 mod point;
+mod projector;
 mod spot;
 pub mod sunsky;
 
@@ -15,6 +16,7 @@ pub use area::AreaEmitter;
 pub use directional::DirectionalEmitter;
 pub use environment::{direction_to_uv, uv_to_direction, Environment};
 pub use point::PointEmitter;
+pub use projector::ProjectorEmitter;
 pub use spot::{SpotEmitter, SpotProfile};
 pub use sunsky::SunSky;
 
@@ -26,6 +28,7 @@ pub enum Emitter {
     Area(AreaEmitter),
     Point(PointEmitter),
     Spot(SpotEmitter),
+    Projector(ProjectorEmitter),
     Directional(DirectionalEmitter),
     /// Sun (directional lights) and sky (a lat-long image for the environment light).
     SunSky(Box<SunSky>),
@@ -33,27 +36,18 @@ pub enum Emitter {
     Environment(Environment),
 }
 
-/// Emitter plugins that later stages will support; loading a scene with them warns and skips.
-const NOT_YET_SUPPORTED: &[&str] = &["projector"];
-
 /// Builds a free-standing (non-area) emitter. `Ok(None)` after a warning for kinds we skip.
 pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Option<Emitter>> {
     Ok(Some(match plugin.kind.as_str() {
         "point" => Emitter::Point(PointEmitter::from_plugin(plugin)?),
         "spot" => Emitter::Spot(SpotEmitter::from_plugin(plugin, diag)?),
+        "projector" => Emitter::Projector(ProjectorEmitter::from_plugin(plugin, diag)?),
         "directional" => Emitter::Directional(DirectionalEmitter::from_plugin(plugin)?),
         "sunsky" | "sun" | "sky" => Emitter::SunSky(Box::new(SunSky::from_plugin(plugin, diag)?)),
         "envmap" => Emitter::Environment(envmap::from_plugin(plugin, diag)?),
         "constant" => Emitter::Environment(constant::from_plugin(plugin)?),
         "area" => {
             return Err(plugin.error("an area emitter must be nested inside a <shape>"));
-        }
-        k if NOT_YET_SUPPORTED.contains(&k) => {
-            diag.warn_at(
-                &plugin.loc,
-                format!("{}: emitter not yet supported, skipped", plugin.describe()),
-            )?;
-            return Ok(None);
         }
         _ => {
             diag.warn_at(

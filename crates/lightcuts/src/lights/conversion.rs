@@ -8,6 +8,7 @@
 //! lights (`environment.rs`).
 
 use super::{DirectionalLight, LightTimes, OmniLight, OrientedLight, PointLights, ALWAYS};
+use crate::color::Rgb;
 use crate::emitters::{AreaEmitter, Emitter};
 use crate::math::sampling::{radical_inverse_2, Rng};
 use crate::scene::Scene;
@@ -75,7 +76,7 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
         let (omni, dirs) = (lights.omni.len() - omni, lights.directional.len() - dirs);
         match e0 {
             Emitter::Point(_) => o.point += omni,
-            Emitter::Spot(_) => o.spot += omni,
+            Emitter::Spot(_) | Emitter::Projector(_) => o.spot += omni,
             Emitter::Directional(_) => o.directional += dirs,
             Emitter::SunSky(_) => o.sun += dirs,
             Emitter::Environment(env) if env.is_sky => o.sky += dirs,
@@ -159,19 +160,24 @@ fn convert<'s>(
             spot: None,
         }),
         Emitter::Spot(s) => {
-            let mut intensity = s.intensity;
-            if let Some((texture, max)) = super::SpotTexture::of(s) {
-                intensity *= max;
-                let at = lights.omni.len();
-                lights.omni_texture.resize(at, super::NO_TEXTURE);
-                lights.omni_texture.push(lights.spot_textures.len() as u32);
-                lights.spot_textures.push(texture);
-            }
-            lights.omni.push(OmniLight {
+            let light = OmniLight {
                 position: s.position(),
-                intensity,
+                intensity: s.intensity,
                 spot: Some((s.axis(), s.profile)),
-            });
+            };
+            match super::SpotTexture::of(s) {
+                Some((texture, max)) => push_tinted(lights, light, max, texture),
+                None => lights.omni.push(light),
+            }
+        }
+        Emitter::Projector(p) => {
+            let (texture, max, profile) = super::SpotTexture::projector(p);
+            let light = OmniLight {
+                position: p.position(),
+                intensity: Rgb::ONE,
+                spot: Some((p.axis(), profile)),
+            };
+            push_tinted(lights, light, max, texture);
         }
         Emitter::Directional(d) => lights.directional.push(DirectionalLight {
             direction: d.direction,
@@ -189,6 +195,17 @@ fn convert<'s>(
             &mut lights.directional,
         ),
     }
+}
+
+/// Adds `light`, whose colour depends on direction, with its intensity scaled to the bound
+/// `max` and its tint ([`super::SpotTexture`]) beside it.
+fn push_tinted(lights: &mut PointLights, mut light: OmniLight, max: Rgb, tint: super::SpotTexture) {
+    light.intensity *= max;
+    let at = lights.omni.len();
+    lights.omni_texture.resize(at, super::NO_TEXTURE);
+    lights.omni_texture.push(lights.spot_textures.len() as u32);
+    lights.spot_textures.push(tint);
+    lights.omni.push(light);
 }
 
 /// Splits `total` samples ∝ power (largest remainder), at least one per emitter with power.

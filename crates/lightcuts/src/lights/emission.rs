@@ -11,7 +11,7 @@ use std::f32::consts::PI;
 
 use super::DirectionalLight;
 use crate::color::Rgb;
-use crate::emitters::{AreaEmitter, Emitter, PointEmitter, SpotEmitter};
+use crate::emitters::{AreaEmitter, Emitter, PointEmitter, ProjectorEmitter, SpotEmitter};
 use crate::math::sampling::{square_to_cosine_hemisphere, square_to_disk};
 use crate::math::{offset_origin, Bounds3, Frame, Vec2, Vec3};
 use crate::scene::Scene;
@@ -62,6 +62,7 @@ pub fn sources_at<'a>(
             }
             Emitter::Point(p) => out.push(Box::new(PointSource(p))),
             Emitter::Spot(s) => out.push(Box::new(SpotSource(s))),
+            Emitter::Projector(p) => out.push(Box::new(ProjectorSource(p))),
             Emitter::Directional(_) | Emitter::SunSky(_) | Emitter::Environment(_) => {}
         }
     }
@@ -197,6 +198,37 @@ impl EmissionSampler for SpotSource<'_> {
             flux: self.0.intensity
                 * super::SpotTexture::value(self.0, dir)
                 * (falloff * self.solid_angle()),
+        })
+    }
+}
+
+/// A projector: directions uniform in the cone around its frustum (Ω = 2π(1 − cos θ_corner)),
+/// flux = I(ω) · Ω; `power` is the bound max I · Ω.
+struct ProjectorSource<'a>(&'a ProjectorEmitter);
+
+impl ProjectorSource<'_> {
+    fn solid_angle(&self) -> f32 {
+        2.0 * PI * (1.0 - self.0.cos_corner())
+    }
+}
+
+impl EmissionSampler for ProjectorSource<'_> {
+    fn power(&self) -> Rgb {
+        self.0.max_intensity() * self.solid_angle()
+    }
+    fn sample(&self, _u_pos: Vec2, u_dir: Vec2) -> Option<EmissionRay> {
+        let cos = 1.0 - u_dir.x * (1.0 - self.0.cos_corner());
+        let sin = (1.0 - cos * cos).max(0.0).sqrt();
+        let phi = 2.0 * PI * u_dir.y;
+        let local = Vec3::new(sin * phi.cos(), sin * phi.sin(), cos);
+        let flux = self.0.intensity_towards(local) * self.solid_angle();
+        if flux.is_black() {
+            return None;
+        }
+        Some(EmissionRay {
+            origin: self.0.position(),
+            dir: self.0.to_world.vector(local).try_normalize()?,
+            flux,
         })
     }
 }

@@ -1,46 +1,76 @@
-//! Textured spot lights (Mitsuba's spot `texture`): the image projected over the cone tints
-//! each direction the light leaves in. The omni light carries the intensity times the
-//! texture's maximum, so that the tint read here lies in [0, 1] per channel and every bound
-//! built from light intensities still holds; a light alone (a leaf, brute force) gets
-//! intensity × texture exactly.
+//! Point lights whose colour depends on the direction they shine in: textured spots
+//! (Mitsuba's spot `texture`, an image projected over the cone) and projectors. The omni light
+//! carries an upper bound of the intensity over all directions, and each direction reads
+//! the actual intensity over that bound: a tint in [0, 1] per channel, so that every bound
+//! built from light intensities still holds, while a light alone (a leaf, brute force) gets
+//! exactly its intensity.
 
 use crate::color::Rgb;
-use crate::emitters::SpotEmitter;
+use crate::emitters::{ProjectorEmitter, SpotEmitter, SpotProfile};
 use crate::math::{Transform, Vec3};
-use crate::textures::Texture;
 
 /// Light [`OmniLight`](super::OmniLight)s without a texture ([`super::PointLights::omni_texture`]).
 pub const NO_TEXTURE: u32 = u32::MAX;
 
 #[derive(Clone, Debug)]
 pub struct SpotTexture {
-    /// World to the spot's own frame (+z its axis), for directions.
+    /// World to the light's own frame (+z its axis), for directions.
     to_local: Transform,
-    spot: SpotEmitter,
-    /// 1 / the texture's maximum per channel (0 where that is 0).
+    source: Source,
+    /// 1 / the bound the omni light carries, per channel (0 where that is 0).
     inv_max: Rgb,
+}
+
+#[derive(Clone, Debug)]
+enum Source {
+    Spot(SpotEmitter),
+    Projector(ProjectorEmitter),
+}
+
+fn inverse(max: Rgb) -> Rgb {
+    let inv = |m: f32| if m > 0.0 { 1.0 / m } else { 0.0 };
+    Rgb::new(inv(max.r()), inv(max.g()), inv(max.b()))
 }
 
 impl SpotTexture {
     /// The spot's texture, if it has one, and the factor its omni light's intensity carries.
     pub fn of(spot: &SpotEmitter) -> Option<(SpotTexture, Rgb)> {
         let max = spot.texture.as_ref()?.max();
-        let inv = |m: f32| if m > 0.0 { 1.0 / m } else { 0.0 };
         let t = SpotTexture {
             to_local: spot.to_world.inverse(),
-            spot: spot.clone(),
-            inv_max: Rgb::new(inv(max.r()), inv(max.g()), inv(max.b())),
+            source: Source::Spot(spot.clone()),
+            inv_max: inverse(max),
         };
         Some((t, max))
     }
 
-    /// The texture's value for light leaving towards `dir` (world), over its maximum.
+    /// A projector as an omni light: the tint, the intensity bound the light carries, and
+    /// the hard-edged cone around its frustum (the bounds' spot cone).
+    pub fn projector(p: &ProjectorEmitter) -> (SpotTexture, Rgb, SpotProfile) {
+        let max = p.max_intensity();
+        let cutoff = p.cos_corner().clamp(-1.0, 1.0).acos().to_degrees();
+        let t = SpotTexture {
+            to_local: p.to_world.inverse(),
+            source: Source::Projector(p.clone()),
+            inv_max: inverse(max),
+        };
+        (t, max, SpotProfile::new(cutoff, cutoff))
+    }
+
+    /// The intensity towards `dir` (world) over the bound the light carries.
     pub fn tint(&self, dir: Vec3) -> Rgb {
         let local = self.to_local.vector(dir);
         if !(local.z > 0.0) {
             return Rgb::ZERO;
         }
-        self.texture().eval(self.spot.texture_uv(local)) * self.inv_max
+        let own = match &self.source {
+            Source::Spot(s) => match &s.texture {
+                Some(t) => t.eval(s.texture_uv(local)),
+                None => Rgb::ONE,
+            },
+            Source::Projector(p) => p.intensity_towards(local.normalize()),
+        };
+        own * self.inv_max
     }
 
     /// The texture's own value towards `dir` (world): what a particle leaving that way
@@ -55,13 +85,6 @@ impl SpotTexture {
         }
         t.eval(spot.texture_uv(local))
     }
-
-    fn texture(&self) -> &Texture {
-        self.spot
-            .texture
-            .as_ref()
-            .expect("a SpotTexture is made from a textured spot")
-    }
 }
 
 #[cfg(test)]
@@ -69,7 +92,7 @@ mod tests {
     use super::*;
     use crate::emitters::SpotProfile;
     use crate::math::{Mat4, Vec2};
-    use crate::textures::{Checkerboard, UvTransform};
+    use crate::textures::{Checkerboard, Texture, UvTransform};
     use std::sync::Arc;
 
     /// A spot along +z, 20° cutoff, with a 2×2 checkerboard of 0.2 and 1.0: the four

@@ -204,6 +204,11 @@ pub struct Bitmap {
 }
 
 impl Bitmap {
+    /// Width and height in texels.
+    pub fn resolution(&self) -> (usize, usize) {
+        (self.image.width as usize, self.image.height as usize)
+    }
+
     pub fn new(
         path: PathBuf,
         image: Arc<Image>,

@@ -77,7 +77,7 @@ fn closed_box_power_is_the_geometric_series() {
 }
 
 #[test]
-fn area_and_spot_emitters_deliver_their_power() {
+fn area_spot_and_projector_emitters_deliver_their_power() {
     // A small area light facing +y inside the box: Φ = π L A (one-sided), A = 0.2².
     let area = r#"<shape type="rectangle">
         <transform name="to_world"><scale x="0.1" y="0.1"/><rotate x="1" angle="-90"/></transform>
@@ -102,6 +102,20 @@ fn area_and_spot_emitters_deliver_their_power() {
     assert!(
         (got / (0.5 * phi) - 1.0).abs() < 0.02,
         "{got} vs {}",
+        0.5 * phi
+    );
+    // A projector of a constant image E (scale s, fov 60°, square): I = π s E / cos³θ over
+    // the frustum, dω = cos³θ dA on the plane z = 1, so Φ = π s E · (2 tan 30°)².
+    let projector = r#"<emitter type="projector"><float name="fov" value="60"/>
+        <rgb name="irradiance" value="1.5"/><float name="scale" value="2"/>
+        <transform name="to_world"><lookat origin="0,0,0" target="0,-1,0" up="0,0,1"/></transform></emitter>"#;
+    let scene = closed_box(0.5, projector);
+    let side = 2.0 * 30f64.to_radians().tan();
+    let phi = std::f64::consts::PI * 2.0 * 1.5 * side * side;
+    let (_, got) = power(&scene, 40_000, 3, 1);
+    assert!(
+        (got / (0.5 * phi) - 1.0).abs() < 0.02,
+        "projector: {got} vs {}",
         0.5 * phi
     );
 }
