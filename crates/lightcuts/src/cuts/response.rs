@@ -53,7 +53,7 @@ pub(crate) fn light_unshadowed(
 ) -> Option<(Rgb, (Ray, f32), f32)> {
     let (geom, pos, ratio) = light_geometry(lights, kind, index, sp.p)?;
     let (mut mg, ray) = unshadowed(scene, sp, Some(geom), pos)?;
-    if kind == LightType::Omni && !lights.omni_texture.is_empty() {
+    if kind == LightType::Omni && !lights.omni_tint_index.is_empty() {
         mg *= lights.omni_tint(index as usize, sp.p);
         if mg.is_black() {
             return None;

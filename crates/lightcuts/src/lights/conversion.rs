@@ -165,13 +165,13 @@ fn convert<'s>(
                 intensity: s.intensity,
                 spot: Some((s.axis(), s.profile)),
             };
-            match super::SpotTexture::of(s) {
+            match super::OmniTint::spot(s) {
                 Some((texture, max)) => push_tinted(lights, light, max, texture),
                 None => lights.omni.push(light),
             }
         }
         Emitter::Projector(p) => {
-            let (texture, max, profile) = super::SpotTexture::projector(p);
+            let (texture, max, profile) = super::OmniTint::projector(p);
             let light = OmniLight {
                 position: p.position(),
                 intensity: Rgb::ONE,
@@ -198,13 +198,13 @@ fn convert<'s>(
 }
 
 /// Adds `light`, whose colour depends on direction, with its intensity scaled to the bound
-/// `max` and its tint ([`super::SpotTexture`]) beside it.
-fn push_tinted(lights: &mut PointLights, mut light: OmniLight, max: Rgb, tint: super::SpotTexture) {
+/// `max` and its tint ([`super::OmniTint`]) beside it.
+fn push_tinted(lights: &mut PointLights, mut light: OmniLight, max: Rgb, tint: super::OmniTint) {
     light.intensity *= max;
     let at = lights.omni.len();
-    lights.omni_texture.resize(at, super::NO_TEXTURE);
-    lights.omni_texture.push(lights.spot_textures.len() as u32);
-    lights.spot_textures.push(tint);
+    lights.omni_tint_index.resize(at, super::NO_TINT);
+    lights.omni_tint_index.push(lights.omni_tints.len() as u32);
+    lights.omni_tints.push(tint);
     lights.omni.push(light);
 }
 

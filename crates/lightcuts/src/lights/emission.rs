@@ -196,7 +196,7 @@ impl EmissionSampler for SpotSource<'_> {
             origin: self.0.position(),
             dir,
             flux: self.0.intensity
-                * super::SpotTexture::value(self.0, dir)
+                * super::OmniTint::value(self.0, dir)
                 * (falloff * self.solid_angle()),
         })
     }

@@ -7,8 +7,8 @@
 mod conversion;
 pub mod emission;
 mod environment;
+mod omni_tint;
 mod point_light;
-mod spot_texture;
 mod volume_light;
 pub mod vpl;
 
@@ -16,10 +16,10 @@ use crate::color::Rgb;
 use crate::math::Vec3;
 
 pub use conversion::{from_scene, LightOptions, DEFAULT_VPL_MIN_DISTANCE};
+pub use omni_tint::{OmniTint, NO_TINT};
 pub use point_light::{
     clamped_geometry, DirectionalLight, Geometry, Incident, OmniLight, OrientedLight,
 };
-pub use spot_texture::{SpotTexture, NO_TEXTURE};
 pub use volume_light::{total_power as volume_power, VolumeLight};
 
 /// All point lights of a scene, one list per type (each type gets its own light tree).
@@ -39,10 +39,11 @@ pub struct PointLights {
     pub origins: Origins,
     /// The instant each light exists at, for scenes with motion (empty lists otherwise).
     pub times: LightTimes,
-    /// Textured spots: each omni light's index into `spot_textures` ([`NO_TEXTURE`] for the
-    /// others; lights past the end of the list have none), a side array as `times` is.
-    pub omni_texture: Vec<u32>,
-    pub spot_textures: Vec<SpotTexture>,
+    /// Omni lights whose colour depends on direction (textured spots, projectors): each omni
+    /// light's index into `omni_tints` ([`NO_TINT`] for the others; lights past the end of
+    /// the list have none), a side array as `times` is.
+    pub omni_tint_index: Vec<u32>,
+    pub omni_tints: Vec<OmniTint>,
 }
 
 /// [`LightTimes`] entry of a light present at every instant (of a static emitter).
@@ -99,13 +100,14 @@ pub struct Origins {
 }
 
 impl PointLights {
-    /// The factor in [0, 1] a textured spot's light (omni light `i`) has towards `x`: its
-    /// texture over the texture's maximum, which its intensity carries. 1 for the others.
+    /// The factor in [0, 1] per channel omni light `i` has towards `x`: for a textured spot or
+    /// a projector its intensity that way over the bound its `intensity` carries
+    /// ([`OmniTint`]); 1 for the others.
     #[inline]
     pub fn omni_tint(&self, i: usize, x: Vec3) -> Rgb {
-        match self.omni_texture.get(i) {
-            Some(&t) if t != NO_TEXTURE => {
-                self.spot_textures[t as usize].tint((x - self.omni[i].position).normalize_or_zero())
+        match self.omni_tint_index.get(i) {
+            Some(&t) if t != NO_TINT => {
+                self.omni_tints[t as usize].tint((x - self.omni[i].position).normalize_or_zero())
             }
             _ => Rgb::ONE,
         }
@@ -157,5 +159,7 @@ impl PointLights {
             + self.indirect.capacity() * size_of::<OrientedLight>()
             + self.volume.capacity() * size_of::<VolumeLight>()
             + self.times.bytes()
+            + self.omni_tint_index.capacity() * 4
+            + self.omni_tints.capacity() * size_of::<OmniTint>()
     }
 }

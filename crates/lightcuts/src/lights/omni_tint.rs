@@ -9,11 +9,13 @@ use crate::color::Rgb;
 use crate::emitters::{ProjectorEmitter, SpotEmitter, SpotProfile};
 use crate::math::{Transform, Vec3};
 
-/// Light [`OmniLight`](super::OmniLight)s without a texture ([`super::PointLights::omni_texture`]).
-pub const NO_TEXTURE: u32 = u32::MAX;
+/// [`super::PointLights::omni_tint_index`] of an omni light whose colour is the same in every
+/// direction.
+pub const NO_TINT: u32 = u32::MAX;
 
+/// How one omni light's intensity varies with direction, relative to the bound it carries.
 #[derive(Clone, Debug)]
-pub struct SpotTexture {
+pub struct OmniTint {
     /// World to the light's own frame (+z its axis), for directions.
     to_local: Transform,
     source: Source,
@@ -32,11 +34,11 @@ fn inverse(max: Rgb) -> Rgb {
     Rgb::new(inv(max.r()), inv(max.g()), inv(max.b()))
 }
 
-impl SpotTexture {
+impl OmniTint {
     /// The spot's texture, if it has one, and the factor its omni light's intensity carries.
-    pub fn of(spot: &SpotEmitter) -> Option<(SpotTexture, Rgb)> {
+    pub fn spot(spot: &SpotEmitter) -> Option<(OmniTint, Rgb)> {
         let max = spot.texture.as_ref()?.max();
-        let t = SpotTexture {
+        let t = OmniTint {
             to_local: spot.to_world.inverse(),
             source: Source::Spot(spot.clone()),
             inv_max: inverse(max),
@@ -46,10 +48,10 @@ impl SpotTexture {
 
     /// A projector as an omni light: the tint, the intensity bound the light carries, and
     /// the hard-edged cone around its frustum (the bounds' spot cone).
-    pub fn projector(p: &ProjectorEmitter) -> (SpotTexture, Rgb, SpotProfile) {
+    pub fn projector(p: &ProjectorEmitter) -> (OmniTint, Rgb, SpotProfile) {
         let max = p.max_intensity();
         let cutoff = p.cos_corner().clamp(-1.0, 1.0).acos().to_degrees();
-        let t = SpotTexture {
+        let t = OmniTint {
             to_local: p.to_world.inverse(),
             source: Source::Projector(p.clone()),
             inv_max: inverse(max),
@@ -110,7 +112,7 @@ mod tests {
             profile: SpotProfile::new(20.0, 15.0),
             texture: Some(Texture::Checkerboard(Arc::new(board.clone()))),
         };
-        let (t, max) = SpotTexture::of(&spot).unwrap();
+        let (t, max) = OmniTint::spot(&spot).unwrap();
         assert_eq!(max, Rgb::splat(1.0));
         let d = |x: f32, y: f32| Vec3::new(x, y, 1.0).normalize();
         for (x, y) in [(0.1, 0.1), (-0.1, 0.1), (0.1, -0.1), (-0.1, -0.1)] {
@@ -120,7 +122,7 @@ mod tests {
             );
             let want = board.eval(uv);
             assert_eq!(t.tint(d(x, y)), want, "({x}, {y})");
-            assert_eq!(SpotTexture::value(&spot, d(x, y)), want);
+            assert_eq!(OmniTint::value(&spot, d(x, y)), want);
         }
         // Cells differ across the axis, and nothing leaves backwards.
         assert_ne!(t.tint(d(0.1, 0.1)), t.tint(d(-0.1, 0.1)));
@@ -144,7 +146,7 @@ mod tests {
             profile: SpotProfile::new(40.0, 30.0),
             texture: Some(Texture::Checkerboard(Arc::new(board))),
         };
-        let (t, max) = SpotTexture::of(&spot).unwrap();
+        let (t, max) = OmniTint::spot(&spot).unwrap();
         assert_eq!(max, Rgb::new(1.0, 0.5, 0.9));
         let mut rng = crate::math::sampling::Rng::new(5, 0);
         for _ in 0..10_000 {
@@ -159,7 +161,7 @@ mod tests {
             }
             let (light, own) = (
                 spot.intensity * max * tint,
-                spot.intensity * SpotTexture::value(&spot, d),
+                spot.intensity * OmniTint::value(&spot, d),
             );
             assert!(
                 (light - own).luminance().abs() < 1e-5,
