@@ -281,3 +281,61 @@ pub fn volume_points(
     }
     weight * m.model.transmittance(t_end)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::Diagnostics;
+    use crate::scene::{load_str, LoadOptions};
+    use std::path::Path;
+
+    /// A mirror at z = −2 facing the origin and an emitting diffuse wall at z = 2 facing it.
+    fn mirror_and_wall(max_depth: i64) -> Scene {
+        let xml = r#"<scene version="3.0.0">
+            <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="4"/>
+            <integer name="height" value="4"/></film></sensor>
+            <shape type="rectangle"><transform name="to_world"><translate z="-2"/></transform>
+                <bsdf type="conductor"/></shape>
+            <shape type="rectangle">
+                <transform name="to_world"><rotate y="1" angle="180"/><translate z="2"/></transform>
+                <bsdf type="diffuse"/><emitter type="area"><rgb name="radiance" value="3"/></emitter>
+            </shape></scene>"#;
+        let mut s = load_str(
+            xml,
+            Path::new("."),
+            &LoadOptions::default(),
+            &Diagnostics::default(),
+        )
+        .unwrap();
+        s.integrator.max_depth = max_depth;
+        s
+    }
+
+    /// (emission seen, whether the path got a shading point) along `dir` from the origin.
+    fn trace(max_depth: i64, dir: Vec3) -> (bool, bool) {
+        let scene = mirror_and_wall(max_depth);
+        let mut rng = Rng::new(1, 0);
+        let e = trace_eye(
+            &scene,
+            Ray::new(Vec3::ZERO, dir),
+            f32::INFINITY,
+            0,
+            &mut rng,
+        );
+        (!e.emitted.is_black(), e.shading.is_some())
+    }
+
+    /// Mitsuba's path length: the wall seen directly is vertex 1, seen in the mirror vertex 2.
+    /// Emission counts up to max_depth, shading (one more segment) only below it.
+    #[test]
+    fn delta_bounces_count_towards_max_depth() {
+        let (direct, mirrored) = (Vec3::Z, -Vec3::Z);
+        assert_eq!(trace(0, direct), (false, false));
+        assert_eq!(trace(1, direct), (true, false));
+        assert_eq!(trace(2, direct), (true, true));
+        assert_eq!(trace(1, mirrored), (false, false));
+        assert_eq!(trace(2, mirrored), (true, false));
+        assert_eq!(trace(3, mirrored), (true, true));
+        assert_eq!(trace(-1, mirrored), (true, true));
+    }
+}
