@@ -99,6 +99,16 @@ impl SpotEmitter {
         let f = self.profile.cutoff.tan() * local.z;
         Vec2::new(0.5 + 0.5 * local.x / f, 0.5 + 0.5 * local.y / f)
     }
+
+    /// The texture's value for light leaving along `local` (spot frame): 1 without a
+    /// texture, 0 behind the spot.
+    pub fn texture_at(&self, local: Vec3) -> Rgb {
+        match &self.texture {
+            None => Rgb::ONE,
+            Some(_) if !(local.z > 0.0) => Rgb::ZERO,
+            Some(t) => t.eval(self.texture_uv(local)),
+        }
+    }
 }
 
 #[cfg(test)]

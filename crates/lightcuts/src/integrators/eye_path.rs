@@ -148,17 +148,16 @@ pub fn trace_eye(
             break;
         }
         let hit = surface(scene, &ray, t_max, time);
-        // Volume points on this segment are vertex `vertex` too: they shade below the limit.
-        let mut scratch = Vec::new();
-        let volume = if vertex < limit {
-            &mut out.volume
-        } else {
-            &mut scratch
-        };
-        if medium.is_some() {
+        if let Some(m) = scene.media.get(medium) {
             let seg = hit.as_ref().map_or(t_max, |s| (s.p - from).length());
-            let r = Ray::new(from, ray.d);
-            weight = volume_points(scene, medium, &r, seg, weight, time, rng, volume);
+            // Volume points on this segment are vertex `vertex` too: they shade below the
+            // limit; at it, only the attenuation counts.
+            weight = if vertex < limit {
+                let r = Ray::new(from, ray.d);
+                volume_points(scene, medium, &r, seg, weight, time, rng, &mut out.volume)
+            } else {
+                weight * m.model.transmittance(seg)
+            };
             if weight.is_black() {
                 break;
             }

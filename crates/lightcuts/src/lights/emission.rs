@@ -12,8 +12,8 @@ use std::f32::consts::PI;
 use super::DirectionalLight;
 use crate::color::Rgb;
 use crate::emitters::{AreaEmitter, Emitter, PointEmitter, ProjectorEmitter, SpotEmitter};
-use crate::math::sampling::{square_to_cosine_hemisphere, square_to_disk};
-use crate::math::{offset_origin, Bounds3, Frame, Vec2, Vec3};
+use crate::math::sampling::{square_to_cosine_hemisphere, square_to_disk, square_to_uniform_cone};
+use crate::math::{offset_origin, Bounds3, Frame, Transform, Vec2, Vec3};
 use crate::scene::Scene;
 use crate::shapes::{AreaSampler, SurfacePoint, TriangleMesh};
 
@@ -61,7 +61,7 @@ pub fn sources_at<'a>(
                 }
             }
             Emitter::Point(p) => out.push(Box::new(PointSource(p))),
-            Emitter::Spot(s) => out.push(Box::new(SpotSource(s))),
+            Emitter::Spot(s) => out.push(Box::new(SpotSource::new(s))),
             Emitter::Projector(p) => out.push(Box::new(ProjectorSource(p))),
             Emitter::Directional(_) | Emitter::SunSky(_) | Emitter::Environment(_) => {}
         }
@@ -168,36 +168,42 @@ impl EmissionSampler for PointSource<'_> {
 /// A spot light: directions uniform in its cutoff cone (solid angle Ω = 2π(1 − cos θ_c)),
 /// flux = I · texture · falloff · Ω; `power` is the bound I · max texture · Ω, which is only
 /// used to choose.
-struct SpotSource<'a>(&'a SpotEmitter);
+struct SpotSource<'a> {
+    spot: &'a SpotEmitter,
+    /// World to the spot's frame, for its texture (`None` without one).
+    to_local: Option<Transform>,
+}
 
-impl SpotSource<'_> {
+impl<'a> SpotSource<'a> {
+    fn new(spot: &'a SpotEmitter) -> Self {
+        let to_local = spot.texture.as_ref().map(|_| spot.to_world.inverse());
+        SpotSource { spot, to_local }
+    }
     fn solid_angle(&self) -> f32 {
-        2.0 * PI * (1.0 - self.0.profile.cos_cutoff)
+        2.0 * PI * (1.0 - self.spot.profile.cos_cutoff)
     }
 }
 
 impl EmissionSampler for SpotSource<'_> {
     fn power(&self) -> Rgb {
-        let max = self.0.texture.as_ref().map_or(Rgb::ONE, |t| t.max());
-        self.0.intensity * max * self.solid_angle()
+        let max = self.spot.texture.as_ref().map_or(Rgb::ONE, |t| t.max());
+        self.spot.intensity * max * self.solid_angle()
     }
     fn sample(&self, _u_pos: Vec2, u_dir: Vec2) -> Option<EmissionRay> {
-        let cos = 1.0 - u_dir.x * (1.0 - self.0.profile.cos_cutoff);
-        let sin = (1.0 - cos * cos).max(0.0).sqrt();
-        let phi = 2.0 * PI * u_dir.y;
-        let axis = self.0.axis().try_normalize()?;
-        let local = Vec3::new(sin * phi.cos(), sin * phi.sin(), cos);
-        let falloff = self.0.profile.falloff(cos);
+        let axis = self.spot.axis().try_normalize()?;
+        let local = square_to_uniform_cone(u_dir, self.spot.profile.cos_cutoff);
+        let falloff = self.spot.profile.falloff(local.z);
         if !(falloff > 0.0) {
             return None;
         }
         let dir = Frame::from_normal(axis).to_world(local).try_normalize()?;
+        let texture = self
+            .to_local
+            .map_or(Rgb::ONE, |t| self.spot.texture_at(t.vector(dir)));
         Some(EmissionRay {
-            origin: self.0.position(),
+            origin: self.spot.position(),
             dir,
-            flux: self.0.intensity
-                * super::OmniTint::value(self.0, dir)
-                * (falloff * self.solid_angle()),
+            flux: self.spot.intensity * texture * (falloff * self.solid_angle()),
         })
     }
 }
@@ -217,10 +223,7 @@ impl EmissionSampler for ProjectorSource<'_> {
         self.0.max_intensity() * self.solid_angle()
     }
     fn sample(&self, _u_pos: Vec2, u_dir: Vec2) -> Option<EmissionRay> {
-        let cos = 1.0 - u_dir.x * (1.0 - self.0.cos_corner());
-        let sin = (1.0 - cos * cos).max(0.0).sqrt();
-        let phi = 2.0 * PI * u_dir.y;
-        let local = Vec3::new(sin * phi.cos(), sin * phi.sin(), cos);
+        let local = square_to_uniform_cone(u_dir, self.0.cos_corner());
         let flux = self.0.intensity_towards(local) * self.solid_angle();
         if flux.is_black() {
             return None;

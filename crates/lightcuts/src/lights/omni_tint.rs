@@ -30,8 +30,7 @@ enum Source {
 }
 
 fn inverse(max: Rgb) -> Rgb {
-    let inv = |m: f32| if m > 0.0 { 1.0 / m } else { 0.0 };
-    Rgb::new(inv(max.r()), inv(max.g()), inv(max.b()))
+    max.map(|m| if m > 0.0 { 1.0 / m } else { 0.0 })
 }
 
 impl OmniTint {
@@ -66,26 +65,10 @@ impl OmniTint {
             return Rgb::ZERO;
         }
         let own = match &self.source {
-            Source::Spot(s) => match &s.texture {
-                Some(t) => t.eval(s.texture_uv(local)),
-                None => Rgb::ONE,
-            },
+            Source::Spot(s) => s.texture_at(local),
             Source::Projector(p) => p.intensity_towards(local.normalize()),
         };
         own * self.inv_max
-    }
-
-    /// The texture's own value towards `dir` (world): what a particle leaving that way
-    /// carries.
-    pub fn value(spot: &SpotEmitter, dir: Vec3) -> Rgb {
-        let Some(t) = &spot.texture else {
-            return Rgb::ONE;
-        };
-        let local = spot.to_world.inverse().vector(dir);
-        if !(local.z > 0.0) {
-            return Rgb::ZERO;
-        }
-        t.eval(spot.texture_uv(local))
     }
 }
 
@@ -122,7 +105,7 @@ mod tests {
             );
             let want = board.eval(uv);
             assert_eq!(t.tint(d(x, y)), want, "({x}, {y})");
-            assert_eq!(OmniTint::value(&spot, d(x, y)), want);
+            assert_eq!(spot.texture_at(d(x, y)), want);
         }
         // Cells differ across the axis, and nothing leaves backwards.
         assert_ne!(t.tint(d(0.1, 0.1)), t.tint(d(-0.1, 0.1)));
@@ -161,7 +144,7 @@ mod tests {
             }
             let (light, own) = (
                 spot.intensity * max * tint,
-                spot.intensity * OmniTint::value(&spot, d),
+                spot.intensity * spot.texture_at(to_world.inverse().vector(d)),
             );
             assert!(
                 (light - own).luminance().abs() < 1e-5,

@@ -81,6 +81,14 @@ pub fn grid_for(n: u32) -> (u32, u32) {
     (nx, ny)
 }
 
+/// Uniform direction in the cone about +z of half-angle acos(`cos_max`) (pdf 1 / (2π(1 − cos_max))).
+pub fn square_to_uniform_cone(u: Vec2, cos_max: f32) -> Vec3 {
+    let cos = 1.0 - u.x * (1.0 - cos_max);
+    let sin = (1.0 - cos * cos).max(0.0).sqrt();
+    let phi = 2.0 * std::f32::consts::PI * u.y;
+    Vec3::new(sin * phi.cos(), sin * phi.sin(), cos)
+}
+
 /// Concentric map of the unit square to the unit disk (Shirley & Chiu).
 pub fn square_to_disk(u: Vec2) -> Vec2 {
     let o = u * 2.0 - Vec2::ONE;
