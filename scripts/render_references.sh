@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerate the bundled scenes' Mitsuba 3 references (exact commands used for the committed files).
 #   scripts/render_references.sh            # all
-#   scripts/render_references.sh cornell    # one of: cornell many bitterli
+#   scripts/render_references.sh cornell    # one of: cornell many bitterli veach
 # Renders run one at a time (the machine is shared). Needs scripts/peers/setup-mitsuba.sh first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,4 +25,11 @@ if [ "$what" = all ] || [ "$what" = bitterli ]; then
     BITTERLI="${SHARED_SCENES:-/work/shared/scenes}/bitterli-cornell-box/scenes/cornell-box/scene.xml"
     mkdir -p scenes/references
     $REF "$BITTERLI" -o scenes/references/bitterli-cornell-box-direct.exr "${COMMON[@]}" --spp 16384
+fi
+if [ "$what" = all ] || [ "$what" = veach ]; then
+    # Veach's MIS plates (sharp glossy highlights, tests/glossy_highlights.rs).
+    VEACH="${SHARED_SCENES:-/work/shared/scenes}/mitsuba3-veach-mis/docs/scenes/integrator_direct_both.xml"
+    mkdir -p scenes/references
+    $REF "$VEACH" -o scenes/references/veach-mis-direct.exr --variant llvm_ad_rgb --max-depth 2 \
+        --box-filter --halves --seed 0 --width 192 --height 128 --spp 16384
 fi

@@ -109,6 +109,12 @@ struct SceneArgs {
     /// Oriented point lights that area emitters are split into (shared ∝ power).
     #[arg(long, default_value_t = 4096)]
     area_samples: usize,
+    /// BSDF samples per shading point that share the area lights with their point lights at
+    /// glossy (rough conductor) receivers, by multiple importance sampling, as Mitsuba's
+    /// `direct` integrator's bsdf_samples; 0: the point lights alone (dotted highlights
+    /// where a sharp lobe reflects a large lamp).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(0..=64))]
+    bsdf_samples: u32,
     /// Particle paths traced from the emitters for indirect light; each path leaves one
     /// virtual point light per diffuse bounce (used when max_depth > 2 or -1).
     #[arg(long, default_value_t = 100_000)]
@@ -307,6 +313,7 @@ fn light_options(a: &SceneArgs, seed: u64, scene: &Scene) -> LightOptions {
         vpl_paths: a.vpls,
         max_depth: scene.integrator.max_depth,
         vpl_min_distance: a.vpl_min_distance,
+        bsdf_samples: a.bsdf_samples,
     }
 }
 

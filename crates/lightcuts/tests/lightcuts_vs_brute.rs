@@ -147,6 +147,7 @@ fn lightcuts_match_brute_force_on_all_light_types_and_glossy_materials() {
 /// (or at the maximum cut size).
 #[test]
 fn every_cut_error_is_within_its_bounds() {
+    use lightcuts::color::Rgb;
     use lightcuts::cuts::lightcut;
     use lightcuts::integrators::{trace_eye, Integrator, SampleStats};
     use lightcuts::math::{sampling::Rng, Vec2};
@@ -179,7 +180,16 @@ fn every_cut_error_is_within_its_bounds() {
         };
         let mut st = SampleStats::default();
         let exact = brute.shade(&scene, &sp, &mut rng, &mut st);
-        let cut = lightcut(&scene, &lights, &trees, &sp, &opts, &mut rng, &mut st);
+        let cut = lightcut(
+            &scene,
+            &lights,
+            &trees,
+            &sp,
+            &opts,
+            Rgb::ZERO,
+            &mut rng,
+            &mut st,
+        );
         let err = (cut.value.luminance() - exact.luminance()).abs();
         assert!(
             err <= cut.bound_sum * 1.0001 + 1e-6,

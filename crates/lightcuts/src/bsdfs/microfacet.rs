@@ -140,6 +140,48 @@ impl MicrofacetDistribution {
     pub fn pdf(&self, m: Vec3) -> f32 {
         self.d(m) * m.z.max(0.0)
     }
+
+    /// The GGX distribution with these α.
+    pub fn as_ggx(&self) -> Self {
+        MicrofacetDistribution {
+            kind: MicrofacetType::Ggx,
+            ..*self
+        }
+    }
+
+    /// Samples a normal among the GGX (with these α) microfacets visible from `wi`
+    /// (wi.z > 0), with the density [`pdf_visible_ggx`](Self::pdf_visible_ggx) (Heitz 2018,
+    /// "Sampling the GGX distribution of visible normals"): stretch `wi` to the unit-roughness
+    /// configuration, sample the projected hemisphere there, unstretch. Used as the BSDF
+    /// strategy's proposal for Beckmann lobes too, whose D is at most 4/e times GGX's.
+    pub fn sample_visible_ggx(&self, wi: Vec3, u: Vec2) -> Vec3 {
+        let (au, av) = (self.alpha_u, self.alpha_v);
+        let vh = Vec3::new(au * wi.x, av * wi.y, wi.z).normalize();
+        let len2 = vh.x * vh.x + vh.y * vh.y;
+        let t1 = if len2 > 0.0 {
+            Vec3::new(-vh.y, vh.x, 0.0) * (1.0 / len2.sqrt())
+        } else {
+            Vec3::new(1.0, 0.0, 0.0)
+        };
+        let t2 = vh.cross(t1);
+        let r = u.x.sqrt();
+        let (sin_phi, cos_phi) = (2.0 * PI * u.y).sin_cos();
+        let p1 = r * cos_phi;
+        let s = 0.5 * (1.0 + vh.z);
+        let p2 = (1.0 - s) * (1.0 - p1 * p1).max(0.0).sqrt() + s * r * sin_phi;
+        let nh = t1 * p1 + t2 * p2 + vh * (1.0 - p1 * p1 - p2 * p2).max(0.0).sqrt();
+        Vec3::new(au * nh.x, av * nh.y, nh.z.max(0.0)).normalize()
+    }
+
+    /// Density per unit solid angle of [`sample_visible_ggx`](Self::sample_visible_ggx):
+    /// G1(wi, m) max(0, wi·m) D(m) / cos θ_i, with GGX's D and G1 at these α.
+    pub fn pdf_visible_ggx(&self, wi: Vec3, m: Vec3) -> f32 {
+        if wi.z <= 0.0 {
+            return 0.0;
+        }
+        let g = self.as_ggx();
+        g.g1(wi, m) * wi.dot(m).max(0.0) * g.d(m) / wi.z
+    }
 }
 
 /// Roughness parameters as Mitsuba reads them: `distribution`, then either `alpha` (default
@@ -263,6 +305,50 @@ mod tests {
                 // pdf is D cos θ.
                 let m = Vec3::new(0.3, 0.2, 0.9).normalize();
                 assert_eq!(d.pdf(m), d.d(m) * m.z);
+            }
+        }
+    }
+
+    /// The visible-normal sampler against its density: ∫ pdf = 1 and the sampled moments
+    /// of m equal the quadrature of the same moments under the pdf, for a view at normal
+    /// incidence, an oblique and a grazing one, isotropic and anisotropic.
+    #[test]
+    fn visible_ggx_sampling_follows_its_pdf() {
+        let moments: [fn(Vec3) -> f64; 4] = [
+            |_| 1.0,
+            |m| m.z as f64,
+            |m| m.x as f64,
+            |m| (m.y * m.y) as f64,
+        ];
+        for (au, av) in [(0.3, 0.3), (0.05, 0.05), (0.1, 0.5)] {
+            let d = MicrofacetDistribution::new(MicrofacetType::Beckmann, au, av);
+            for wi in [
+                Vec3::Z,
+                Vec3::new(0.6, 0.2, 0.77).normalize(),
+                Vec3::new(0.97, 0.0, 0.05).normalize(),
+            ] {
+                let mut rng = Rng::new(5, 11);
+                let n = 100_000;
+                let mut sums = [0.0f64; 4];
+                for _ in 0..n {
+                    let m = d.sample_visible_ggx(wi, rng.next_2d());
+                    assert!((m.length() - 1.0).abs() < 1e-4 && m.z >= 0.0, "{m:?}");
+                    assert!(wi.dot(m) >= -1e-5, "{m:?} hidden from {wi:?}");
+                    for (s, f) in sums.iter_mut().zip(moments) {
+                        *s += f(m) / n as f64;
+                    }
+                }
+                // ∫ f(m) pdf(m) dω = ∫ f(m) [pdf / (D cos θ)] D cos θ dω with GGX's D.
+                let g = d.as_ggx();
+                for (s, f) in sums.iter().zip(moments) {
+                    let want = integrate(&g, |m| {
+                        f(m) * (d.pdf_visible_ggx(wi, m) / (g.d(m) * m.z)) as f64
+                    });
+                    assert!(
+                        (s - want).abs() < 0.01 * want.abs().max(0.05),
+                        "α {au} {av}, wi {wi:?}: {s} vs {want}"
+                    );
+                }
             }
         }
     }

@@ -224,11 +224,7 @@ impl RoughPlastic {
         if ci <= 0.0 || co <= 0.0 {
             return Rgb::ZERO;
         }
-        let d = &self.distribution;
-        let h = (to_view + to_light).normalize();
-        let f = fresnel_dielectric(to_view.dot(h), self.eta).r;
-        let spec = self.specular_reflectance.eval(uv)
-            * (f * d.d(h) * d.g(to_view, to_light, h) / (4.0 * ci));
+        let spec = self.eval_specular(uv, to_view, to_light);
         let rho = self.diffuse_reflectance.eval(uv);
         let inv_eta2 = 1.0 / (self.eta * self.eta);
         let diff = coated_diffuse(rho, self.internal_reflectance, self.nonlinear, inv_eta2)
@@ -238,6 +234,17 @@ impl RoughPlastic {
 
     pub fn diffuse_reflectance(&self, uv: Vec2) -> Rgb {
         self.diffuse_reflectance.eval(uv)
+    }
+    /// The coat's reflection lobe alone (the first term of [`eval`](Self::eval)).
+    pub fn eval_specular(&self, uv: Vec2, to_view: Vec3, to_light: Vec3) -> Rgb {
+        let (ci, co) = (to_view.z, to_light.z);
+        if ci <= 0.0 || co <= 0.0 {
+            return Rgb::ZERO;
+        }
+        let d = &self.distribution;
+        let h = (to_view + to_light).normalize();
+        let f = fresnel_dielectric(to_view.dot(h), self.eta).r;
+        self.specular_reflectance.eval(uv) * (f * d.d(h) * d.g(to_view, to_light, h) / (4.0 * ci))
     }
 }
 

@@ -15,6 +15,7 @@ use super::bounds;
 use super::response::{light_response, light_unshadowed};
 use crate::color::Rgb;
 use crate::integrators::brute::{count_indirect, visible};
+use crate::integrators::bsdf_mis;
 use crate::integrators::{SampleStats, ShadingPoint};
 use crate::lights::PointLights;
 use crate::lighttree::{LightTree, LightTrees, LightType};
@@ -305,7 +306,14 @@ fn cluster_bound(
     }
     let dirs = bounds::to_local_box(&sp.frame, &bounds::direction_box(kind, node, sp.p));
     let m = scene.bsdfs[sp.bsdf].eval_bound(sp.uv, sp.to_view, &dirs);
-    let b = (m * t.intensity_at(index, sp.time)).luminance() * g;
+    let mut b = (m * t.intensity_at(index, sp.time)).luminance() * g;
+    // Area lights at a receiver sharing them with BSDF samples: their weighted terms have a
+    // bound of their own, whatever the distances (tight inside sharp lobes).
+    if let (Some(r), Some(lobe)) = (t.radiance_sum(index), bsdf_mis::lobe_at(lights, sp)) {
+        if lobe.is_whole() {
+            b = b.min(bsdf_mis::area_bound(&lobe, r).luminance());
+        }
+    }
     // An unbounded cluster (receiver inside its box) must be refined.
     if b.is_nan() {
         f32::INFINITY
@@ -324,32 +332,38 @@ pub struct CutResult {
     pub max_cut_hit: bool,
 }
 
-/// Chooses a cut for `sp` and returns the summed cluster estimates.
+/// Chooses a cut for `sp` and returns the summed cluster estimates. `known` is light found
+/// otherwise (BSDF samples): part of the total the clusters' bounds are compared with, not
+/// of the value returned.
+#[allow(clippy::too_many_arguments)]
 pub fn lightcut(
     scene: &Scene,
     lights: &PointLights,
     trees: &LightTrees,
     sp: &ShadingPoint,
     opts: &CutOptions,
+    known: Rgb,
     rng: &mut Rng,
     stats: &mut SampleStats,
 ) -> CutResult {
-    lightcut_nodes(scene, lights, trees, sp, opts, rng, stats).0
+    lightcut_nodes(scene, lights, trees, sp, opts, known, rng, stats).0
 }
 
 /// [`lightcut`], also returning every node it evaluated (`live` marks the final cut).
+#[allow(clippy::too_many_arguments)]
 fn lightcut_nodes(
     scene: &Scene,
     lights: &PointLights,
     trees: &LightTrees,
     sp: &ShadingPoint,
     opts: &CutOptions,
+    known: Rgb,
     rng: &mut Rng,
     stats: &mut SampleStats,
 ) -> (CutResult, Vec<Entry>) {
     let mut cut: Vec<Entry> = Vec::with_capacity(64);
     let mut heap: BinaryHeap<ByBound> = BinaryHeap::with_capacity(64);
-    let mut total = Rgb::ZERO;
+    let mut total = known;
     let push = |e: Entry, cut: &mut Vec<Entry>, heap: &mut BinaryHeap<ByBound>| {
         if e.bound > 0.0 {
             heap.push(ByBound(e.bound, cut.len() as u32));
@@ -550,7 +564,16 @@ mod diagnostics {
             let eye = trace_eye(&scene, ray, tmax, 0, &mut rng);
             let Some(sp) = eye.shading else { continue };
             let mut st = SampleStats::default();
-            let (res, cut) = lightcut_nodes(&scene, &lights, &trees, &sp, &opts, &mut rng, &mut st);
+            let (res, cut) = lightcut_nodes(
+                &scene,
+                &lights,
+                &trees,
+                &sp,
+                &opts,
+                Rgb::ZERO,
+                &mut rng,
+                &mut st,
+            );
             let mut truth = 0f64;
             let mut errs = Vec::new();
             for e in cut.iter().filter(|e| e.live) {

@@ -4,6 +4,7 @@
 
 use crate::color::Rgb;
 use crate::integrators::brute::{unshadowed, visible};
+use crate::integrators::bsdf_mis;
 use crate::integrators::{SampleStats, ShadingPoint};
 use crate::lights::{clamped_geometry, Geometry, PointLights};
 use crate::lighttree::LightType;
@@ -53,6 +54,13 @@ pub(crate) fn light_unshadowed(
 ) -> Option<(Rgb, (Ray, f32), f32)> {
     let (geom, pos, ratio) = light_geometry(lights, kind, index, sp.p)?;
     let (mut mg, ray) = unshadowed(scene, sp, Some(geom), pos)?;
+    // Area lights share glossy receivers with BSDF samples.
+    if kind == LightType::Oriented && lights.mis.is_on() {
+        mg = bsdf_mis::weighted_mg(scene, lights, sp, index as usize, &geom, mg);
+        if mg.is_black() {
+            return None;
+        }
+    }
     if kind == LightType::Omni && !lights.omni_tint_index.is_empty() {
         mg *= lights.omni_tint(index as usize, sp.p);
         if mg.is_black() {

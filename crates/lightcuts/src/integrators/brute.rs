@@ -108,9 +108,19 @@ impl Integrator for Brute<'_> {
         &self,
         scene: &Scene,
         sp: &ShadingPoint,
-        _rng: &mut Rng,
+        rng: &mut Rng,
         stats: &mut SampleStats,
     ) -> Rgb {
+        // The BSDF samples' share of the area lights first (the same draws as lightcuts').
+        let shared = super::bsdf_mis::bsdf_samples(scene, self.lights, sp, rng, stats);
+        shared + self.shade_points(scene, sp, stats)
+    }
+}
+
+impl Brute<'_> {
+    /// The exact sum over the point lights alone (area lights weighted by their MIS share;
+    /// the BSDF samples' share is the caller's).
+    pub fn shade_points(&self, scene: &Scene, sp: &ShadingPoint, stats: &mut SampleStats) -> Rgb {
         let mut sum = Rgb::ZERO;
         // Only the lights that exist at the sample's instant (all of them without motion).
         let (ls, times, t) = (self.lights, &self.lights.times, sp.time);
@@ -125,8 +135,20 @@ impl Integrator for Brute<'_> {
             sum += response(scene, sp, l.geometry(sp.p), Some(l.position), stats)
                 * (l.intensity * tint);
         }
-        for l in present(&ls.oriented, &times.oriented, t) {
-            sum += response(scene, sp, l.geometry(sp.p), Some(l.position), stats) * l.intensity;
+        for (i, l) in ls.oriented.iter().enumerate() {
+            if !LightTimes::present(&times.oriented, i, t) {
+                continue;
+            }
+            let Some(geom) = l.geometry(sp.p) else {
+                continue;
+            };
+            let Some((mg, ray)) = unshadowed(scene, sp, Some(geom), Some(l.position)) else {
+                continue;
+            };
+            let mg = super::bsdf_mis::weighted_mg(scene, ls, sp, i, &geom, mg);
+            if !mg.is_black() {
+                sum += mg * visible(scene, sp, ray, stats) * l.intensity;
+            }
         }
         for l in present(&ls.directional, &times.directional, t) {
             sum += response(scene, sp, l.geometry(sp.p), None, stats) * l.intensity;

@@ -33,6 +33,9 @@ pub struct ShadingPoint {
     /// surface point the medium its eye ray arrived through (as Mitsuba's volpath), for a
     /// volume point its own. `None`: vacuum.
     pub medium: Option<u32>,
+    /// The BSDF's sharp microfacet lobe here, if it has one: where the area lights are shared
+    /// with BSDF samples ([`crate::integrators::bsdf_mis`]), found once per point.
+    pub lobe: Option<crate::integrators::bsdf_mis::Lobe>,
 }
 
 impl ShadingPoint {
@@ -220,6 +223,7 @@ pub fn trace_eye(
             weight,
             time,
             medium,
+            lobe: crate::integrators::bsdf_mis::Lobe::of(bsdf, s.uv, to_view),
         };
         // Mixed BSDFs (smooth plastic's coat) also reflect emitters through their delta lobe.
         if let Some((wi, w)) = bsdf.sample_delta(s.uv, to_view, rng.next_2d()) {
@@ -276,6 +280,7 @@ pub fn volume_points(
             weight: weight * ds.weight,
             time,
             medium,
+            lobe: None,
         });
     }
     weight * m.model.transmittance(t_end)

@@ -1,6 +1,7 @@
 //! Lightcuts: the point lights summed through a cut of the light trees, with every cluster's
 //! error bounded by `max_error` of the total.
 
+use super::bsdf_mis::bsdf_samples;
 use super::{Integrator, SampleStats, ShadingPoint};
 use crate::color::Rgb;
 use crate::cuts::{lightcut, CutOptions};
@@ -27,17 +28,21 @@ impl Integrator for Lightcuts<'_> {
         rng: &mut Rng,
         stats: &mut SampleStats,
     ) -> Rgb {
+        // The BSDF samples' share of the area lights (glossy receivers) is part of the total
+        // the cut's clusters are measured against.
+        let shared = bsdf_samples(scene, self.lights, sp, rng, stats);
         let r = lightcut(
             scene,
             self.lights,
             self.trees,
             sp,
             &self.options,
+            shared,
             rng,
             stats,
         );
         stats.cut_size += r.size as u64;
         stats.max_cut_hit |= r.max_cut_hit;
-        r.value
+        r.value + shared
     }
 }

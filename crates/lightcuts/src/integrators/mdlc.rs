@@ -5,10 +5,11 @@
 
 use std::time::Instant;
 
-use super::{Brute, Integrator, SampleStats};
+use super::{Brute, SampleStats};
 use crate::color::Rgb;
 use crate::cuts::{product_cut, ProductOptions};
 use crate::gather::{gather_points, GatherTree};
+use crate::integrators::bsdf_mis::bsdf_samples;
 use crate::lights::PointLights;
 use crate::lighttree::LightTrees;
 use crate::math::sampling::Rng;
@@ -86,13 +87,17 @@ impl<'a> Mdlc<'a> {
             .map(|g| self.present.get(g.sp.time as usize).copied().unwrap_or(0))
             .sum();
         let mut value = gather.emitted;
+        // The BSDF samples' share of the area lights at glossy gather points, beside the cut.
+        for g in &gather.points {
+            value += g.strength * bsdf_samples(scene, self.lights, &g.sp, rng, &mut st.sample);
+        }
         if self.exact {
             let brute = Brute {
                 lights: self.lights,
             };
             for g in &gather.points {
                 let mut ss = SampleStats::default();
-                value += g.strength * brute.shade(scene, &g.sp, rng, &mut ss);
+                value += g.strength * brute.shade_points(scene, &g.sp, &mut ss);
                 st.sample.shadow_rays += ss.shadow_rays;
                 st.sample.indirect += ss.indirect * g.strength.luminance();
                 st.sample.clamped += ss.clamped * g.strength.luminance();

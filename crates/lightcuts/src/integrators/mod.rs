@@ -6,6 +6,7 @@
 //! light), later `lightcuts` through a cut of the light tree.
 
 pub mod brute;
+pub mod bsdf_mis;
 pub mod eye_path;
 pub mod lightcuts;
 pub mod mdlc;

@@ -27,6 +27,9 @@ pub struct LightOptions {
     pub max_depth: i64,
     /// The VPLs' minimum distance in G, as a fraction of the scene's bounding-box diagonal.
     pub vpl_min_distance: f32,
+    /// BSDF samples per shading point that share the area lights with their point lights at
+    /// glossy receivers (`--bsdf-samples`, as Mitsuba's `direct`; 0: the points alone).
+    pub bsdf_samples: u32,
 }
 
 impl Default for LightOptions {
@@ -38,6 +41,7 @@ impl Default for LightOptions {
             vpl_paths: 100_000,
             max_depth: 2,
             vpl_min_distance: DEFAULT_VPL_MIN_DISTANCE,
+            bsdf_samples: 1,
         }
     }
 }
@@ -93,10 +97,13 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
         .collect();
     let counts = allocate(&powers, opts.area_samples);
     let t_count = scene.instants();
+    lights.mis.bsdf_samples = opts.bsdf_samples;
+    lights.mis.shape_area = vec![Vec::new(); scene.meshes.len()];
     for (k, (a, n)) in areas.iter().zip(counts).enumerate() {
         let seed = opts.seed ^ (k as u64).wrapping_mul(0x9e37_79b9);
         if !scene.shape_moves(a.shape) {
-            sample_area(&scene.meshes[a.shape], a, n, seed, &mut lights.oriented);
+            let area = sample_area(&scene.meshes[a.shape], a, n, seed, &mut lights);
+            lights.mis.shape_area[a.shape] = area.into_iter().collect();
             if moving {
                 LightTimes::tag(&mut lights.times.oriented, lights.oriented.len(), ALWAYS);
             }
@@ -110,7 +117,8 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
         for t in 0..t_count {
             let mesh = scene.mesh_at(a.shape, t);
             let seed = seed ^ (t as u64).wrapping_mul(0x2545_f491_4f6c_dd1d);
-            sample_area(&mesh, a, per_instant, seed, &mut lights.oriented);
+            let area = sample_area(&mesh, a, per_instant, seed, &mut lights);
+            lights.mis.shape_area[a.shape].push(area.unwrap_or(0.0));
             LightTimes::tag(&mut lights.times.oriented, lights.oriented.len(), t);
         }
     }
@@ -238,20 +246,22 @@ fn allocate(powers: &[f64], total: usize) -> Vec<usize> {
     counts
 }
 
+/// Adds `n` oriented lights stratified over `mesh` (each with 1 / area beside it, for the
+/// MIS weights); returns the area, `None` where no light was added.
 fn sample_area(
     mesh: &TriangleMesh,
     a: &AreaEmitter,
     n: usize,
     seed: u64,
-    out: &mut Vec<OrientedLight>,
-) {
-    let Some(sampler) = AreaSampler::new(mesh) else {
-        return;
-    };
+    lights: &mut PointLights,
+) -> Option<f32> {
+    let sampler = AreaSampler::new(mesh)?;
     if n == 0 {
-        return;
+        return None;
     }
     let total_area = sampler.total_area();
+    let inv_area = (1.0 / total_area) as f32;
+    let out = &mut lights.oriented;
     let mut rng = Rng::new(seed, 0x5eed);
     for i in 0..n {
         let u = (i as f64 + rng.next_f32() as f64) / n as f64;
@@ -275,7 +285,9 @@ fn sample_area(
             normal,
             intensity: radiance * (total_area as f32 / n as f32),
         });
+        lights.mis.inv_area.push(inv_area);
     }
+    Some(total_area as f32)
 }
 
 #[cfg(test)]

@@ -44,6 +44,9 @@ pub struct PointLights {
     /// the list have none), a side array as `times` is.
     pub omni_tint_index: Vec<u32>,
     pub omni_tints: Vec<OmniTint>,
+    /// The area lights' share with BSDF samples at glossy receivers, and the emitters'
+    /// areas it needs ([`crate::integrators::bsdf_mis`]).
+    pub mis: crate::integrators::bsdf_mis::AreaMis,
 }
 
 /// [`LightTimes`] entry of a light present at every instant (of a static emitter).

@@ -123,6 +123,10 @@ pub struct LightTree {
     /// its range, instead of a load per level of a descent (a third of an mdlc render with
     /// 200k VPLs, whose trees are dozens of levels deep).
     leaf_cdf: Vec<f64>,
+    /// Oriented tree with the area-light MIS on: per leaf position, Σ I / A_emitter over the
+    /// leaves before it (one more entry: the total), per channel, for the clusters' MIS bound
+    /// ([`crate::integrators::bsdf_mis`]); empty otherwise.
+    area_cdf: Vec<[f64; 3]>,
 }
 
 impl LightTree {
@@ -167,6 +171,20 @@ impl LightTree {
     #[inline]
     pub fn holds(&self, node: u32, pos: u32) -> bool {
         pos.wrapping_sub(self.first_leaf[node as usize]) < self.nodes[node as usize].count
+    }
+    /// Σ I / A_emitter over the area lights below `node` (rounded up), `None` without the
+    /// area-light MIS.
+    pub fn radiance_sum(&self, node: u32) -> Option<Rgb> {
+        if self.area_cdf.is_empty() {
+            return None;
+        }
+        let lo = self.first_leaf[node as usize] as usize;
+        let (a, b) = (
+            self.area_cdf[lo],
+            self.area_cdf[lo + self.nodes[node as usize].count as usize],
+        );
+        let up = |i: usize| ((b[i] - a[i]) * (1.0 + 1e-6)) as f32;
+        Some(Rgb::new(up(0), up(1), up(2)))
     }
     /// The leaf position below `node` (of static lights) that `u` ∈ [0, 1) picks ∝ weight,
     /// as a descent choosing each child ∝ its weight would (uniformly where all are black).
@@ -319,6 +337,11 @@ impl LightTrees {
                 Vec::new()
             };
             let (first_leaf, leaf_light, leaf_cdf) = leaf_order(&nodes);
+            let area_cdf = if kind == LightType::Oriented && lights.mis.is_on() {
+                area_order(&leaf_light, lights)
+            } else {
+                Vec::new()
+            };
             LightTree {
                 kind,
                 nodes,
@@ -327,6 +350,7 @@ impl LightTrees {
                 first_leaf,
                 leaf_light,
                 leaf_cdf,
+                area_cdf,
             }
         };
         LightTrees {
@@ -359,4 +383,23 @@ impl LightTrees {
             LightType::Volume => &self.volume,
         }
     }
+}
+
+/// Running sums of I / A_emitter of the oriented lights in leaf order (see
+/// `LightTree::area_cdf`).
+fn area_order(leaf_light: &[u32], lights: &PointLights) -> Vec<[f64; 3]> {
+    let mut cdf = Vec::with_capacity(leaf_light.len() + 1);
+    let mut acc = [0.0f64; 3];
+    cdf.push(acc);
+    for &l in leaf_light {
+        let (i, inv) = (
+            lights.oriented[l as usize].intensity,
+            lights.mis.inv_area[l as usize] as f64,
+        );
+        for (k, c) in [i.r(), i.g(), i.b()].into_iter().enumerate() {
+            acc[k] += c.max(0.0) as f64 * inv;
+        }
+        cdf.push(acc);
+    }
+    cdf
 }

@@ -96,6 +96,7 @@ fn random_gather(rng: &mut Rng, centre: Vec3, n_bsdfs: usize) -> GatherTree {
                 weight: Rgb::ONE,
                 time: 0,
                 medium: None,
+                lobe: None,
             };
             GatherPoint {
                 sp,
@@ -264,6 +265,7 @@ fn pair_bound_is_tight_for_small_far_clusters() {
                         weight: Rgb::ONE,
                         time: 0,
                         medium: None,
+                        lobe: None,
                     },
                     strength: Rgb::splat(1.0 / 16.0),
                 }
@@ -408,6 +410,7 @@ fn turning_spots_are_refined_on_the_light_side() {
                 weight: Rgb::ONE,
                 time: 0,
                 medium: None,
+                lobe: None,
             },
             strength: Rgb::splat(0.125),
         })

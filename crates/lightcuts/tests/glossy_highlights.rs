@@ -1,0 +1,114 @@
+//! Sharp glossy highlights of area lights: Veach's MIS scene (Mitsuba 3's
+//! `docs/scenes/integrator_direct_both.xml`, in `../shared/scenes/mitsuba3-veach-mis`), whose
+//! plates (rough plastic, α 0.005 to 0.1) reflect four spherical lamps, against Mitsuba 3's
+//! own render of the same file (`scenes/references/veach-mis-direct.exr`, `path` max_depth 2,
+//! 16384 spp, box filter). Skips when the shared scenes are absent.
+//!
+//! The points an area light becomes are too far apart for the sharpest plates: their
+//! highlights of the large lamps come out dotted and too dark, and no cut can help, since the
+//! exact sum over the points has the same dots. With the area lights shared with BSDF samples
+//! at those plates (`integrators/bsdf_mis.rs`) they converge to Mitsuba's.
+
+mod common;
+
+use lightcuts::cuts::CutOptions;
+use lightcuts::film::{self, Image, RFilter};
+use lightcuts::integrators::{Brute, Lightcuts};
+use lightcuts::lights::{self, LightOptions, PointLights};
+use lightcuts::scene::{self, LoadOptions, Scene};
+use lightcuts::Diagnostics;
+
+/// The two sharpest plates (y 44..64 of the 192×128 film) where they reflect the two large
+/// lamps (x 96..192); the small lamps' highlights, left, are resolved by the points alone.
+const CROP: (usize, usize, usize, usize) = (96, 44, 96, 20);
+
+fn scene() -> Option<Scene> {
+    let path = common::shared_file("mitsuba3-veach-mis/docs/scenes/integrator_direct_both.xml")?;
+    let opts = LoadOptions {
+        width: Some(192),
+        height: Some(128),
+        filter: Some(RFilter::Box),
+        crop: Some(CROP),
+        ..Default::default()
+    };
+    Some(scene::load(&path, &opts, &Diagnostics::new(false)).unwrap_or_else(|e| panic!("{e}")))
+}
+
+/// The reference's pixels inside [`CROP`].
+fn reference() -> Image {
+    let path = common::repo_root().join("scenes/references/veach-mis-direct.exr");
+    let full = film::read_image(&path).unwrap_or_else(|e| panic!("{e}"));
+    let rgb = full.rgb().expect("an RGB reference");
+    let (x0, y0, w, h) = CROP;
+    let crop: Vec<_> = (y0..y0 + h)
+        .flat_map(|y| (x0..x0 + w).map(move |x| (x, y)))
+        .map(|(x, y)| rgb[y * full.width + x])
+        .collect();
+    Image::from_rgb(w, h, &crop)
+}
+
+fn point_lights(scene: &Scene, bsdf_samples: u32) -> PointLights {
+    lights::from_scene(
+        scene,
+        &LightOptions {
+            area_samples: 1024,
+            bsdf_samples,
+            ..Default::default()
+        },
+    )
+}
+
+fn lightcuts(scene: &Scene, lights: &PointLights, spp: u32) -> Image {
+    let trees = common::light_trees(scene, lights);
+    let lc = Lightcuts {
+        lights,
+        trees: &trees,
+        options: CutOptions::default(),
+    };
+    common::render_with(scene, &lc, spp, 1).image
+}
+
+/// With the BSDF samples the plates' brightness is Mitsuba's; with the points alone (1024
+/// over four lamps) their highlights of the large lamps are dots (measured, 16 spp: bias
+/// −1.0% and mean error 6.2% with BSDF samples, −14.3% and 22.9% without; Mitsuba's
+/// reference has 2.8% noise).
+#[test]
+fn sharp_plates_match_mitsuba_with_bsdf_samples() {
+    let Some(scene) = scene() else {
+        return;
+    };
+    let reference = reference();
+    let shared = lightcuts(&scene, &point_lights(&scene, 1), 16);
+    let alone = lightcuts(&scene, &point_lights(&scene, 0), 16);
+    let s = film::compare_images(&shared, &reference).unwrap();
+    let a = film::compare_images(&alone, &reference).unwrap();
+    eprintln!("with BSDF samples: {s:?}\npoints alone: {a:?}");
+    assert!(
+        s.brightness_bias.abs() <= 0.02,
+        "bias {}",
+        s.brightness_bias
+    );
+    assert!(s.mean_rel_error <= 0.08, "mean error {}", s.mean_rel_error);
+    assert!(
+        s.mean_rel_error < 0.5 * a.mean_rel_error,
+        "mean error {} with BSDF samples, {} without",
+        s.mean_rel_error,
+        a.mean_rel_error
+    );
+}
+
+/// The cut keeps its error bound with the shared area lights: lightcuts against the exact
+/// sum over the same weighted points plus the same BSDF samples (brute force draws them
+/// first, as lightcuts does, so both see the same samples).
+#[test]
+fn lightcuts_matches_brute_force_with_bsdf_samples() {
+    let Some(scene) = scene() else {
+        return;
+    };
+    let lights = point_lights(&scene, 1);
+    let cut = lightcuts(&scene, &lights, 2);
+    let brute = common::render_with(&scene, &Brute { lights: &lights }, 2, 1).image;
+    let s = film::compare_images(&cut, &brute).unwrap();
+    eprintln!("lightcuts against brute force: {s:?}");
+    common::assert_close(&s, 0.01, 0.005, "veach plates");
+}
