@@ -112,3 +112,23 @@ fn lightcuts_matches_brute_force_with_bsdf_samples() {
     eprintln!("lightcuts against brute force: {s:?}");
     common::assert_close(&s, 0.01, 0.005, "veach plates");
 }
+
+/// The product cut too: `mdlc` against the exact sum over every gather–light pair
+/// (`mdlc-brute`), both with the BSDF samples' share at the plates' gather points.
+#[test]
+fn mdlc_matches_its_exact_sum_with_bsdf_samples() {
+    use lightcuts::cuts::ProductOptions;
+    use lightcuts::integrators::Mdlc;
+    let Some(scene) = scene() else {
+        return;
+    };
+    let lights = point_lights(&scene, 1);
+    let trees = common::light_trees(&scene, &lights);
+    let render = |exact: bool| {
+        let mdlc = Mdlc::new(&lights, &trees, ProductOptions::default(), exact);
+        common::render_mdlc_with(&scene, &mdlc, 4, 1).image
+    };
+    let s = film::compare_images(&render(false), &render(true)).unwrap();
+    eprintln!("mdlc against mdlc-brute: {s:?}");
+    common::assert_close(&s, 0.01, 0.005, "veach plates, mdlc");
+}
