@@ -3,7 +3,9 @@
 //! Every integrator shares the eye path ([`eye_path`]): from the camera through delta
 //! (specular) surfaces to the first non-specular surface, collecting emission seen on the way.
 //! At that point the integrator sums the point lights: `brute` exactly (one shadow ray per
-//! light), later `lightcuts` through a cut of the light tree.
+//! light), `lightcuts` through a cut of the light tree, `mdlc` through one cut per pixel over
+//! its gather points. At sharp glossy receivers all three share the area lights with BSDF
+//! samples ([`bsdf_mis`]).
 
 pub mod brute;
 pub mod bsdf_mis;
