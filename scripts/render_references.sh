@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerate the bundled scenes' Mitsuba 3 references (exact commands used for the committed files).
 #   scripts/render_references.sh            # all
-#   scripts/render_references.sh cornell    # one of: cornell many bitterli veach
+#   scripts/render_references.sh cornell    # one of: cornell many bitterli veach glossy
 # Renders run one at a time (the machine is shared). Needs scripts/peers/setup-mitsuba.sh first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,4 +32,9 @@ if [ "$what" = all ] || [ "$what" = veach ]; then
     mkdir -p scenes/references
     $REF "$VEACH" -o scenes/references/veach-mis-direct.exr --variant llvm_ad_rgb --max-depth 2 \
         --box-filter --halves --seed 0 --width 192 --height 128 --spp 16384
+fi
+if [ "$what" = all ] || [ "$what" = glossy ]; then
+    # A gold sphere reflecting an HDR environment (tests/glossy_highlights.rs).
+    $REF scenes/glossy-envmap/scene.xml -o scenes/references/glossy-envmap-direct.exr \
+        --variant llvm_ad_rgb --max-depth 2 --box-filter --halves --seed 0 --spp 16384
 fi

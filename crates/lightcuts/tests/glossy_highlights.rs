@@ -11,7 +11,7 @@
 
 mod common;
 
-use lightcuts::cuts::CutOptions;
+use lightcuts::cuts::{CutOptions, Representatives};
 use lightcuts::film::{self, Image, RFilter};
 use lightcuts::integrators::{Brute, Lightcuts};
 use lightcuts::lights::{self, LightOptions, PointLights};
@@ -77,21 +77,21 @@ fn sharp_plates_match_mitsuba_with_bsdf_samples() {
     let Some(scene) = scene() else {
         return;
     };
-    let reference = reference();
     let shared = lightcuts(&scene, &point_lights(&scene, 1), 16);
     let alone = lightcuts(&scene, &point_lights(&scene, 0), 16);
-    let s = film::compare_images(&shared, &reference).unwrap();
-    let a = film::compare_images(&alone, &reference).unwrap();
-    eprintln!("with BSDF samples: {s:?}\npoints alone: {a:?}");
-    assert!(
-        s.brightness_bias.abs() <= 0.02,
-        "bias {}",
-        s.brightness_bias
-    );
-    assert!(s.mean_rel_error <= 0.08, "mean error {}", s.mean_rel_error);
+    assert_sharing_matches(&shared, &alone, &reference(), "Veach's plates");
+}
+
+/// With BSDF samples (`shared`) within 8% mean error and 2% brightness of `reference`, and at
+/// most half the error of the points alone (`alone`).
+fn assert_sharing_matches(shared: &Image, alone: &Image, reference: &Image, what: &str) {
+    let s = film::compare_images(shared, reference).unwrap();
+    let a = film::compare_images(alone, reference).unwrap();
+    eprintln!("{what} with BSDF samples: {s:?}\npoints alone: {a:?}");
+    common::assert_close(&s, 0.08, 0.02, what);
     assert!(
         s.mean_rel_error < 0.5 * a.mean_rel_error,
-        "mean error {} with BSDF samples, {} without",
+        "{what}: mean error {} with BSDF samples, {} without",
         s.mean_rel_error,
         a.mean_rel_error
     );
@@ -131,4 +131,75 @@ fn mdlc_matches_its_exact_sum_with_bsdf_samples() {
     let s = film::compare_images(&render(false), &render(true)).unwrap();
     eprintln!("mdlc against mdlc-brute: {s:?}");
     common::assert_close(&s, 0.01, 0.005, "veach plates, mdlc");
+}
+
+/// `scenes/glossy-envmap`: a gold sphere (GGX, α 0.03) filling the view, lit by the shared
+/// HDR map (passed by absolute path, as `-D envmap=` would), `None` without the shared
+/// scenes.
+fn gold_sphere(width: usize, height: usize) -> Option<Scene> {
+    let map = common::shared_file(
+        "envmaps-hdr/examples/textures/equirectangular/royal_esplanade_1k.hdr",
+    )?;
+    let path = common::repo_root().join("scenes/glossy-envmap/scene.xml");
+    let map = map.to_string_lossy().into_owned();
+    Some(common::load(
+        &path,
+        &[("envmap", &map)],
+        Some((width, height)),
+    ))
+}
+
+fn env_lights(scene: &Scene, bsdf_samples: u32) -> PointLights {
+    lights::from_scene(
+        scene,
+        &LightOptions {
+            bsdf_samples,
+            ..Default::default()
+        },
+    )
+}
+
+/// The environment's 4096 directional lights, reflected one by one in the gold, are dots
+/// (mean error 22.7% at 8 spp against Mitsuba's 16384-spp render,
+/// `scenes/references/glossy-envmap-direct.exr`, noise 3.5%); shared with BSDF samples the
+/// reflection is Mitsuba's (4.8%), at half the shadow rays (the cluster bound). The BSDF
+/// samples' noise is heavy-tailed (the sun): 4 per shading point keep the 8-spp mean
+/// within 1%.
+#[test]
+fn sharp_environment_reflections_match_mitsuba_with_bsdf_samples() {
+    let Some(scene) = gold_sphere(96, 96) else {
+        return;
+    };
+    let path = common::repo_root().join("scenes/references/glossy-envmap-direct.exr");
+    let reference = film::read_image(&path).unwrap_or_else(|e| panic!("{e}"));
+    let shared = lightcuts(&scene, &env_lights(&scene, 4), 8);
+    let alone = lightcuts(&scene, &env_lights(&scene, 0), 8);
+    assert_sharing_matches(&shared, &alone, &reference, "gold sphere");
+}
+
+/// The directional tree's MIS bound keeps the cut's guarantee: lightcuts against brute force
+/// over the same shared environment lights and the same BSDF samples. With fixed
+/// representatives: the default draws directional ones per sample, from the stream the BSDF
+/// samples draw from, so brute force's later BSDF samples would differ (8% apart at 2 spp,
+/// the BSDF samples' noise).
+#[test]
+fn lightcuts_matches_brute_force_on_environment_reflections() {
+    let Some(scene) = gold_sphere(32, 32) else {
+        return;
+    };
+    let lights = env_lights(&scene, 1);
+    let trees = common::light_trees(&scene, &lights);
+    let lc = Lightcuts {
+        lights: &lights,
+        trees: &trees,
+        options: CutOptions {
+            representatives: Representatives::Fixed,
+            ..CutOptions::default()
+        },
+    };
+    let cut = common::render_with(&scene, &lc, 2, 1).image;
+    let brute = common::render_with(&scene, &Brute { lights: &lights }, 2, 1).image;
+    let s = film::compare_images(&cut, &brute).unwrap();
+    eprintln!("lightcuts against brute force: {s:?}");
+    common::assert_close(&s, 0.01, 0.005, "gold sphere");
 }

@@ -306,12 +306,13 @@ fn cluster_bound(
     }
     let dirs = bounds::to_local_box(&sp.frame, &bounds::direction_box(kind, node, sp.p));
     let m = scene.bsdfs[sp.bsdf].eval_bound(sp.uv, sp.to_view, &dirs);
-    let mut b = (m * t.intensity_at(index, sp.time)).luminance() * g;
-    // Area lights at a receiver sharing them with BSDF samples: their weighted terms have a
-    // bound of their own, whatever the distances (tight inside sharp lobes).
-    if let (Some(r), Some(lobe)) = (t.radiance_sum(index), bsdf_mis::lobe_at(lights, sp)) {
+    let intensity = t.intensity_at(index, sp.time);
+    let mut b = (m * intensity).luminance() * g;
+    // Lights shared with BSDF samples: their weighted terms, and any representative's
+    // estimate, have a bound of their own, whatever the distances (tight in sharp lobes).
+    if let (Some(p), Some(lobe)) = (t.mis_density_max(index), bsdf_mis::lobe_at(lights, sp)) {
         if lobe.is_whole() {
-            b = b.min(bsdf_mis::area_bound(&lobe, r).luminance());
+            b = b.min(bsdf_mis::area_bound(&lobe, intensity * p).luminance());
         }
     }
     // An unbounded cluster (receiver inside its box) must be refined.

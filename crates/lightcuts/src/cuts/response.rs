@@ -54,9 +54,9 @@ pub(crate) fn light_unshadowed(
 ) -> Option<(Rgb, (Ray, f32), f32)> {
     let (geom, pos, ratio) = light_geometry(lights, kind, index, sp.p)?;
     let (mut mg, ray) = unshadowed(scene, sp, Some(geom), pos)?;
-    // Area lights share glossy receivers with BSDF samples.
-    if kind == LightType::Oriented && lights.mis.is_on() {
-        mg = bsdf_mis::weighted_mg(scene, lights, sp, index as usize, &geom, mg);
+    // Area and environment lights share sharp glossy receivers with BSDF samples.
+    if lights.mis.is_on() {
+        mg = bsdf_mis::weighted_mg(scene, lights, sp, kind, index as usize, &geom, mg);
         if mg.is_black() {
             return None;
         }

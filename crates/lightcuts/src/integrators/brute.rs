@@ -3,6 +3,7 @@
 use super::{Integrator, SampleStats, ShadingPoint};
 use crate::color::Rgb;
 use crate::lights::{clamped_geometry, Geometry, LightTimes, OrientedLight, PointLights};
+use crate::lighttree::LightType::{Directional, Oriented};
 use crate::math::sampling::Rng;
 use crate::math::{Ray, Vec3};
 use crate::scene::Scene;
@@ -145,13 +146,25 @@ impl Brute<'_> {
             let Some((mg, ray)) = unshadowed(scene, sp, Some(geom), Some(l.position)) else {
                 continue;
             };
-            let mg = super::bsdf_mis::weighted_mg(scene, ls, sp, i, &geom, mg);
+            let mg = super::bsdf_mis::weighted_mg(scene, ls, sp, Oriented, i, &geom, mg);
             if !mg.is_black() {
                 sum += mg * visible(scene, sp, ray, stats) * l.intensity;
             }
         }
-        for l in present(&ls.directional, &times.directional, t) {
-            sum += response(scene, sp, l.geometry(sp.p), None, stats) * l.intensity;
+        for (i, l) in ls.directional.iter().enumerate() {
+            if !LightTimes::present(&times.directional, i, t) {
+                continue;
+            }
+            let Some(geom) = l.geometry(sp.p) else {
+                continue;
+            };
+            let Some((mg, ray)) = unshadowed(scene, sp, Some(geom), None) else {
+                continue;
+            };
+            let mg = super::bsdf_mis::weighted_mg(scene, ls, sp, Directional, i, &geom, mg);
+            if !mg.is_black() {
+                sum += mg * visible(scene, sp, ray, stats) * l.intensity;
+            }
         }
         let min_d2 = self.lights.indirect_min_dist2;
         for l in present(&ls.indirect, &times.indirect, t) {

@@ -1,28 +1,36 @@
-//! Multiple importance sampling of area lights at glossy receivers: the area lights' point
-//! lights against BSDF samples (Veach's balance heuristic).
+//! Multiple importance sampling at sharp glossy receivers: the point lights of area lights
+//! and environment maps against BSDF samples (Veach's balance heuristic).
 //!
-//! Why: an area light becomes n fixed points, shared by every pixel. A microfacet lobe
-//! narrower than their spacing (a polished plate reflecting a large lamp) sees them one by
-//! one: a dotted highlight, which the exact sum over the points has too, so no cut can remove
-//! it; and its cut must resolve single lights, since the bounds only know the lobe's peak.
-//! So at a receiver with a rough-conductor lobe the area lights' integral is shared out.
-//! Point light i of area emitter e counts with w_L = p_L / (p_L + N p_B), and each of N BSDF
-//! samples that reaches an area emitter with w_B = N p_B / (p_L + N p_B), where
-//! - p_L = d² / (A_e cos θ_l) is the density, per solid angle, of *one* uniform sample on the
-//!   emitter: the point set is weighted as a single light sample (as Mitsuba's `direct`
+//! Why: an area light becomes n fixed points, shared by every pixel, and an environment map
+//! n directional lights. A microfacet lobe narrower than their spacing (a polished plate
+//! reflecting a large lamp, a gold sphere reflecting the sky) sees them one by one: a dotted
+//! highlight, which the exact sum over the points has too, so no cut can remove it; and the
+//! cut must resolve single lights, since the bounds only know the lobe's peak. So at a
+//! receiver with a sharp microfacet lobe (α ≤ [`MAX_ALPHA`]) those lights are shared out:
+//! each point light counts its lobe term with w_L = p_L / (p_L + N p_B), and each of N BSDF
+//! samples that reaches an area emitter or escapes to the environment with
+//! w_B = N p_B / (p_L + N p_B), where
+//! - p_L is the density, per solid angle, of *one* sample of the emitter: d² / (A cos θ_l)
+//!   for an area light (uniform over its surface), the map's sampling density for an
+//!   environment. The point set is weighted as a single light sample (as Mitsuba's `direct`
 //!   weighs its one emitter sample), so sharp lobes on large lights go to the BSDF samples
 //!   and small lights stay with the points;
 //! - p_B is the density of the BSDF sampler (visible GGX normals,
 //!   [`MicrofacetDistribution::sample_visible_ggx`]).
 //!
-//! The weights sum to one in every direction, so the sum is still the area lights' integral
-//! (what the points converge to); environment maps and other lights are not shared.
+//! The weights sum to one in every direction, so the sum is still the lights' integral (what
+//! the points converge to). Point and spot lights, the sun, `directional` emitters and VPLs
+//! are not shared (BSDF samples cannot hit them).
 //!
-//! **Bound.** w_L ≤ p_L / p_B, so light i's term I_i cos θ_l / d² · M · w_L is at most
-//! (I_i / A_e) · M / p_B ≤ (I_i / A_e) · W, where W bounds the lobe's sample weight M / p_B
-//! ([`Lobe::weight_bound`]). A cluster's terms sum to at most W ⊙ Σ_i I_i / A_e whatever its
-//! distances and directions ([`area_bound`]): inside a sharp lobe this bound is far tighter
-//! than the material bound, and cuts stay small there.
+//! **Bound.** w_L ≤ p_L / p_B, so a light's term I · G · M · w_L is at most I · (p_L G) · M /
+//! p_B ≤ I p_L' · W, where p_L' = p_L G is 1 / A for an area light (G = cos θ_l / d²) and p_L
+//! for an environment's (G = 1), and W bounds the lobe's sample weight M / p_B
+//! ([`Lobe::weight_bound`]). A cluster's terms sum to at most W ⊙ I_C · max p_L' whatever its
+//! distances and directions ([`area_bound`]), and so does any of its lights' estimate I_C ·
+//! (term / I) — the representative's (the plain sum W ⊙ Σ I p_L' would not hold a
+//! representative of larger p_L', one reason environment clusters, whose p_L' varies, were
+//! 8% off brute force). Inside a sharp lobe this bound is far tighter than the material bound,
+//! and cuts stay small there.
 
 use crate::bsdfs::fresnel::reflect_about;
 use crate::bsdfs::{Bsdf, MicrofacetDistribution, MicrofacetType};
@@ -31,6 +39,7 @@ use crate::integrators::brute::SHADOW_EPSILON;
 use crate::integrators::eye_path::surface;
 use crate::integrators::{SampleStats, ShadingPoint};
 use crate::lights::{Geometry, PointLights};
+use crate::lighttree::LightType;
 use crate::math::sampling::Rng;
 use crate::math::{offset_origin, Ray, Vec2, Vec3};
 use crate::scene::Scene;
@@ -38,30 +47,34 @@ use crate::scene::Scene;
 /// D_Beckmann / D_GGX at equal α peaks at 4/e (at tan²θ (cos²φ/α_u² + sin²φ/α_v²) = 1).
 const BECKMANN_OVER_GGX: f32 = 1.471_518; // 4 / e, rounded up
 
-/// Lobes up to this roughness (the larger α) share the area lights; rougher ones are wide
-/// enough for the points (a few thousand per scene resolve lobes of α ≳ 0.1 without dots),
-/// and a BSDF ray there would mostly miss, at a ray per shading point.
-pub const MAX_ALPHA: f32 = 0.1;
+/// Lobes up to this roughness (the larger α) share the lights. Rougher ones are wide enough
+/// for the points (Veach's α 0.1 plate under 1024 area points, a copper sphere of α 0.1 under
+/// 4096 environment points: no dots), and BSDF samples would only add their noise there.
+pub const MAX_ALPHA: f32 = 0.075;
 
 /// Null surfaces (medium boundaries) a BSDF ray passes on its way to an emitter.
 const MAX_NULL_CROSSINGS: usize = 16;
 
-/// What the area-light MIS needs of the point lights: the BSDF sample count and the
-/// emitters' areas (the points' density). `bsdf_samples` 0: off, the points carry the area
-/// lights alone.
+/// What the MIS needs of the point lights: the BSDF sample count and the densities the
+/// points were drawn with. `bsdf_samples` 0: off, the points carry the lights alone.
 #[derive(Clone, Debug, Default)]
-pub struct AreaMis {
+pub struct LightMis {
     pub bsdf_samples: u32,
     /// Per oriented light, 1 / area of its emitter (at its instant).
     pub inv_area: Vec<f32>,
     /// Per shape, the area of its emitter's surface per instant (one entry for a static
     /// shape, none for a shape without an area emitter or without points).
     pub shape_area: Vec<Vec<f32>>,
+    /// Per directional light, the density its environment map drew it with (0 for the sun
+    /// and `directional` emitters, which stay with their lights).
+    pub dir_pdf: Vec<f32>,
+    /// The environment's density, for BSDF samples that escape.
+    pub env: Option<crate::lights::environment::EnvironmentDensity>,
 }
 
-impl AreaMis {
+impl LightMis {
     pub fn is_on(&self) -> bool {
-        self.bsdf_samples > 0 && !self.inv_area.is_empty()
+        self.bsdf_samples > 0 && (!self.inv_area.is_empty() || self.env.is_some())
     }
     fn area_of(&self, shape: usize, time: u32) -> Option<f32> {
         let a = self.shape_area.get(shape)?;
@@ -154,18 +167,9 @@ impl Lobe {
         self.dist.pdf_visible_ggx(wo, h) / (4.0 * c)
     }
 
-    /// w_L of a point light towards `to_light` (local frame) with G = `g` (cos θ_l / d²) on
-    /// an emitter of area 1 / `inv_area`, against `n` BSDF samples.
-    pub fn light_weight(
-        &self,
-        to_view: Vec3,
-        to_light: Vec3,
-        g: f32,
-        inv_area: f32,
-        n: u32,
-    ) -> f32 {
-        // p_L = d² / (A cos θ_l) = (1 / A) / G.
-        let p_l = inv_area / g;
+    /// w_L of a point light towards `to_light` (local frame) whose emitter's one-sample
+    /// density there is `p_l`, against `n` BSDF samples.
+    pub fn light_weight(&self, to_view: Vec3, to_light: Vec3, p_l: f32, n: u32) -> f32 {
         let p_b = n as f32 * self.pdf(to_view, to_light);
         if !(p_b > 0.0) {
             return 1.0;
@@ -210,12 +214,31 @@ pub fn lobe_eval(bsdf: &Bsdf, uv: Vec2, to_view: Vec3, to_light: Vec3) -> Rgb {
     }
 }
 
-/// M·G of oriented (area) light `index` at `sp` (`mg`, seen with `geom`) with its lobe part
-/// weighted by w_L: `mg` itself where the area lights are not shared.
+/// The density, per solid angle, of one sample of the emitter that light `index` of type
+/// `kind` stands for, seen with `geom`: `None` where the light is not shared.
+fn light_density(
+    lights: &PointLights,
+    kind: LightType,
+    index: usize,
+    geom: &Geometry,
+) -> Option<f32> {
+    match kind {
+        // G = cos θ_l / d², so p_L = d² / (A cos θ_l) = (1 / A) / G.
+        LightType::Oriented => lights.mis.inv_area.get(index).map(|&a| a / geom.g),
+        LightType::Directional => lights.mis.dir_pdf.get(index).copied().filter(|&p| p > 0.0),
+        _ => None,
+    }
+}
+
+/// M·G of light `index` of type `kind` at `sp` (`mg`, seen with `geom`) with its lobe part
+/// weighted by w_L: `mg` itself where the light is not shared (not an area or environment
+/// light, or no sharp lobe at `sp`).
+#[allow(clippy::too_many_arguments)]
 pub fn weighted_mg(
     scene: &Scene,
     lights: &PointLights,
     sp: &ShadingPoint,
+    kind: LightType,
     index: usize,
     geom: &Geometry,
     mg: Rgb,
@@ -223,12 +246,12 @@ pub fn weighted_mg(
     let Some(lobe) = lobe_at(lights, sp) else {
         return mg;
     };
-    let Some(&inv_area) = lights.mis.inv_area.get(index) else {
+    let Some(p_l) = light_density(lights, kind, index, geom) else {
         return mg;
     };
     let to_light = sp.frame.to_local(geom.wi);
     let n = lights.mis.bsdf_samples;
-    let w = lobe.light_weight(sp.to_view, to_light, geom.g, inv_area, n);
+    let w = lobe.light_weight(sp.to_view, to_light, p_l, n);
     if w >= 1.0 {
         return mg;
     }
@@ -240,15 +263,16 @@ pub fn weighted_mg(
     Rgb::new(m.r().max(0.0), m.g().max(0.0), m.b().max(0.0))
 }
 
-/// Bound of Σ w_L · (light term) over a cluster of area lights whose Σ I_i / A_e is
-/// `radiance_sum`, at a receiver with `lobe` (see the module notes).
+/// Bound of Σ w_L · (light term) over a cluster of shared lights, and of its
+/// representative's estimate, at a receiver with `lobe`: `radiance_sum` is the cluster's
+/// intensity times the largest p_L' below it, or any larger value (see the module notes).
 pub fn area_bound(lobe: &Lobe, radiance_sum: Rgb) -> Rgb {
     lobe.weight_bound() * radiance_sum
 }
 
-/// The BSDF samples' share of the area lights at `sp`: N samples of the lobe, each that
-/// reaches an area emitter's front weighted by w_B (zero where the area lights are not
-/// shared; no random numbers are drawn then). The rays count as shadow rays.
+/// The BSDF samples' share of the lights at `sp`: N samples of the lobe, each that reaches
+/// an area emitter's front or the environment weighted by w_B (zero where nothing is shared;
+/// no random numbers are drawn then). The rays count as shadow rays.
 pub fn bsdf_samples(
     scene: &Scene,
     lights: &PointLights,
@@ -274,10 +298,9 @@ pub fn bsdf_samples(
             continue;
         }
         stats.shadow_rays += 1;
-        let Some((radiance, dist, cos_l, area)) = emitter_hit(scene, lights, sp, dir) else {
+        let Some((radiance, p_l)) = emitter_hit(scene, lights, sp, dir) else {
             continue;
         };
-        let p_l = dist * dist / (area * cos_l);
         let p_b = n as f32 * pdf;
         let w = p_b / (p_l + p_b);
         sum += f * radiance * (w / pdf);
@@ -285,19 +308,30 @@ pub fn bsdf_samples(
     sum * (1.0 / n as f32)
 }
 
-/// The area emitter a ray from `sp` along unit `dir` reaches: its radiance times what lies
-/// between as a shadow ray finds it (media, and null surfaces, which the ray passes unless
-/// they emit), its distance, the cosine at the emitter and its area.
+/// What a BSDF ray from `sp` along unit `dir` finds of the shared lights: the radiance of
+/// the area emitter it reaches (front side) or of the environment it escapes to, times what
+/// lies between as a shadow ray finds it (media, and null surfaces, which it passes unless
+/// they emit), and the one-sample density p_L of that emitter in that direction.
 fn emitter_hit(
     scene: &Scene,
     lights: &PointLights,
     sp: &ShadingPoint,
     dir: Vec3,
-) -> Option<(Rgb, f32, f32, f32)> {
+) -> Option<(Rgb, f32)> {
     let r = Ray::new(sp.ray_origin(dir), dir);
     let (mut ray, mut t0) = (r, 0.0f32);
     for _ in 0..MAX_NULL_CROSSINGS {
-        let s = surface(scene, &ray, f32::INFINITY, sp.time)?;
+        let Some(s) = surface(scene, &ray, f32::INFINITY, sp.time) else {
+            // Escaped: the environment, where its lights are shared.
+            let density = lights.mis.env.as_ref()?;
+            let radiance = scene.environment()?.eval(dir);
+            let p_l = density.pdf(dir);
+            if radiance.is_black() || !(p_l > 0.0) {
+                return None;
+            }
+            let between = scene.transmittance(&r, scene.ray_far(), sp.time, sp.medium);
+            return Some((radiance * between, p_l));
+        };
         let t = t0 + s.t;
         let info = &scene.shapes[s.shape];
         if info.emitter.is_none() && crate::media::tracking::is_null(scene, s.shape) {
@@ -318,7 +352,7 @@ fn emitter_hit(
             return None;
         }
         let between = scene.transmittance(&r, t * (1.0 - SHADOW_EPSILON), sp.time, sp.medium);
-        return Some((radiance * between, t, cos_l, area));
+        return Some((radiance * between, t * t / (area * cos_l)));
     }
     None
 }
@@ -364,10 +398,10 @@ mod tests {
     fn lobes() -> Vec<Bsdf> {
         let mut v = Vec::new();
         for kind in [MicrofacetType::Beckmann, MicrofacetType::Ggx] {
-            for (au, av) in [(0.003, 0.003), (0.02, 0.02), (0.1, 0.1), (0.01, 0.08)] {
+            for (au, av) in [(0.003, 0.003), (0.02, 0.02), (0.07, 0.07), (0.01, 0.07)] {
                 v.push(conductor(kind, au, av));
             }
-            for a in [0.005, 0.05, 0.1] {
+            for a in [0.005, 0.05, 0.07] {
                 v.push(Bsdf::RoughPlastic(RoughPlastic::new(
                     Texture::Constant(Rgb::new(0.07, 0.09, 0.13)),
                     Texture::Constant(Rgb::ONE),
@@ -468,7 +502,7 @@ mod tests {
                     let g = cos_l / d2;
                     let term = intensity * lobe_eval(&bsdf, uv, to_view, wi) * g;
                     plain += term;
-                    weighted += term * lobe.light_weight(to_view, wi, g, inv_area, n);
+                    weighted += term * lobe.light_weight(to_view, wi, inv_area / g, n);
                 }
                 let bound = area_bound(&lobe, radiance);
                 for (w, b) in [

@@ -125,6 +125,14 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
     if moving {
         lights.times.instants = t_count;
     }
+    // Environment lights' densities, for BSDF samples that escape (the sun and directional
+    // emitters have none).
+    if lights.mis.dir_pdf.iter().any(|&p| p > 0.0) {
+        lights.mis.dir_pdf.resize(lights.directional.len(), 0.0);
+        lights.mis.env = scene
+            .environment()
+            .and_then(super::environment::EnvironmentDensity::new);
+    }
     let vpls = super::vpl::trace_timed(
         scene,
         &super::vpl::VplOptions {
@@ -196,12 +204,17 @@ fn convert<'s>(
         Emitter::SunSky(s) => lights
             .directional
             .extend(s.sun_lights(crate::emitters::sunsky::SUN_LIGHTS)),
-        Emitter::Environment(env) => super::environment::sample_environment(
-            env,
-            opts.env_lights,
-            opts.seed ^ 0xe471_e4f1,
-            &mut lights.directional,
-        ),
+        Emitter::Environment(env) => {
+            let start = lights.directional.len();
+            let pdfs = super::environment::sample_environment(
+                env,
+                opts.env_lights,
+                opts.seed ^ 0xe471_e4f1,
+                &mut lights.directional,
+            );
+            lights.mis.dir_pdf.resize(start, 0.0);
+            lights.mis.dir_pdf.extend(pdfs);
+        }
     }
 }
 

@@ -13,10 +13,10 @@
 use std::f64::consts::PI;
 
 use super::DirectionalLight;
-use crate::emitters::{uv_to_direction, Environment};
+use crate::emitters::{direction_to_uv, uv_to_direction, Environment};
 use crate::math::distribution::Distribution2D;
 use crate::math::sampling::{radical_inverse_2, Rng};
-use crate::math::Vec2;
+use crate::math::{Vec2, Vec3};
 
 /// The map's cells with their distribution and per-row cos θ bounds.
 struct Cells {
@@ -55,11 +55,60 @@ fn solid_angle(cos_theta: &[f64], cols: usize, row: usize) -> f64 {
     2.0 * PI / cols as f64 * (cos_theta[row] - cos_theta[row + 1])
 }
 
-/// Appends up to `n` directional lights standing for `env` (fewer where the map is black).
-pub fn sample_environment(env: &Environment, n: usize, seed: u64, out: &mut Vec<DirectionalLight>) {
-    let Some(cells) = Cells::new(env) else { return };
+/// The density (per solid angle) with which [`sample_environment`] picks a direction: what
+/// the BSDF samples' MIS weights need of an environment's lights
+/// ([`crate::integrators::bsdf_mis`]).
+#[derive(Clone)]
+pub struct EnvironmentDensity {
+    cells: std::sync::Arc<Cells>,
+    env: Environment,
+}
+
+impl std::fmt::Debug for EnvironmentDensity {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("EnvironmentDensity").finish_non_exhaustive()
+    }
+}
+
+impl EnvironmentDensity {
+    /// `None` for a black map (no lights).
+    pub fn new(env: &Environment) -> Option<Self> {
+        Some(EnvironmentDensity {
+            cells: std::sync::Arc::new(Cells::new(env)?),
+            env: env.clone(),
+        })
+    }
+
+    /// pdf of the world direction `towards` (pointing at the environment): the cell's
+    /// probability over its solid angle, as the sampler draws.
+    pub fn pdf(&self, towards: Vec3) -> f32 {
+        let uv = direction_to_uv(self.env.to_local(towards));
+        if !uv.is_finite() {
+            return 0.0;
+        }
+        let c = &self.cells;
+        let rows = c.cos_theta.len() - 1;
+        let x = ((uv.x - self.env.half_texel()) as f64).rem_euclid(1.0) * c.cols as f64;
+        let cx = (x as usize).min(c.cols - 1);
+        let cy = ((uv.y as f64 * rows as f64) as usize).min(rows - 1);
+        (c.dist.pmf(cx, cy) / solid_angle(&c.cos_theta, c.cols, cy)) as f32
+    }
+}
+
+/// Appends up to `n` directional lights standing for `env` (fewer where the map is black),
+/// returning the density each was drawn with ([`EnvironmentDensity::pdf`]).
+pub fn sample_environment(
+    env: &Environment,
+    n: usize,
+    seed: u64,
+    out: &mut Vec<DirectionalLight>,
+) -> Vec<f32> {
+    let mut pdfs = Vec::new();
+    let Some(cells) = Cells::new(env) else {
+        return pdfs;
+    };
     if n == 0 {
-        return;
+        return pdfs;
     }
     let mut rng = Rng::new(seed, 0xe4f1);
     let shift = (rng.next_f32() as f64, rng.next_f32() as f64);
@@ -82,7 +131,9 @@ pub fn sample_environment(env: &Environment, n: usize, seed: u64, out: &mut Vec<
             direction,
             intensity: radiance * (1.0 / (pdf * n as f64)) as f32,
         });
+        pdfs.push(pdf as f32);
     }
+    pdfs
 }
 
 /// ∫ L dω over the sphere by the midpoint rule on a `k`-times finer grid than the cells,
@@ -231,6 +282,36 @@ mod tests {
         let mean = lum.iter().sum::<f32>() / lum.len() as f32;
         let spread = lum.iter().map(|l| (l - mean).abs()).fold(0.0f32, f32::max) / mean;
         assert!(spread < 1.5, "luminance spread {spread}");
+    }
+
+    /// The density the BSDF samples' weights look up is the one each light was drawn
+    /// with, and it integrates to one over the sphere.
+    #[test]
+    fn density_lookup_matches_the_sampler() {
+        let env = blob_map();
+        let mut lights = Vec::new();
+        let pdfs = sample_environment(&env, 500, 3, &mut lights);
+        assert_eq!(pdfs.len(), lights.len());
+        let d = EnvironmentDensity::new(&env).unwrap();
+        for (l, &p) in lights.iter().zip(&pdfs) {
+            let got = d.pdf(-l.direction);
+            assert!((got - p).abs() <= 1e-3 * p, "{got} vs {p}");
+        }
+        let (nt, np) = (400, 800);
+        let mut sum = 0.0f64;
+        for i in 0..nt {
+            let t = (i as f64 + 0.5) / nt as f64 * PI;
+            for j in 0..np {
+                let ph = (j as f64 + 0.5) / np as f64 * 2.0 * PI;
+                let w = Vec3::new(
+                    (t.sin() * ph.cos()) as f32,
+                    t.cos() as f32,
+                    (t.sin() * ph.sin()) as f32,
+                );
+                sum += d.pdf(w) as f64 * t.sin() * (PI / nt as f64) * (2.0 * PI / np as f64);
+            }
+        }
+        assert!((sum - 1.0).abs() < 0.01, "∫ pdf = {sum}");
     }
 
     #[test]

@@ -6,7 +6,7 @@
 
 mod conversion;
 pub mod emission;
-mod environment;
+pub mod environment;
 mod omni_tint;
 mod point_light;
 mod volume_light;
@@ -46,7 +46,7 @@ pub struct PointLights {
     pub omni_tints: Vec<OmniTint>,
     /// The area lights' share with BSDF samples at glossy receivers, and the emitters'
     /// areas it needs ([`crate::integrators::bsdf_mis`]).
-    pub mis: crate::integrators::bsdf_mis::AreaMis,
+    pub mis: crate::integrators::bsdf_mis::LightMis,
 }
 
 /// [`LightTimes`] entry of a light present at every instant (of a static emitter).

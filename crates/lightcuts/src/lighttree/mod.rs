@@ -123,10 +123,12 @@ pub struct LightTree {
     /// its range, instead of a load per level of a descent (a third of an mdlc render with
     /// 200k VPLs, whose trees are dozens of levels deep).
     leaf_cdf: Vec<f64>,
-    /// Oriented tree with the area-light MIS on: per leaf position, Σ I / A_emitter over the
-    /// leaves before it (one more entry: the total), per channel, for the clusters' MIS bound
-    /// ([`crate::integrators::bsdf_mis`]); empty otherwise.
-    area_cdf: Vec<[f64; 3]>,
+    /// Oriented and directional trees with the MIS on: per node, the largest p_L' of the
+    /// lights below (the density of one sample of a light's emitter per unit area, 1 / A,
+    /// or per solid angle for an environment's light; infinite where a light below is not
+    /// shared, the sun), for the clusters' MIS bound ([`crate::integrators::bsdf_mis`]);
+    /// empty otherwise.
+    mis_max: Vec<f32>,
 }
 
 impl LightTree {
@@ -172,19 +174,11 @@ impl LightTree {
     pub fn holds(&self, node: u32, pos: u32) -> bool {
         pos.wrapping_sub(self.first_leaf[node as usize]) < self.nodes[node as usize].count
     }
-    /// Σ I / A_emitter over the area lights below `node` (rounded up), `None` without the
-    /// area-light MIS.
-    pub fn radiance_sum(&self, node: u32) -> Option<Rgb> {
-        if self.area_cdf.is_empty() {
-            return None;
-        }
-        let lo = self.first_leaf[node as usize] as usize;
-        let (a, b) = (
-            self.area_cdf[lo],
-            self.area_cdf[lo + self.nodes[node as usize].count as usize],
-        );
-        let up = |i: usize| ((b[i] - a[i]) * (1.0 + 1e-6)) as f32;
-        Some(Rgb::new(up(0), up(1), up(2)))
+    /// The largest p_L' of the lights below `node` (see `mis_max`), `None` without the MIS
+    /// or where a light below is not shared.
+    pub fn mis_density_max(&self, node: u32) -> Option<f32> {
+        let m = *self.mis_max.get(node as usize)?;
+        m.is_finite().then_some(m)
     }
     /// The leaf position below `node` (of static lights) that `u` ∈ [0, 1) picks ∝ weight,
     /// as a descent choosing each child ∝ its weight would (uniformly where all are black).
@@ -337,10 +331,13 @@ impl LightTrees {
                 Vec::new()
             };
             let (first_leaf, leaf_light, leaf_cdf) = leaf_order(&nodes);
-            let area_cdf = if kind == LightType::Oriented && lights.mis.is_on() {
-                area_order(&leaf_light, lights)
-            } else {
-                Vec::new()
+            let mis_max = match kind {
+                _ if !lights.mis.is_on() => Vec::new(),
+                LightType::Oriented => largest_below(&nodes, &lights.mis.inv_area),
+                LightType::Directional if lights.mis.env.is_some() => {
+                    largest_below(&nodes, &lights.mis.dir_pdf)
+                }
+                _ => Vec::new(),
             };
             LightTree {
                 kind,
@@ -350,7 +347,7 @@ impl LightTrees {
                 first_leaf,
                 leaf_light,
                 leaf_cdf,
-                area_cdf,
+                mis_max,
             }
         };
         LightTrees {
@@ -385,21 +382,30 @@ impl LightTrees {
     }
 }
 
-/// Running sums of I / A_emitter of the oriented lights in leaf order (see
-/// `LightTree::area_cdf`).
-fn area_order(leaf_light: &[u32], lights: &PointLights) -> Vec<[f64; 3]> {
-    let mut cdf = Vec::with_capacity(leaf_light.len() + 1);
-    let mut acc = [0.0f64; 3];
-    cdf.push(acc);
-    for &l in leaf_light {
-        let (i, inv) = (
-            lights.oriented[l as usize].intensity,
-            lights.mis.inv_area[l as usize] as f64,
-        );
-        for (k, c) in [i.r(), i.g(), i.b()].into_iter().enumerate() {
-            acc[k] += c.max(0.0) as f64 * inv;
-        }
-        cdf.push(acc);
+/// Per node, the largest `p[light]` over the lights below (infinite where one has none: p
+/// ≤ 0 or missing).
+fn largest_below(nodes: &[LightNode], p: &[f32]) -> Vec<f32> {
+    let mut out = vec![0.0f32; nodes.len()];
+    if nodes.is_empty() {
+        return out;
     }
-    cdf
+    // Post-order: children before their parent.
+    let mut stack = vec![(0u32, false)];
+    while let Some((n, done)) = stack.pop() {
+        let node = &nodes[n as usize];
+        if node.is_leaf() {
+            let x = p.get(node.rep as usize).copied().unwrap_or(0.0);
+            out[n as usize] = if x > 0.0 { x } else { f32::INFINITY };
+        } else if !done {
+            stack.extend([
+                (n, true),
+                (node.children, false),
+                (node.children + 1, false),
+            ]);
+        } else {
+            let (a, b) = (out[node.children as usize], out[node.children as usize + 1]);
+            out[n as usize] = a.max(b);
+        }
+    }
+    out
 }
