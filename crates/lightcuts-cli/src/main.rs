@@ -109,10 +109,11 @@ struct SceneArgs {
     /// Oriented point lights that area emitters are split into (shared ∝ power).
     #[arg(long, default_value_t = 4096)]
     area_samples: usize,
-    /// BSDF samples per shading point that share the area lights with their point lights at
-    /// glossy (rough conductor) receivers, by multiple importance sampling, as Mitsuba's
-    /// `direct` integrator's bsdf_samples; 0: the point lights alone (dotted highlights
-    /// where a sharp lobe reflects a large lamp).
+    /// BSDF samples per shading point that share area lights and environment maps with their
+    /// point lights at sharp glossy receivers (rough conductors and rough plastics, α ≤
+    /// 0.075), by multiple importance sampling, as Mitsuba's `direct` integrator's
+    /// bsdf_samples; 0: the point lights alone (dotted highlights where a sharp lobe
+    /// reflects a large lamp or a bright sky).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(0..=64))]
     bsdf_samples: u32,
     /// Particle paths traced from the emitters for indirect light; each path leaves one

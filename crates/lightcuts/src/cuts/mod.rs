@@ -7,7 +7,7 @@
 pub mod bounds;
 mod cut;
 pub mod product;
-mod response;
+pub(crate) mod response;
 
 pub use cut::{lightcut, CutOptions, CutResult, Representatives};
 pub use product::{product_cut, ProductOptions, ProductResult, RefineRule};

@@ -2,6 +2,7 @@
 
 use super::{Integrator, SampleStats, ShadingPoint};
 use crate::color::Rgb;
+use crate::cuts::response::light_response;
 use crate::lights::{clamped_geometry, Geometry, LightTimes, OrientedLight, PointLights};
 use crate::lighttree::LightType::{Directional, Oriented};
 use crate::math::sampling::Rng;
@@ -112,14 +113,14 @@ impl Integrator for Brute<'_> {
         rng: &mut Rng,
         stats: &mut SampleStats,
     ) -> Rgb {
-        // The BSDF samples' share of the area lights first (the same draws as lightcuts').
+        // The BSDF samples' share of the shared lights first (the same draws as lightcuts').
         let shared = super::bsdf_mis::bsdf_samples(scene, self.lights, sp, rng, stats);
         shared + self.shade_points(scene, sp, stats)
     }
 }
 
 impl Brute<'_> {
-    /// The exact sum over the point lights alone (area lights weighted by their MIS share;
+    /// The exact sum over the point lights alone (area and environment lights weighted by their MIS share;
     /// the BSDF samples' share is the caller's).
     pub fn shade_points(&self, scene: &Scene, sp: &ShadingPoint, stats: &mut SampleStats) -> Rgb {
         let mut sum = Rgb::ZERO;
@@ -136,34 +137,16 @@ impl Brute<'_> {
             sum += response(scene, sp, l.geometry(sp.p), Some(l.position), stats)
                 * (l.intensity * tint);
         }
+        // Area and environment lights through the cuts' own light response, which weights
+        // their share at sharp glossy receivers as the cuts do.
         for (i, l) in ls.oriented.iter().enumerate() {
-            if !LightTimes::present(&times.oriented, i, t) {
-                continue;
-            }
-            let Some(geom) = l.geometry(sp.p) else {
-                continue;
-            };
-            let Some((mg, ray)) = unshadowed(scene, sp, Some(geom), Some(l.position)) else {
-                continue;
-            };
-            let mg = super::bsdf_mis::weighted_mg(scene, ls, sp, Oriented, i, &geom, mg);
-            if !mg.is_black() {
-                sum += mg * visible(scene, sp, ray, stats) * l.intensity;
+            if LightTimes::present(&times.oriented, i, t) {
+                sum += light_response(scene, ls, sp, Oriented, i as u32, stats).0 * l.intensity;
             }
         }
         for (i, l) in ls.directional.iter().enumerate() {
-            if !LightTimes::present(&times.directional, i, t) {
-                continue;
-            }
-            let Some(geom) = l.geometry(sp.p) else {
-                continue;
-            };
-            let Some((mg, ray)) = unshadowed(scene, sp, Some(geom), None) else {
-                continue;
-            };
-            let mg = super::bsdf_mis::weighted_mg(scene, ls, sp, Directional, i, &geom, mg);
-            if !mg.is_black() {
-                sum += mg * visible(scene, sp, ray, stats) * l.intensity;
+            if LightTimes::present(&times.directional, i, t) {
+                sum += light_response(scene, ls, sp, Directional, i as u32, stats).0 * l.intensity;
             }
         }
         let min_d2 = self.lights.indirect_min_dist2;

@@ -36,12 +36,12 @@ use crate::bsdfs::fresnel::reflect_about;
 use crate::bsdfs::{Bsdf, MicrofacetDistribution, MicrofacetType};
 use crate::color::Rgb;
 use crate::integrators::brute::SHADOW_EPSILON;
-use crate::integrators::eye_path::surface;
+use crate::integrators::eye_path::surface_past_null;
 use crate::integrators::{SampleStats, ShadingPoint};
 use crate::lights::{Geometry, PointLights};
 use crate::lighttree::LightType;
 use crate::math::sampling::Rng;
-use crate::math::{offset_origin, Ray, Vec2, Vec3};
+use crate::math::{Ray, Vec2, Vec3};
 use crate::scene::Scene;
 
 /// D_Beckmann / D_GGX at equal α peaks at 4/e (at tan²θ (cos²φ/α_u² + sin²φ/α_v²) = 1).
@@ -51,9 +51,6 @@ const BECKMANN_OVER_GGX: f32 = 1.471_518; // 4 / e, rounded up
 /// for the points (Veach's α 0.1 plate under 1024 area points, a copper sphere of α 0.1 under
 /// 4096 environment points: no dots), and BSDF samples would only add their noise there.
 pub const MAX_ALPHA: f32 = 0.075;
-
-/// Null surfaces (medium boundaries) a BSDF ray passes on its way to an emitter.
-const MAX_NULL_CROSSINGS: usize = 16;
 
 /// What the MIS needs of the point lights: the BSDF sample count and the densities the
 /// points were drawn with. `bsdf_samples` 0: off, the points carry the lights alone.
@@ -83,7 +80,7 @@ impl LightMis {
     }
 }
 
-/// A receiver's microfacet lobe that shares the area lights: its distribution at the
+/// A receiver's microfacet lobe that shares area and environment lights: its distribution at the
 /// receiver, whether the BSDF's back side is seen (a two-sided wrapper mirrors the frame),
 /// and the bound of its sample weight.
 #[derive(Clone, Copy, Debug)]
@@ -194,7 +191,7 @@ impl Lobe {
     }
 }
 
-/// The lobe at `sp` when the area lights are shared there (MIS on, a glossy receiver).
+/// The lobe at `sp` when lights are shared there (MIS on, a glossy receiver).
 #[inline]
 pub fn lobe_at(lights: &PointLights, sp: &ShadingPoint) -> Option<Lobe> {
     sp.lobe.filter(|_| lights.mis.is_on())
@@ -310,8 +307,8 @@ pub fn bsdf_samples(
 
 /// What a BSDF ray from `sp` along unit `dir` finds of the shared lights: the radiance of
 /// the area emitter it reaches (front side) or of the environment it escapes to, times what
-/// lies between as a shadow ray finds it (media, and null surfaces, which it passes unless
-/// they emit), and the one-sample density p_L of that emitter in that direction.
+/// lies between as a shadow ray finds it (media, null surfaces), and the one-sample density
+/// p_L of that emitter in that direction.
 fn emitter_hit(
     scene: &Scene,
     lights: &PointLights,
@@ -319,42 +316,28 @@ fn emitter_hit(
     dir: Vec3,
 ) -> Option<(Rgb, f32)> {
     let r = Ray::new(sp.ray_origin(dir), dir);
-    let (mut ray, mut t0) = (r, 0.0f32);
-    for _ in 0..MAX_NULL_CROSSINGS {
-        let Some(s) = surface(scene, &ray, f32::INFINITY, sp.time) else {
-            // Escaped: the environment, where its lights are shared.
-            let density = lights.mis.env.as_ref()?;
-            let radiance = scene.environment()?.eval(dir);
-            let p_l = density.pdf(dir);
-            if radiance.is_black() || !(p_l > 0.0) {
-                return None;
-            }
-            let between = scene.transmittance(&r, scene.ray_far(), sp.time, sp.medium);
-            return Some((radiance * between, p_l));
-        };
-        let t = t0 + s.t;
-        let info = &scene.shapes[s.shape];
-        if info.emitter.is_none() && crate::media::tracking::is_null(scene, s.shape) {
-            t0 = t;
-            ray = Ray::new(offset_origin(s.p, s.ng, dir), dir);
-            continue;
-        }
-        let crate::emitters::Emitter::Area(a) = &scene.emitters[info.emitter?] else {
-            return None;
-        };
-        let cos_l = -s.ng.dot(dir);
-        if cos_l <= 0.0 {
+    let Some(s) = surface_past_null(scene, &r, sp.time) else {
+        // Escaped: the environment, where its lights are shared.
+        let p_l = lights.mis.env.as_ref()?.pdf(dir);
+        let radiance = scene.environment()?.eval(dir);
+        if radiance.is_black() || !(p_l > 0.0) {
             return None;
         }
-        let area = lights.mis.area_of(s.shape, sp.time)?;
-        let radiance = a.radiance.eval(s.uv);
-        if radiance.is_black() {
-            return None;
-        }
-        let between = scene.transmittance(&r, t * (1.0 - SHADOW_EPSILON), sp.time, sp.medium);
-        return Some((radiance * between, t * t / (area * cos_l)));
+        let between = scene.transmittance(&r, scene.ray_far(), sp.time, sp.medium);
+        return Some((radiance * between, p_l));
+    };
+    let e = scene.shapes[s.shape].emitter?;
+    let crate::emitters::Emitter::Area(a) = &scene.emitters[e] else {
+        return None;
+    };
+    let cos_l = -s.ng.dot(dir);
+    let area = lights.mis.area_of(s.shape, sp.time)?;
+    let radiance = a.radiance.eval(s.uv);
+    if cos_l <= 0.0 || radiance.is_black() {
+        return None;
     }
-    None
+    let between = scene.transmittance(&r, s.t * (1.0 - SHADOW_EPSILON), sp.time, sp.medium);
+    Some((radiance * between, s.t * s.t / (area * cos_l)))
 }
 
 #[cfg(test)]
@@ -464,10 +447,11 @@ mod tests {
         assert!(Lobe::of(&conductor(MicrofacetType::Ggx, 0.05, 0.05), uv, flip(v)).is_none());
     }
 
-    /// The property behind the clusters' MIS bound: for random receivers and random
-    /// clusters of area lights (positions, normals, emitter areas, intensities), Σ I · G ·
-    /// M · w_L never exceeds W ⊙ Σ I / A — and the bound is not vacuous: inside sharp
-    /// lobes it is far below the unweighted sum.
+    /// The clusters' MIS bound as the cut uses it, W ⊙ I_C · max p_L': for random receivers
+    /// and random clusters of area lights (positions, normals, intensities; one emitter's
+    /// area, or mixed ones), it holds Σ I · G · M · w_L, and also each light's estimate of
+    /// the cluster as a representative, I_C ⊙ (its term / I) — and it is not vacuous: inside
+    /// sharp lobes it is far below the unweighted sum.
     #[test]
     fn area_bound_never_underestimates() {
         let mut rng = Rng::new(3, 4);
@@ -486,32 +470,47 @@ mod tests {
                 } else {
                     random_dir(&mut rng, 0.05)
                 } * (0.5 + 5.0 * rng.next_f32());
-                let (mut weighted, mut plain, mut radiance) = (Rgb::ZERO, Rgb::ZERO, Rgb::ZERO);
+                let one_emitter = rng.next_f32() < 0.5;
+                let emitter_inv_area = 1.0 / (0.01 + 3.0 * rng.next_f32());
+                let mut lights = Vec::new();
                 for _ in 0..20 {
                     let p = centre + random_dir(&mut rng, -1.0) * (0.3 * rng.next_f32());
                     let normal = random_dir(&mut rng, -1.0);
+                    let intensity = Rgb::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 10.0;
+                    let inv_area = if one_emitter {
+                        emitter_inv_area
+                    } else {
+                        1.0 / (0.01 + 3.0 * rng.next_f32())
+                    };
+                    lights.push((p, normal, intensity, inv_area));
+                }
+                let i_c = lights.iter().fold(Rgb::ZERO, |a, l| a + l.2);
+                let p_max = lights.iter().fold(0.0f32, |a, l| a.max(l.3));
+                let bound = area_bound(&lobe, i_c * p_max);
+                let within = |x: Rgb, what: &str| {
+                    for (w, b) in [(x.r(), bound.r()), (x.g(), bound.g()), (x.b(), bound.b())] {
+                        assert!(
+                            w <= b * (1.0 + 1e-5),
+                            "{bsdf:?} n {n}, {what}: {w} over {b}"
+                        );
+                    }
+                };
+                let (mut weighted, mut plain) = (Rgb::ZERO, Rgb::ZERO);
+                for &(p, normal, intensity, inv_area) in &lights {
                     let d2 = p.length_squared();
                     let wi = p * (1.0 / d2.sqrt());
                     let cos_l = -normal.dot(wi);
-                    let intensity = Rgb::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 10.0;
-                    let inv_area = 1.0 / (0.01 + 3.0 * rng.next_f32());
-                    radiance += intensity * inv_area;
                     if cos_l <= 0.0 || wi.z <= 0.0 {
                         continue;
                     }
                     let g = cos_l / d2;
-                    let term = intensity * lobe_eval(&bsdf, uv, to_view, wi) * g;
-                    plain += term;
-                    weighted += term * lobe.light_weight(to_view, wi, inv_area / g, n);
+                    let mg = lobe_eval(&bsdf, uv, to_view, wi) * g;
+                    let w = lobe.light_weight(to_view, wi, inv_area / g, n);
+                    plain += intensity * mg;
+                    weighted += intensity * mg * w;
+                    within(i_c * mg * w, "a representative's estimate");
                 }
-                let bound = area_bound(&lobe, radiance);
-                for (w, b) in [
-                    (weighted.r(), bound.r()),
-                    (weighted.g(), bound.g()),
-                    (weighted.b(), bound.b()),
-                ] {
-                    assert!(w <= b * (1.0 + 1e-5), "{bsdf:?} n {n}: {w} over {b}");
-                }
+                within(weighted, "the cluster's sum");
                 tighter += usize::from(bound.luminance() < 0.1 * plain.luminance());
             }
         }

@@ -33,7 +33,7 @@ pub struct ShadingPoint {
     /// surface point the medium its eye ray arrived through (as Mitsuba's volpath), for a
     /// volume point its own. `None`: vacuum.
     pub medium: Option<u32>,
-    /// The BSDF's sharp microfacet lobe here, if it has one: where the area lights are shared
+    /// The BSDF's sharp microfacet lobe here, if it has one: where area and environment lights are shared
     /// with BSDF samples ([`crate::integrators::bsdf_mis`]), found once per point.
     pub lobe: Option<crate::integrators::bsdf_mis::Lobe>,
 }
@@ -89,12 +89,14 @@ pub(crate) fn surface(scene: &Scene, ray: &Ray, t_max: f32, time: u32) -> Option
     })
 }
 
-/// The first surface along `r` other than `null` ones (`t` from `r`'s origin).
-fn surface_past_null(scene: &Scene, r: &Ray, time: u32) -> Option<SurfaceHit> {
+/// The first surface along `r` other than `null` ones that do not emit (`t` from `r`'s
+/// origin): what a ray leaving a surface sees, emitters with a `null` BSDF included.
+pub(crate) fn surface_past_null(scene: &Scene, r: &Ray, time: u32) -> Option<SurfaceHit> {
     let (mut ray, mut t0) = (*r, 0.0);
     for _ in 0..MAX_SPECULAR_CHAIN {
         let mut s = surface(scene, &ray, f32::INFINITY, time)?;
-        if !crate::media::tracking::is_null(scene, s.shape) {
+        let emits = scene.shapes[s.shape].emitter.is_some();
+        if emits || !crate::media::tracking::is_null(scene, s.shape) {
             s.t += t0;
             return Some(s);
         }

@@ -28,7 +28,7 @@ impl Integrator for Lightcuts<'_> {
         rng: &mut Rng,
         stats: &mut SampleStats,
     ) -> Rgb {
-        // The BSDF samples' share of the area lights (glossy receivers) is part of the total
+        // The BSDF samples' share of area and environment lights (sharp glossy receivers) is part of the total
         // the cut's clusters are measured against.
         let shared = bsdf_samples(scene, self.lights, sp, rng, stats);
         let r = lightcut(

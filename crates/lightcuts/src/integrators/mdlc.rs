@@ -87,7 +87,7 @@ impl<'a> Mdlc<'a> {
             .map(|g| self.present.get(g.sp.time as usize).copied().unwrap_or(0))
             .sum();
         let mut value = gather.emitted;
-        // The BSDF samples' share of the area lights at glossy gather points, beside the cut.
+        // The BSDF samples' share of area and environment lights at glossy gather points, beside the cut.
         for g in &gather.points {
             value += g.strength * bsdf_samples(scene, self.lights, &g.sp, rng, &mut st.sample);
         }

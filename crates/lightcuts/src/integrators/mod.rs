@@ -4,7 +4,7 @@
 //! (specular) surfaces to the first non-specular surface, collecting emission seen on the way.
 //! At that point the integrator sums the point lights: `brute` exactly (one shadow ray per
 //! light), `lightcuts` through a cut of the light tree, `mdlc` through one cut per pixel over
-//! its gather points. At sharp glossy receivers all three share the area lights with BSDF
+//! its gather points. At sharp glossy receivers all three share area and environment lights with BSDF
 //! samples ([`bsdf_mis`]).
 
 pub mod brute;

@@ -27,7 +27,7 @@ pub struct LightOptions {
     pub max_depth: i64,
     /// The VPLs' minimum distance in G, as a fraction of the scene's bounding-box diagonal.
     pub vpl_min_distance: f32,
-    /// BSDF samples per shading point that share the area lights with their point lights at
+    /// BSDF samples per shading point that share area and environment lights with their points at
     /// glossy receivers (`--bsdf-samples`, as Mitsuba's `direct`; 0: the points alone).
     pub bsdf_samples: u32,
 }
@@ -125,13 +125,10 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
     if moving {
         lights.times.instants = t_count;
     }
-    // Environment lights' densities, for BSDF samples that escape (the sun and directional
-    // emitters have none).
-    if lights.mis.dir_pdf.iter().any(|&p| p > 0.0) {
+    // Directional lights after the environment's (the sun, `directional` emitters) have no
+    // density.
+    if lights.mis.env.is_some() {
         lights.mis.dir_pdf.resize(lights.directional.len(), 0.0);
-        lights.mis.env = scene
-            .environment()
-            .and_then(super::environment::EnvironmentDensity::new);
     }
     let vpls = super::vpl::trace_timed(
         scene,
@@ -205,15 +202,21 @@ fn convert<'s>(
             .directional
             .extend(s.sun_lights(crate::emitters::sunsky::SUN_LIGHTS)),
         Emitter::Environment(env) => {
+            let Some(density) = super::environment::EnvironmentDensity::new(env) else {
+                return;
+            };
             let start = lights.directional.len();
-            let pdfs = super::environment::sample_environment(
-                env,
+            let pdfs = density.sample(
                 opts.env_lights,
                 opts.seed ^ 0xe471_e4f1,
                 &mut lights.directional,
             );
-            lights.mis.dir_pdf.resize(start, 0.0);
-            lights.mis.dir_pdf.extend(pdfs);
+            if !pdfs.is_empty() {
+                // The density stays for the BSDF samples that escape to it.
+                lights.mis.dir_pdf.resize(start, 0.0);
+                lights.mis.dir_pdf.extend(pdfs);
+                lights.mis.env = Some(density);
+            }
         }
     }
 }

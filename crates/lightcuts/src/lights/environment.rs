@@ -55,9 +55,9 @@ fn solid_angle(cos_theta: &[f64], cols: usize, row: usize) -> f64 {
     2.0 * PI / cols as f64 * (cos_theta[row] - cos_theta[row + 1])
 }
 
-/// The density (per solid angle) with which [`sample_environment`] picks a direction: what
-/// the BSDF samples' MIS weights need of an environment's lights
-/// ([`crate::integrators::bsdf_mis`]).
+/// An environment's cells and their distribution: the sampler of its directional lights and
+/// the density (per solid angle) it draws them with, which the BSDF samples' MIS weights
+/// need ([`crate::integrators::bsdf_mis`]).
 #[derive(Clone)]
 pub struct EnvironmentDensity {
     cells: std::sync::Arc<Cells>,
@@ -80,7 +80,7 @@ impl EnvironmentDensity {
     }
 
     /// pdf of the world direction `towards` (pointing at the environment): the cell's
-    /// probability over its solid angle, as the sampler draws.
+    /// probability over its solid angle, as [`sample`](Self::sample) draws.
     pub fn pdf(&self, towards: Vec3) -> f32 {
         let uv = direction_to_uv(self.env.to_local(towards));
         if !uv.is_finite() {
@@ -91,49 +91,55 @@ impl EnvironmentDensity {
         let x = ((uv.x - self.env.half_texel()) as f64).rem_euclid(1.0) * c.cols as f64;
         let cx = (x as usize).min(c.cols - 1);
         let cy = ((uv.y as f64 * rows as f64) as usize).min(rows - 1);
-        (c.dist.pmf(cx, cy) / solid_angle(&c.cos_theta, c.cols, cy)) as f32
+        self.cell_pdf(cx, cy) as f32
+    }
+
+    fn cell_pdf(&self, cx: usize, cy: usize) -> f64 {
+        let c = &self.cells;
+        c.dist.pmf(cx, cy) / solid_angle(&c.cos_theta, c.cols, cy)
+    }
+
+    /// Appends up to `n` directional lights standing for the map (fewer where it is black),
+    /// returning the density each was drawn with.
+    pub fn sample(&self, n: usize, seed: u64, out: &mut Vec<DirectionalLight>) -> Vec<f32> {
+        let (env, cells) = (&self.env, &self.cells);
+        let mut pdfs = Vec::new();
+        let mut rng = Rng::new(seed, 0xe4f1);
+        let shift = (rng.next_f32() as f64, rng.next_f32() as f64);
+        for i in 0..n {
+            let s_row = ((i as f64 + 0.5) / n as f64 + shift.0).fract();
+            let s_col = (radical_inverse_2(i as u32) as f64 + shift.1).fract();
+            let ((cx, cy), (rx, ry)) = cells.dist.sample(s_row, s_col);
+            let (c0, c1) = (cells.cos_theta[cy], cells.cos_theta[cy + 1]);
+            let cos_theta = (c0 - ry * (c0 - c1)).clamp(-1.0, 1.0);
+            let u = (cx as f64 + rx) / cells.cols as f64 + env.half_texel() as f64;
+            let v = cos_theta.acos() / PI;
+            let local = uv_to_direction(Vec2::new(u as f32, v as f32));
+            let pdf = self.cell_pdf(cx, cy);
+            let radiance = env.eval_local(local);
+            let direction = -env.to_world(local);
+            if radiance.is_black() || !(pdf > 0.0) || direction == Vec3::ZERO {
+                continue;
+            }
+            out.push(DirectionalLight {
+                direction,
+                intensity: radiance * (1.0 / (pdf * n as f64)) as f32,
+            });
+            pdfs.push(pdf as f32);
+        }
+        pdfs
     }
 }
 
 /// Appends up to `n` directional lights standing for `env` (fewer where the map is black),
-/// returning the density each was drawn with ([`EnvironmentDensity::pdf`]).
+/// returning the density each was drawn with ([`EnvironmentDensity::sample`]).
 pub fn sample_environment(
     env: &Environment,
     n: usize,
     seed: u64,
     out: &mut Vec<DirectionalLight>,
 ) -> Vec<f32> {
-    let mut pdfs = Vec::new();
-    let Some(cells) = Cells::new(env) else {
-        return pdfs;
-    };
-    if n == 0 {
-        return pdfs;
-    }
-    let mut rng = Rng::new(seed, 0xe4f1);
-    let shift = (rng.next_f32() as f64, rng.next_f32() as f64);
-    for i in 0..n {
-        let s_row = ((i as f64 + 0.5) / n as f64 + shift.0).fract();
-        let s_col = (radical_inverse_2(i as u32) as f64 + shift.1).fract();
-        let ((cx, cy), (rx, ry)) = cells.dist.sample(s_row, s_col);
-        let (c0, c1) = (cells.cos_theta[cy], cells.cos_theta[cy + 1]);
-        let cos_theta = (c0 - ry * (c0 - c1)).clamp(-1.0, 1.0);
-        let u = (cx as f64 + rx) / cells.cols as f64 + env.half_texel() as f64;
-        let v = cos_theta.acos() / PI;
-        let local = uv_to_direction(Vec2::new(u as f32, v as f32));
-        let pdf = cells.dist.pmf(cx, cy) / solid_angle(&cells.cos_theta, cells.cols, cy);
-        let radiance = env.eval_local(local);
-        let direction = -env.to_world(local);
-        if radiance.is_black() || !(pdf > 0.0) || direction == crate::math::Vec3::ZERO {
-            continue;
-        }
-        out.push(DirectionalLight {
-            direction,
-            intensity: radiance * (1.0 / (pdf * n as f64)) as f32,
-        });
-        pdfs.push(pdf as f32);
-    }
-    pdfs
+    EnvironmentDensity::new(env).map_or_else(Vec::new, |d| d.sample(n, seed, out))
 }
 
 /// ∫ L dω over the sphere by the midpoint rule on a `k`-times finer grid than the cells,

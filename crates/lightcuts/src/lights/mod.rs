@@ -44,8 +44,9 @@ pub struct PointLights {
     /// the list have none), a side array as `times` is.
     pub omni_tint_index: Vec<u32>,
     pub omni_tints: Vec<OmniTint>,
-    /// The area lights' share with BSDF samples at glossy receivers, and the emitters'
-    /// areas it needs ([`crate::integrators::bsdf_mis`]).
+    /// What sharing area and environment lights with BSDF samples at sharp glossy receivers
+    /// needs: the sample count and the densities the points were drawn with
+    /// ([`crate::integrators::bsdf_mis`]).
     pub mis: crate::integrators::bsdf_mis::LightMis,
 }
 
