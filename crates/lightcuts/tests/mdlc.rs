@@ -51,12 +51,18 @@ fn compare(test: &Image, reference: &Image) -> CompareStats {
 /// The generated mixed room (point, spot, area lights and a sun; a glossy plastic and a rough
 /// metal among its materials), 64×48 with a tent filter, a 24×18 crop.
 fn mixed_room() -> (Scene, PointLights, LightTrees) {
+    mixed_room_seeded(0)
+}
+
+/// [`mixed_room`] generated with `seed` (its lights' placement and kinds).
+fn mixed_room_seeded(seed: u64) -> (Scene, PointLights, LightTrees) {
     let dir = std::env::temp_dir().join(format!("lightcuts-mdlc-room-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("room.xml");
+    let path = dir.join(format!("room{seed}.xml"));
     let room = RoomOptions {
         lights: 200,
         kind: LightKind::Mixed,
+        seed,
         ..Default::default()
     };
     write_room_file(&path, &room).unwrap();
@@ -343,4 +349,61 @@ fn mdlc_converges_on_a_floor_lit_by_vpls() {
     assert_eq!(m.frac_max_cut_hit, 0.0, "{m:?}");
     assert!(c.mean_rel_error <= 0.01, "{c:?}");
     assert!(cc.mean_rel_error >= 1.5 * c.mean_rel_error, "{cc:?}");
+}
+
+/// The sweep behind `ProductOptions`' defaults (threshold, final-estimate depth): per
+/// config, over many mixed rooms against their exact pairs, the mean over seeds of the mean
+/// relative error and of the share of pixels over 2% (and the worst seed's), the mean bias,
+/// the average cut and the CPU seconds of the cut render. Not a check: minutes long, so
+/// ignored; run it with
+///
+///     SWEEP_SEEDS=3-42 SWEEP_CONFIGS=2:0.008,1:0.006,0:0.02 \
+///         cargo test --release --test mdlc sweep -- --ignored --nocapture
+///
+/// (a config is `estimate_depth:max_error`; room seed k is rendered with seed k).
+#[test]
+#[ignore = "a sweep for choosing defaults, minutes long; run with --ignored"]
+fn sweep_of_the_accuracy_settings() {
+    let var = |name: &str, default: &str| std::env::var(name).unwrap_or_else(|_| default.into());
+    let seeds = var("SWEEP_SEEDS", "3-22");
+    let (first, last) = seeds.split_once('-').expect("SWEEP_SEEDS=first-last");
+    let seeds: Vec<u64> = (first.parse().unwrap()..=last.parse().unwrap()).collect();
+    let configs: Vec<(u8, f32)> = var("SWEEP_CONFIGS", "2:0.008")
+        .split(',')
+        .map(|c| {
+            let (d, e) = c.split_once(':').expect("estimate_depth:max_error");
+            (d.parse().unwrap(), e.parse().unwrap())
+        })
+        .collect();
+    let n = seeds.len() as f64;
+    // Per config: mean error, share over 2%, worst share, bias, cut, CPU s.
+    let mut totals = vec![[0.0f64; 6]; configs.len()];
+    for &seed in &seeds {
+        let s = mixed_room_seeded(seed);
+        let exact = Mdlc::new(&s.1, &s.2, ProductOptions::default(), true);
+        let exact = common::render_mdlc_with(&s.0, &exact, 64, seed).image;
+        for (t, &(estimate_depth, max_error)) in totals.iter_mut().zip(&configs) {
+            let options = ProductOptions {
+                estimate_depth,
+                max_error,
+                ..Default::default()
+            };
+            let mdlc = Mdlc::new(&s.1, &s.2, options, false);
+            let out = common::render_mdlc_with(&s.0, &mdlc, 64, seed);
+            let c = compare(&out.image, &exact);
+            t[0] += c.mean_rel_error / n;
+            t[1] += c.frac_over_2pct / n;
+            t[2] = t[2].max(c.frac_over_2pct);
+            t[3] += c.brightness_bias / n;
+            t[4] += out.stats.mdlc.as_ref().unwrap().avg_cut_size / n;
+            t[5] += out.stats.cpu_seconds / n;
+        }
+    }
+    for (&(d, e), t) in configs.iter().zip(&totals) {
+        eprintln!(
+            "estimate depth {d}, max error {e}: mean {:.4}, over 2% {:.4} (worst seed {:.4}), \
+             bias {:+.4}, cut {:.1}, cpu s {:.3}",
+            t[0], t[1], t[2], t[3], t[4], t[5]
+        );
+    }
 }

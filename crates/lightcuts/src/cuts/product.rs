@@ -86,7 +86,10 @@ impl Default for ProductOptions {
             // two light-side levels of before, 0.6% gave 0.37% (seeds 3–29, none over 1%, a
             // cut 22% larger). With the stratified draws (`Strata`), seeds 3–159: 0.8% leaves
             // 0.35% over 2% (0.56% without), 1% 0.61% (on the all-effects wheel a cut 14%
-            // smaller, 13% less CPU time).
+            // smaller, 13% less CPU time). `sweep_of_the_accuracy_settings` (tests/mdlc.rs)
+            // repeats such sweeps: over seeds 3–42, this default leaves 0.34% over 2% (worst
+            // seed 1.2%); depth 1 at 0.6% 0.77% for 6% less CPU time; the paper's depth 0 at
+            // 2% 33% (2.3× faster).
             max_error: 0.008,
             max_cut: 1000,
             rule: RefineRule::Angular,
