@@ -3,9 +3,10 @@
 
     ~/.cache/lightcuts-peers/venv/bin/python scripts/mitsuba_equal_time.py SCENE.xml REF.exr \\
         --budget CPU_SECONDS [--variant scalar_rgb|llvm_ad_rgb] [--start-spp 1] [--seed 0]
-        [--uniform] [--max-depth 2] [--threads N] [-D name=value]... [--json OUT.json]
+        [--uniform] [--max-depth 2] [--integrator path|volpath] [--threads N] [-D name=value]... [--json OUT.json]
 
-Renders SCENE with Mitsuba 3 the way scripts/mitsuba_reference.py does (integrator `path`,
+Renders SCENE with Mitsuba 3 the way scripts/mitsuba_reference.py does (integrator `path`, or
+`volpath` with --integrator volpath,
 max_depth 2 = direct light only, box pixel filter, film forced to the reference's size) and, by
 default, with power-weighted emitter sampling (`--power-weights` of mitsuba_reference.py: each
 point/spot emitter's `sampling_weight` ∝ its power, in a temporary copy of the XML; other emitter
@@ -57,6 +58,15 @@ def read_rgb_exr(path: str):
     return a[:, :, :3]
 
 
+def mean_rel_error(test, ref) -> float:
+    """`lightcuts compare`'s mean relative error: per pixel |Y(t) - Y(r)| / max(Y(r), 0.01 mean Y(r)),
+    Y the Rec. 709 luminance, averaged; less swayed than the RMSE by a few bright outliers."""
+    import numpy as np
+    lum = lambda im: 0.2126 * im[..., 0] + 0.7152 * im[..., 1] + 0.0722 * im[..., 2]  # noqa: E731
+    yt, yr = lum(test.astype(np.float64)), lum(ref.astype(np.float64))
+    return float(np.mean(np.abs(yt - yr) / np.maximum(yr, 0.01 * yr.mean())))
+
+
 def rel_rmse(t, r) -> float:
     import numpy as np
     m = float(np.mean(r))
@@ -76,6 +86,8 @@ def main(argv=None) -> int:
     p.add_argument("--start-spp", type=int, default=1)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--max-depth", type=int, default=2)
+    p.add_argument("--integrator", choices=["path", "volpath"], default="path",
+                   help="volpath for scenes with participating media")
     p.add_argument("--uniform", action="store_true",
                    help="Mitsuba's default uniform light selection instead of power weights")
     p.add_argument("--threads", type=int, default=None)
@@ -113,7 +125,8 @@ def main(argv=None) -> int:
     # The namespace mitsuba_reference.SceneEditor expects.
     ed_args = types.SimpleNamespace(
         scene=a.scene, width=w, height=h, box_filter=True, power_weights=not a.uniform,
-        define=defines, spp=None, samples_per_pass=None, spp_per_render=None, integrator="path")
+        define=defines, spp=None, samples_per_pass=None, spp_per_render=None,
+        integrator=a.integrator)
 
     def render_once(spp: int, seed: int):
         ed_args.spp = spp
@@ -142,17 +155,18 @@ def main(argv=None) -> int:
     def run(spp: int):
         img, load_s, cpu_s, wall_s = render_once(spp, a.seed + len(rows))
         row = {"spp": spp, "cpu_s": cpu_s, "wall_s": wall_s, "load_cpu_s": load_s,
-               "rel_rmse": rel_rmse(img, ref),
+               "rel_rmse": rel_rmse(img, ref), "mean_rel_error": mean_rel_error(img, ref),
                "mean_ratio": float(img.mean() / ref.mean()) if ref.mean() > 0 else float("nan")}
         rows.append(row)
         print(f"{spp:>8d} {cpu_s:>10.3f} {wall_s:>9.3f} {row['rel_rmse']:>10.5f} "
-              f"{row['mean_ratio']:>10.4f}", flush=True)
+              f"{row['mean_rel_error']:>13.5f} {row['mean_ratio']:>10.4f}", flush=True)
         return row
 
-    print(f"{a.scene}: Mitsuba {mi.__version__} {a.variant}, {w}x{h}, path max_depth "
+    print(f"{a.scene}: Mitsuba {mi.__version__} {a.variant}, {w}x{h}, {a.integrator} max_depth "
           f"{a.max_depth}, box filter, {'uniform' if a.uniform else 'power-weighted'} light "
           f"selection; budget {a.budget:g} CPU-s")
-    print(f"{'spp':>8} {'cpu_s':>10} {'wall_s':>9} {'rel_rmse':>10} {'mean/ref':>10}")
+    print(f"{'spp':>8} {'cpu_s':>10} {'wall_s':>9} {'rel_rmse':>10} {'mean_rel_err':>13} "
+          f"{'mean/ref':>10}")
     spp = a.start_spp
     last = run(spp)
     while True:
@@ -166,20 +180,25 @@ def main(argv=None) -> int:
             if target > last["spp"]:
                 last = run(target)
             break
-    est = last["rel_rmse"] * math.sqrt(last["cpu_s"] / a.budget) if last["cpu_s"] > 0 else None
-    print(f"at the budget ({a.budget:g} CPU-s): rel. RMSE ≈ {est:.5f} "
-          f"(extrapolated from {last['spp']} spp, {last['cpu_s']:.3f} CPU-s)")
+    # Noise falls as 1/sqrt(spp), time grows as spp: both errors scaled to the budget.
+    scale = math.sqrt(last["cpu_s"] / a.budget) if last["cpu_s"] > 0 else None
+    est = last["rel_rmse"] * scale if scale else None
+    est_mean = last["mean_rel_error"] * scale if scale else None
+    print(f"at the budget ({a.budget:g} CPU-s): rel. RMSE ≈ {est:.5f}, mean rel. error ≈ "
+          f"{est_mean:.5f} (extrapolated from {last['spp']} spp, {last['cpu_s']:.3f} CPU-s)")
 
     out = {
         "scene": os.path.abspath(a.scene), "reference": os.path.abspath(a.reference),
         "budget_cpu_s": a.budget, "variant": a.variant, "mitsuba": mi.__version__,
-        "drjit": dr.__version__, "integrator": "path", "max_depth": a.max_depth,
+        "drjit": dr.__version__, "integrator": a.integrator, "max_depth": a.max_depth,
         "rfilter": "box", "light_selection": "uniform" if a.uniform else "power",
         "width": w, "height": h, "seed": a.seed, "threads": a.threads,
         "host": platform.node(), "cpu_count": os.cpu_count(),
         "rel_rmse_definition": "sqrt(mean over pixels and channels of (t-r)^2) / mean(r)",
         "rows": rows,
-        "at_budget": {"rel_rmse_extrapolated": est, "from_spp": last["spp"],
+        "mean_rel_error_definition": "mean over pixels of |Y(t)-Y(r)| / max(Y(r), 0.01 mean Y(r))",
+        "at_budget": {"rel_rmse_extrapolated": est, "mean_rel_error_extrapolated": est_mean,
+                      "from_spp": last["spp"],
                       "from_cpu_s": last["cpu_s"]},
     }
     with open(json_path, "w") as f:
