@@ -38,21 +38,24 @@ case "$what" in
         "$tmp/dof-room.xml" ;;
   *) echo "usage: $0 [dof|fog] [OUT_DIR]" >&2; exit 2 ;;
 esac
+# Rendered once (15 minutes): delete it to render it again after changing the scene.
 ref="$out/$what-room-brute-$((2 * half_spp))spp.exr"
 if [ ! -f "$ref" ]; then
   for s in 11 12; do
     "$L" render "$tmp/dof-room.xml" -o "$tmp/half$s.exr" --integrator brute --spp $half_spp \
         -D res=64 --seed $s --quiet
   done
-  "$PY" - "$tmp/half11.exr" "$tmp/half12.exr" "$ref" <<'EOF'
+  # The halves' mean, and its noise as mitsuba_reference.py --halves reports it.
+  PYTHONPATH="$root/scripts" "$PY" - "$tmp/half11.exr" "$tmp/half12.exr" "$ref" <<'EOF'
 import sys
-import numpy as np
-import OpenEXR
-a, b = (OpenEXR.File(p).channels()["RGB"].pixels.astype(np.float64) for p in sys.argv[1:3])
-noise = np.sqrt(np.mean((a - b) ** 2)) / np.mean(0.5 * (a + b)) / 2
-print(f"reference: two halves, noise of their mean (rel. RMSE) {noise:.4f}")
-OpenEXR.File({"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage},
-             {"RGB": (0.5 * (a + b)).astype(np.float32)}).write(sys.argv[3])
+import mitsuba as mi
+from mitsuba_equal_time import read_rgb_exr
+from mitsuba_reference import rel_rmse, write_exr
+a, b = (read_rgb_exr(p) for p in sys.argv[1:3])
+mean = 0.5 * (a + b)
+print(f"reference: two halves, noise of their mean (rel. RMSE) {rel_rmse(a, b, mean) / 2:.4f}")
+mi.set_variant("scalar_rgb")
+write_exr(mi, sys.argv[3], mean)
 EOF
 fi
 for spp in 16 64; do
