@@ -242,3 +242,120 @@ fn lightcuts_matches_brute_force_over_the_same_vpls() {
     );
     assert!(bst.clamped_fraction > 0.0);
 }
+
+/// Mean luminance of the `(x, y, w, h)` window of `img` (a full-size image) or of all of
+/// `img` (a render of just that window).
+fn window_luminance(img: &Image, window: Option<(usize, usize, usize, usize)>) -> f64 {
+    let rgb = img.rgb().expect("an RGB image");
+    let (x0, y0, w, h) = window.unwrap_or((0, 0, img.width, img.height));
+    let mut sum = 0.0;
+    for y in y0..y0 + h {
+        for x in x0..x0 + w {
+            sum += rgb[y * img.width + x].luminance() as f64;
+        }
+    }
+    sum / (w * h) as f64
+}
+
+/// Mitsuba counts every delta bounce as a path vertex: in `scenes/glass-depth` (max_depth 4)
+/// the walls seen through the glass cube (two refractions) get direct light only, those seen
+/// in the mirror one bounce of indirect light. Before the VPLs were limited by the eye
+/// vertex, both got the two bounces of the walls seen directly: the cube's window was 64%
+/// too bright against Mitsuba's reference, the mirror's 6.3% (lightcuts, 8 spp).
+#[test]
+fn vpls_behind_delta_bounces_keep_mitsubas_path_length() {
+    let path = common::repo_root().join("scenes/glass-depth/scene.xml");
+    let reference =
+        film::read_image(&common::repo_root().join("scenes/references/glass-depth-gi.exr"))
+            .unwrap_or_else(|e| panic!("{e}"));
+    // (x, y, w, h) on the 128×128 film.
+    let windows = [
+        ("through the cube", (70, 72, 18, 28)),
+        ("in the mirror", (18, 42, 26, 22)),
+        ("the back wall, seen directly", (50, 30, 40, 30)),
+    ];
+    for (what, window) in windows {
+        let scene = load(&path, &[], reference.width, Some(window));
+        assert_eq!(scene.integrator.max_depth, 4);
+        let lights = point_lights(&scene, 100_000);
+        let trees = trees(&scene, &lights);
+        let want = window_luminance(&reference, Some(window));
+        let lc = Lightcuts {
+            lights: &lights,
+            trees: &trees,
+            options: CutOptions::default(),
+        };
+        let (img, _) = render_with(&scene, &lc, 8);
+        let m = Mdlc::new(&lights, &trees, ProductOptions::default(), false);
+        let mdlc = common::render_mdlc_with(&scene, &m, 8, 1).image;
+        for (name, img) in [("lightcuts", img), ("mdlc", mdlc)] {
+            let bias = window_luminance(&img, None) / want - 1.0;
+            eprintln!("glass-depth, {what}: {name} {bias:+.4} against Mitsuba");
+            assert!(
+                bias.abs() <= 0.03,
+                "{what}: {name} {bias:+.4} against Mitsuba"
+            );
+        }
+    }
+}
+
+/// The exact sum drops the same VPLs as the cut's trees: at points behind delta bounces it
+/// equals the exact sum over the lights with the too-deep VPLs removed by hand, and the cut
+/// stays within its error bound of it.
+#[test]
+fn brute_force_behind_glass_sums_only_the_vpls_mitsuba_allows() {
+    use lightcuts::integrators::{trace_eye, SampleStats};
+    use lightcuts::math::{sampling::Rng, Vec2};
+    let path = common::repo_root().join("scenes/glass-depth/scene.xml");
+    let scene = load(&path, &[], 64, None);
+    let lights = point_lights(&scene, 2000);
+    let trees = trees(&scene, &lights);
+    // Only the VPLs at particle vertices ≤ `deepest`, by hand.
+    let keep = |deepest: usize| {
+        let mut l = lights.clone();
+        let v = &lights.vpl_vertex;
+        let ok = |vs: &[u16], i: usize| usize::from(vs[i]) <= deepest;
+        l.indirect = (0..lights.indirect.len())
+            .filter(|&i| ok(&v.indirect, i))
+            .map(|i| lights.indirect[i])
+            .collect();
+        l.volume = (0..lights.volume.len())
+            .filter(|&i| ok(&v.volume, i))
+            .map(|i| lights.volume[i])
+            .collect();
+        l.vpl_vertex.indirect.retain(|&k| usize::from(k) <= deepest);
+        l.vpl_vertex.volume.retain(|&k| usize::from(k) <= deepest);
+        l
+    };
+    assert!(lights.vpl_vertex.indirect.contains(&2));
+    let mut rng = Rng::new(3, 0);
+    let mut seen = [0usize; 4];
+    for _ in 0..4000 {
+        let pos = Vec2::new(rng.next_f32() * 64.0, rng.next_f32() * 64.0);
+        let (ray, t_max) = scene.camera.generate_ray(pos, Vec2::ZERO);
+        let Some(sp) = trace_eye(&scene, ray, t_max, 0, &mut rng).shading else {
+            continue;
+        };
+        let v = usize::from(sp.eye_vertex);
+        if seen[v.min(3)] >= 25 {
+            continue;
+        }
+        seen[v.min(3)] += 1;
+        // max_depth 4: VPLs at vertices ≤ 4 − 1 − v.
+        let by_hand = keep(3usize.saturating_sub(v));
+        let mut st = SampleStats::default();
+        let exact = Brute { lights: &lights }.shade_points(&scene, &sp, &mut st);
+        let want = Brute { lights: &by_hand }.shade_points(&scene, &sp, &mut st);
+        assert!(
+            (exact - want).map(f32::abs).max_component() <= 1e-5 * want.max_component().max(1e-3),
+            "eye vertex {v}: {exact:?} against {want:?}"
+        );
+        let opts = CutOptions::default();
+        let at = format!("eye vertex {v}");
+        common::cut_within_its_bound(&scene, &lights, &trees, &sp, &opts, exact, &mut rng, &at);
+    }
+    assert!(
+        seen[1..].iter().all(|&n| n == 25),
+        "eye vertices 1, 2, 3+: {seen:?}"
+    );
+}

@@ -147,8 +147,6 @@ fn lightcuts_match_brute_force_on_all_light_types_and_glossy_materials() {
 /// (or at the maximum cut size).
 #[test]
 fn every_cut_error_is_within_its_bounds() {
-    use lightcuts::color::Rgb;
-    use lightcuts::cuts::lightcut;
     use lightcuts::integrators::{trace_eye, Integrator, SampleStats};
     use lightcuts::math::{sampling::Rng, Vec2};
     let dir = std::env::temp_dir().join(format!("lightcuts-e2e-bounds-{}", std::process::id()));
@@ -180,22 +178,9 @@ fn every_cut_error_is_within_its_bounds() {
         };
         let mut st = SampleStats::default();
         let exact = brute.shade(&scene, &sp, &mut rng, &mut st);
-        let cut = lightcut(
-            &scene,
-            &lights,
-            &trees,
-            &sp,
-            &opts,
-            Rgb::ZERO,
-            &mut rng,
-            &mut st,
-        );
-        let err = (cut.value.luminance() - exact.luminance()).abs();
-        assert!(
-            err <= cut.bound_sum * 1.0001 + 1e-6,
-            "error {err} exceeds the bound sum {} at {pos:?}",
-            cut.bound_sum
-        );
+        let at = format!("{pos:?}");
+        let cut =
+            common::cut_within_its_bound(&scene, &lights, &trees, &sp, &opts, exact, &mut rng, &at);
         if !cut.max_cut_hit {
             assert!(cut.size <= opts.max_cut);
         }

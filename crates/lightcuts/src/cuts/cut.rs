@@ -362,6 +362,9 @@ fn lightcut_nodes(
     rng: &mut Rng,
     stats: &mut SampleStats,
 ) -> (CutResult, Vec<Entry>) {
+    // Behind delta bounces, with a bounded max_depth, only the VPLs that keep the path short
+    // enough.
+    let trees = trees.for_eye_vertex(lights, sp.eye_vertex);
     let mut cut: Vec<Entry> = Vec::with_capacity(64);
     let mut heap: BinaryHeap<ByBound> = BinaryHeap::with_capacity(64);
     let mut total = known;

@@ -3,7 +3,9 @@
 use super::{Integrator, SampleStats, ShadingPoint};
 use crate::color::Rgb;
 use crate::cuts::response::light_response;
-use crate::lights::{clamped_geometry, Geometry, LightTimes, OrientedLight, PointLights};
+use crate::lights::{
+    clamped_geometry, Geometry, LightTimes, OrientedLight, PointLights, VplVertices,
+};
 use crate::lighttree::LightType::{Directional, Oriented};
 use crate::math::sampling::Rng;
 use crate::math::{Ray, Vec3};
@@ -93,11 +95,18 @@ pub fn count_indirect(stats: &mut SampleStats, estimate: Rgb, clamp_ratio: f32) 
     stats.clamped += lum * (clamp_ratio - 1.0);
 }
 
-/// The lights of `list` present at instant `time` (`times` as in `PointLights::times`).
-fn present<'l, L>(list: &'l [L], times: &'l [u32], time: u32) -> impl Iterator<Item = &'l L> {
+/// The VPLs of `list` present at instant `time` (`times` as in `PointLights::times`) whose
+/// particle vertex (`vertices`, as in `PointLights::vpl_vertex`) is at most `deepest`.
+fn present<'l, L>(
+    list: &'l [L],
+    (times, time): (&'l [u32], u32),
+    (vertices, deepest): (&'l [u16], usize),
+) -> impl Iterator<Item = &'l L> {
     list.iter()
         .enumerate()
-        .filter(move |(i, _)| LightTimes::present(times, *i, time))
+        .filter(move |(i, _)| {
+            LightTimes::present(times, *i, time) && VplVertices::of(vertices, *i) <= deepest
+        })
         .map(|(_, l)| l)
 }
 
@@ -150,13 +159,18 @@ impl Brute<'_> {
             }
         }
         let min_d2 = self.lights.indirect_min_dist2;
-        for l in present(&ls.indirect, &times.indirect, t) {
+        // Behind delta bounces, with a bounded max_depth, only the VPLs that keep the path short
+        // enough (as `LightTrees::for_eye_vertex`).
+        let deepest = ls.vpl_vertex.deepest_at(sp.eye_vertex);
+        let at = (&times.indirect[..], t);
+        for l in present(&ls.indirect, at, (&ls.vpl_vertex.indirect, deepest)) {
             let (r, ratio) = indirect_response(scene, sp, l, min_d2, stats);
             let v = r * l.intensity;
             count_indirect(stats, v, ratio);
             sum += v;
         }
-        for l in present(&ls.volume, &times.volume, t) {
+        let at = (&times.volume[..], t);
+        for l in present(&ls.volume, at, (&ls.vpl_vertex.volume, deepest)) {
             let Some((geom, unclamped)) = l.clamped_geometry(sp.p, min_d2) else {
                 continue;
             };

@@ -36,6 +36,10 @@ pub struct ShadingPoint {
     /// The BSDF's sharp microfacet lobe here, if it has one: where area and environment lights are shared
     /// with BSDF samples ([`crate::integrators::bsdf_mis`]), found once per point.
     pub lobe: Option<crate::integrators::bsdf_mis::Lobe>,
+    /// The point's vertex on the eye path, as Mitsuba counts path length: 1 for the camera
+    /// ray's first hit, one more per delta bounce before it. With a bounded `max_depth` it
+    /// decides which VPLs may light it ([`crate::lights::vpl::max_vertex_at`]).
+    pub eye_vertex: u16,
 }
 
 impl ShadingPoint {
@@ -159,7 +163,8 @@ pub fn trace_eye(
             // limit; at it, only the attenuation counts.
             weight = if vertex < limit {
                 let r = Ray::new(from, ray.d);
-                volume_points(scene, medium, &r, seg, weight, time, rng, &mut out.volume)
+                let at = (time, u16::try_from(vertex).unwrap_or(u16::MAX));
+                volume_points(scene, medium, &r, seg, weight, at, rng, &mut out.volume)
             } else {
                 weight * m.model.transmittance(seg)
             };
@@ -226,6 +231,7 @@ pub fn trace_eye(
             time,
             medium,
             lobe: crate::integrators::bsdf_mis::Lobe::of(bsdf, s.uv, to_view),
+            eye_vertex: u16::try_from(vertex).unwrap_or(u16::MAX),
         };
         // Mixed BSDFs (smooth plastic's coat) also reflect emitters through their delta lobe.
         if let Some((wi, w)) = bsdf.sample_delta(s.uv, to_view, rng.next_2d()) {
@@ -250,6 +256,7 @@ pub fn trace_eye(
 /// `scene.media.samples` of them, pushed onto `out` with the path weight `weight` times their
 /// distance-sampling weight T(t)·σ_s/(n·pdf). Returns `weight` times the segment's
 /// transmittance, the throughput of whatever lies beyond (surface or environment).
+/// `(time, eye_vertex)`: the sample's instant and the points' vertex on the eye path.
 #[allow(clippy::too_many_arguments)]
 pub fn volume_points(
     scene: &Scene,
@@ -257,7 +264,7 @@ pub fn volume_points(
     ray: &Ray,
     t_end: f32,
     weight: Rgb,
-    time: u32,
+    (time, eye_vertex): (u32, u16),
     rng: &mut Rng,
     out: &mut Vec<ShadingPoint>,
 ) -> Rgb {
@@ -283,6 +290,7 @@ pub fn volume_points(
             time,
             medium,
             lobe: None,
+            eye_vertex,
         });
     }
     weight * m.model.transmittance(t_end)

@@ -8,7 +8,7 @@ use std::time::Instant;
 use super::{Brute, SampleStats};
 use crate::color::Rgb;
 use crate::cuts::{product_cut, ProductOptions};
-use crate::gather::{gather_points, GatherTree};
+use crate::gather::{gather_points, GatherPoint, GatherTree};
 use crate::integrators::bsdf_mis::bsdf_samples;
 use crate::lights::PointLights;
 use crate::lighttree::LightTrees;
@@ -23,6 +23,8 @@ pub struct Mdlc<'a> {
     pub exact: bool,
     /// Lights present at each instant, for the pair counts.
     present: Vec<u64>,
+    /// The deepest particle vertex of any VPL (`VplVertices::deepest`).
+    deepest: usize,
 }
 
 /// What one pixel cost.
@@ -55,6 +57,7 @@ impl<'a> Mdlc<'a> {
             options,
             exact,
             present: lights.present_per_instant(),
+            deepest: lights.vpl_vertex.deepest(lights),
         }
     }
 
@@ -108,23 +111,47 @@ impl<'a> Mdlc<'a> {
             return (value, st);
         }
         let diagonal = scene.bounds.diagonal().length();
-        let tree = GatherTree::build(gather.points, &scene.bsdfs, diagonal);
-        let t2 = Instant::now();
-        st.tree_seconds = (t2 - t1).as_secs_f64();
-        let r = product_cut(
-            scene,
-            self.lights,
-            self.trees,
-            &tree,
-            &self.options,
-            rng,
-            &mut st.sample,
-        );
-        st.cut_seconds = t2.elapsed().as_secs_f64();
-        value += r.value;
-        st.cut_size = r.size as u64;
-        st.evaluated = r.evaluated as u64;
-        st.max_cut_hit = r.max_cut_hit;
+        // Gather points behind delta bounces may use fewer VPLs (a bounded max_depth): one cut
+        // per class of points that share their light trees, nearly always one per pixel.
+        let vertices = &self.lights.vpl_vertex;
+        let class = |g: &GatherPoint| vertices.deepest_at(g.sp.eye_vertex).min(self.deepest);
+        let mut classes: Vec<(usize, Vec<GatherPoint>)> = Vec::new();
+        let mut points = gather.points;
+        if let Some(first) = points.first().map(class) {
+            if points.iter().any(|g| class(g) != first) {
+                for g in points.drain(..) {
+                    let c = class(&g);
+                    match classes.iter_mut().find(|(k, _)| *k == c) {
+                        Some((_, list)) => list.push(g),
+                        None => classes.push((c, vec![g])),
+                    }
+                }
+            } else {
+                classes.push((first, points));
+            }
+        }
+        for (_, points) in classes {
+            let eye_vertex = points[0].sp.eye_vertex;
+            let trees = self.trees.for_eye_vertex(self.lights, eye_vertex);
+            let t_tree = Instant::now();
+            let tree = GatherTree::build(points, &scene.bsdfs, diagonal);
+            let t_cut = Instant::now();
+            st.tree_seconds += (t_cut - t_tree).as_secs_f64();
+            let r = product_cut(
+                scene,
+                self.lights,
+                trees,
+                &tree,
+                &self.options,
+                rng,
+                &mut st.sample,
+            );
+            value += r.value;
+            st.cut_size += r.size as u64;
+            st.evaluated += r.evaluated as u64;
+            st.max_cut_hit |= r.max_cut_hit;
+            st.cut_seconds += t_cut.elapsed().as_secs_f64();
+        }
         (value, st)
     }
 }

@@ -7,7 +7,9 @@
 //! inverse the other), each carrying I = L_e · A / n. Environments become directional
 //! lights (`environment.rs`).
 
-use super::{DirectionalLight, LightTimes, OmniLight, OrientedLight, PointLights, ALWAYS};
+use super::{
+    DirectionalLight, LightTimes, OmniLight, OrientedLight, PointLights, VplVertices, ALWAYS,
+};
 use crate::color::Rgb;
 use crate::emitters::{AreaEmitter, Emitter};
 use crate::math::sampling::{radical_inverse_2, Rng};
@@ -144,6 +146,11 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
     lights.times.indirect = vpls.surface_times;
     lights.volume = vpls.volume;
     lights.times.volume = vpls.volume_times;
+    lights.vpl_vertex = VplVertices {
+        indirect: vpls.surface_vertex,
+        volume: vpls.volume_vertex,
+        max_depth: opts.max_depth,
+    };
     let diag = scene.bounds.diagonal().length();
     let d_min = if diag.is_finite() {
         opts.vpl_min_distance.max(0.0) * diag

@@ -39,6 +39,8 @@ pub struct PointLights {
     pub origins: Origins,
     /// The instant each light exists at, for scenes with motion (empty lists otherwise).
     pub times: LightTimes,
+    /// The particle vertex of each VPL, which bounds the eye vertices it may light.
+    pub vpl_vertex: VplVertices,
     /// Omni lights whose colour depends on direction (textured spots, projectors): each omni
     /// light's index into `omni_tints` ([`NO_TINT`] for the others; lights past the end of
     /// the list have none), a side array as `times` is.
@@ -48,6 +50,54 @@ pub struct PointLights {
     /// needs: the sample count and the densities the points were drawn with
     /// ([`crate::integrators::bsdf_mis`]).
     pub mis: crate::integrators::bsdf_mis::LightMis,
+}
+
+/// The particle vertex k of each VPL (1 = the first hit from an emitter), parallel to
+/// `PointLights::indirect` and `::volume`, or empty (every VPL at vertex 1), and the
+/// `max_depth` the VPLs were traced for. A VPL lights a point at eye vertex v only when
+/// k + v + 1 ≤ max_depth ([`vpl::max_vertex_at`]).
+#[derive(Clone, Debug)]
+pub struct VplVertices {
+    pub indirect: Vec<u16>,
+    pub volume: Vec<u16>,
+    /// −1 (the default): unbounded, every VPL lights every point.
+    pub max_depth: i64,
+}
+
+impl Default for VplVertices {
+    fn default() -> Self {
+        VplVertices {
+            indirect: Vec::new(),
+            volume: Vec::new(),
+            max_depth: -1,
+        }
+    }
+}
+
+impl VplVertices {
+    /// The deepest particle vertex of the VPLs that may light a point at eye vertex
+    /// `eye_vertex` (`usize::MAX`: all of them).
+    #[inline]
+    pub fn deepest_at(&self, eye_vertex: u16) -> usize {
+        vpl::max_vertex_at(self.max_depth, eye_vertex)
+    }
+    /// Vertex of light `i` of a list with vertices `vertices`.
+    #[inline]
+    pub fn of(vertices: &[u16], i: usize) -> usize {
+        vertices.get(i).map_or(1, |&k| usize::from(k))
+    }
+    /// The deepest vertex of any VPL (0 without VPLs).
+    pub fn deepest(&self, lights: &PointLights) -> usize {
+        let deepest = |v: &[u16], n: usize| {
+            if n == 0 {
+                0
+            } else {
+                v.iter().map(|&k| usize::from(k)).max().unwrap_or(1)
+            }
+        };
+        deepest(&self.indirect, lights.indirect.len())
+            .max(deepest(&self.volume, lights.volume.len()))
+    }
 }
 
 /// [`LightTimes`] entry of a light present at every instant (of a static emitter).

@@ -20,8 +20,11 @@
 //! unlimited). A VPL at the k-th particle vertex closes a path of k (light → vertex k) + 1
 //! (VPL → shading point) + 1 (shading point → eye) = k + 2 segments, so VPLs are kept for
 //! k ≤ max_depth − 2. A scattering event in a medium is a vertex as a surface bounce is (as in
-//! Mitsuba's `volpath`). Delta bounces on the eye side (before the shading point) are not
-//! counted.
+//! Mitsuba's `volpath`). Each VPL keeps its k ([`Vpls::surface_vertex`]): a shading point
+//! behind a chain of delta bounces (eye vertex v > 1) may use only the VPLs with
+//! k + v + 1 ≤ max_depth ([`max_vertex_at`]; the `max_depth` they were traced for, kept in
+//! [`super::VplVertices`]), which the light trees select
+//! ([`crate::lighttree::LightTrees::for_eye_vertex`]).
 //!
 //! **Continuation.** The next direction is chosen by the delta lobe ([`Bsdf::sample_delta`],
 //! probability 1/2 for BSDFs with both kinds, 1 for delta-only ones) or cosine-sampled on the
@@ -75,10 +78,18 @@ pub struct VplOptions {
 
 /// The particle vertex deepest a VPL may sit at (0: none), from `max_depth`.
 pub fn max_vertex(max_depth: i64) -> usize {
+    max_vertex_at(max_depth, 1)
+}
+
+/// The particle vertex deepest a VPL may sit at to light a point at eye vertex `eye_vertex`
+/// (1: the camera ray's first hit, one more per delta bounce before it): the path camera →
+/// eye vertices → VPL → its k − 1 particle vertices → emitter has eye_vertex + k + 1
+/// segments, at most `max_depth` (−1: unbounded, `usize::MAX`).
+pub fn max_vertex_at(max_depth: i64, eye_vertex: u16) -> usize {
     if max_depth < 0 {
         usize::MAX
     } else {
-        (max_depth - 2).max(0) as usize
+        (max_depth - 1 - i64::from(eye_vertex)).max(0) as usize
     }
 }
 
@@ -90,12 +101,18 @@ pub struct Vpls {
     /// With motion, the instant of each light (parallel to the lists; empty otherwise).
     pub surface_times: Vec<u32>,
     pub volume_times: Vec<u32>,
+    /// The particle vertex k (1 = the first hit from the emitter) of each light, parallel to
+    /// the lists.
+    pub surface_vertex: Vec<u16>,
+    pub volume_vertex: Vec<u16>,
 }
 
 impl Vpls {
     fn extend(&mut self, other: Vpls) {
         self.surface.extend(other.surface);
         self.volume.extend(other.volume);
+        self.surface_vertex.extend(other.surface_vertex);
+        self.volume_vertex.extend(other.volume_vertex);
     }
 }
 
@@ -219,6 +236,7 @@ fn trace_path(
                             intensity: flux,
                             phase: m.model.phase,
                         });
+                        out.volume_vertex.push(vertex_u16(vertex));
                     }
                     if vertex == last {
                         return;
@@ -277,6 +295,7 @@ fn trace_path(
                         normal,
                         intensity,
                     });
+                    out.surface_vertex.push(vertex_u16(vertex));
                 }
             }
         }
@@ -296,6 +315,12 @@ fn trace_path(
         }
         ray = Ray::new(offset_origin(hit.p, hit.ng, d), d);
     }
+}
+
+/// A particle vertex as stored (paths deeper than 65535 vertices, which Russian roulette
+/// makes vanishingly rare, count as that).
+fn vertex_u16(vertex: usize) -> u16 {
+    u16::try_from(vertex).unwrap_or(u16::MAX)
 }
 
 /// Moves on to the next vertex: Russian roulette from [`RR_VERTEX`] on (survival ∝ the flux

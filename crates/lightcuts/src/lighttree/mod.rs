@@ -14,7 +14,9 @@ mod time;
 mod topdown;
 
 use crate::color::Rgb;
-use crate::lights::PointLights;
+use std::sync::{Arc, OnceLock};
+
+use crate::lights::{PointLights, VplVertices};
 use crate::math::sampling::Rng;
 use crate::math::{Bounds3, Vec3};
 use crate::media::Phase;
@@ -276,13 +278,23 @@ impl BuildOptions {
 }
 
 /// The trees of all types.
+///
+/// With a bounded `max_depth`, a point behind a chain of delta bounces may use only the
+/// shallower VPLs ([`crate::lights::vpl::max_vertex_at`]); [`LightTrees::for_eye_vertex`]
+/// gives it trees whose VPL trees hold just those, built on first use and sharing the other
+/// trees.
 #[derive(Clone, Debug)]
 pub struct LightTrees {
-    pub omni: LightTree,
-    pub oriented: LightTree,
-    pub directional: LightTree,
+    pub omni: Arc<LightTree>,
+    pub oriented: Arc<LightTree>,
+    pub directional: Arc<LightTree>,
     pub indirect: LightTree,
     pub volume: LightTree,
+    /// How these were built, for the VPL-limited trees.
+    build: BuildOptions,
+    /// Index k: the trees whose VPLs sit at particle vertices ≤ k, for k below the deepest
+    /// VPL's vertex (empty in the limited trees themselves).
+    limited: Vec<OnceLock<LightTrees>>,
 }
 
 impl LightTrees {
@@ -291,71 +303,40 @@ impl LightTrees {
     /// nodes: summed intensity, box union, cone union (oriented), and the representative of
     /// one child picked with probability ∝ that child's `Rgb::sum()` intensity.
     pub fn build(lights: &PointLights, opts: &BuildOptions) -> LightTrees {
-        let tree = |kind: LightType, stream: u64| {
-            let oriented = kind.is_oriented();
-            let c = if oriented && opts.scene_diagonal.is_finite() {
-                opts.scene_diagonal
-            } else {
-                0.0
-            };
-            let mut prims = common::prims(lights, kind);
-            let times = common::times(lights, kind);
-            // Lights present at one instant weigh 1/T in the build (their mean intensity).
-            let timed = !times.is_empty() && lights.times.instants > 1;
-            let true_intensity: Vec<Rgb> = if timed {
-                let inv = 1.0 / lights.times.instants as f32;
-                let keep = prims.iter().map(|p| p.intensity).collect();
-                for (p, &t) in prims.iter_mut().zip(times) {
-                    if t != crate::lights::ALWAYS {
-                        p.intensity *= Rgb::splat(inv);
-                    }
-                }
-                keep
-            } else {
-                Vec::new()
-            };
-            let mut rng = Rng::new(opts.seed, stream);
-            let nodes = match opts.method {
-                BuildMethod::TopDown => topdown::build(prims, oriented, c, &mut rng),
-                BuildMethod::Agglomerative => agglomerative::build(prims, oriented, c, &mut rng),
-            };
-            let time = if timed {
-                let mut rng = Rng::new(opts.seed, stream ^ 0x7117);
-                time::TimeTables::build(&nodes, times, &true_intensity, &mut rng)
-            } else {
-                time::TimeTables::default()
-            };
-            let phases = if kind == LightType::Volume {
-                common::distinct_phases(&lights.volume)
-            } else {
-                Vec::new()
-            };
-            let (first_leaf, leaf_light, leaf_cdf) = leaf_order(&nodes);
-            let mis_max = match kind {
-                _ if !lights.mis.is_on() => Vec::new(),
-                LightType::Oriented => largest_below(&nodes, &lights.mis.inv_area),
-                LightType::Directional if lights.mis.env.is_some() => {
-                    largest_below(&nodes, &lights.mis.dir_pdf)
-                }
-                _ => Vec::new(),
-            };
-            LightTree {
-                kind,
-                nodes,
-                time,
-                phases,
-                first_leaf,
-                leaf_light,
-                leaf_cdf,
-                mis_max,
-            }
-        };
+        let all = |_: usize| true;
+        let deepest = lights.vpl_vertex.deepest(lights);
         LightTrees {
-            omni: tree(LightType::Omni, 0x11),
-            oriented: tree(LightType::Oriented, 0x22),
-            directional: tree(LightType::Directional, 0x33),
-            indirect: tree(LightType::Indirect, 0x44),
-            volume: tree(LightType::Volume, 0x55),
+            omni: Arc::new(build_tree(lights, opts, LightType::Omni, &all)),
+            oriented: Arc::new(build_tree(lights, opts, LightType::Oriented, &all)),
+            directional: Arc::new(build_tree(lights, opts, LightType::Directional, &all)),
+            indirect: build_tree(lights, opts, LightType::Indirect, &all),
+            volume: build_tree(lights, opts, LightType::Volume, &all),
+            build: opts.clone(),
+            limited: (0..deepest).map(|_| OnceLock::new()).collect(),
+        }
+    }
+    /// The trees for a point at eye vertex `eye_vertex`: these, or (behind delta bounces,
+    /// with the VPLs' `max_depth` bounded) the same trees with VPL trees of only the VPLs
+    /// that may light it ([`VplVertices::deepest_at`]). `lights` must be the lights these
+    /// were built from.
+    pub fn for_eye_vertex(&self, lights: &PointLights, eye_vertex: u16) -> &LightTrees {
+        let k = lights.vpl_vertex.deepest_at(eye_vertex);
+        match self.limited.get(k) {
+            None => self,
+            Some(cell) => cell.get_or_init(|| {
+                let vertices = &lights.vpl_vertex;
+                let surface = |i: usize| VplVertices::of(&vertices.indirect, i) <= k;
+                let volume = |i: usize| VplVertices::of(&vertices.volume, i) <= k;
+                LightTrees {
+                    omni: Arc::clone(&self.omni),
+                    oriented: Arc::clone(&self.oriented),
+                    directional: Arc::clone(&self.directional),
+                    indirect: build_tree(lights, &self.build, LightType::Indirect, &surface),
+                    volume: build_tree(lights, &self.build, LightType::Volume, &volume),
+                    build: self.build.clone(),
+                    limited: Vec::new(),
+                }
+            }),
         }
     }
     pub fn bytes(&self) -> usize {
@@ -379,6 +360,85 @@ impl LightTrees {
             LightType::Indirect => &self.indirect,
             LightType::Volume => &self.volume,
         }
+    }
+}
+
+/// The tree of type `kind` over the lights `keep` accepts (by index in the type's list).
+fn build_tree(
+    lights: &PointLights,
+    opts: &BuildOptions,
+    kind: LightType,
+    keep: &dyn Fn(usize) -> bool,
+) -> LightTree {
+    let stream = match kind {
+        LightType::Omni => 0x11,
+        LightType::Oriented => 0x22,
+        LightType::Directional => 0x33,
+        LightType::Indirect => 0x44,
+        LightType::Volume => 0x55,
+    };
+    let oriented = kind.is_oriented();
+    let c = if oriented && opts.scene_diagonal.is_finite() {
+        opts.scene_diagonal
+    } else {
+        0.0
+    };
+    let mut prims = common::prims(lights, kind);
+    let times = common::times(lights, kind);
+    // Lights present at one instant weigh 1/T in the build (their mean intensity); the
+    // per-instant tables take the true ones, by light index.
+    let timed = !times.is_empty() && lights.times.instants > 1;
+    let true_intensity: Vec<Rgb> = if timed {
+        prims.iter().map(|p| p.intensity).collect()
+    } else {
+        Vec::new()
+    };
+    prims.retain(|p| keep(p.id as usize));
+    if timed {
+        let inv = 1.0 / lights.times.instants as f32;
+        for p in prims.iter_mut() {
+            if times
+                .get(p.id as usize)
+                .is_some_and(|&t| t != crate::lights::ALWAYS)
+            {
+                p.intensity *= Rgb::splat(inv);
+            }
+        }
+    }
+    let mut rng = Rng::new(opts.seed, stream);
+    let nodes = match opts.method {
+        BuildMethod::TopDown => topdown::build(prims, oriented, c, &mut rng),
+        BuildMethod::Agglomerative => agglomerative::build(prims, oriented, c, &mut rng),
+    };
+    let time = if timed {
+        let mut rng = Rng::new(opts.seed, stream ^ 0x7117);
+        time::TimeTables::build(&nodes, times, &true_intensity, &mut rng)
+    } else {
+        time::TimeTables::default()
+    };
+    let phases = if kind == LightType::Volume {
+        common::distinct_phases(&lights.volume)
+    } else {
+        Vec::new()
+    };
+    let (first_leaf, leaf_light, leaf_cdf) = leaf_order(&nodes);
+    let mis_max = match kind {
+        _ if !lights.mis.is_on() => Vec::new(),
+        LightType::Oriented => largest_below(&nodes, &lights.mis.inv_area),
+        LightType::Directional if lights.mis.env.is_some() => {
+            largest_below(&nodes, &lights.mis.dir_pdf)
+        }
+        _ => Vec::new(),
+    };
+    LightTree {
+        kind,
+        nodes,
+        time,
+        phases,
+        first_leaf,
+        leaf_light,
+        leaf_cdf,
+        mis_max,
     }
 }
 

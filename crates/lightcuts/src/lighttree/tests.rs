@@ -810,3 +810,75 @@ fn static_draws_below_every_node_follow_the_weights() {
     }
     assert!(checked > 5000, "{checked}");
 }
+
+/// Behind delta bounces with a bounded max_depth, `for_eye_vertex` gives VPL trees of exactly
+/// the VPLs at particle vertices ≤ max_depth − 1 − eye vertex, with the per-instant sums of
+/// just those, and the full trees (the same object) wherever every VPL may shine.
+#[test]
+fn vpl_trees_limited_to_the_eye_vertex() {
+    use crate::lights::LightTimes;
+    let instants = 5;
+    for method in METHODS {
+        for (seed, n) in [(1, 1), (2, 40), (3, 300)] {
+            let mut lights = random_timed_lights(n, seed, instants);
+            let mut rng = Rng::new(seed, 5);
+            let mut draw = |len: usize| -> Vec<u16> {
+                (0..len).map(|_| 1 + (rng.next_u32() % 4) as u16).collect()
+            };
+            lights.vpl_vertex.indirect = draw(lights.indirect.len());
+            lights.vpl_vertex.volume = draw(lights.volume.len());
+            lights.vpl_vertex.max_depth = -1;
+            let deepest = lights.vpl_vertex.deepest(&lights);
+            let trees = LightTrees::build(&lights, &opts(method, seed));
+            for v in 1..8u16 {
+                assert!(std::ptr::eq(trees.for_eye_vertex(&lights, v), &trees));
+            }
+            // max_depth 6: eye vertex 1 may use vertices ≤ 4, all of them.
+            lights.vpl_vertex.max_depth = 6;
+            assert!(std::ptr::eq(trees.for_eye_vertex(&lights, 1), &trees));
+            for v in 2..7u16 {
+                let k = 5usize.saturating_sub(v as usize).min(deepest);
+                let limited = trees.for_eye_vertex(&lights, v);
+                if k == deepest {
+                    assert!(std::ptr::eq(limited, &trees));
+                    continue;
+                }
+                assert!(std::ptr::eq(limited, trees.for_eye_vertex(&lights, v)));
+                assert!(Arc::ptr_eq(&limited.omni, &trees.omni));
+                assert!(Arc::ptr_eq(&limited.directional, &trees.directional));
+                for (kind, vertices) in [
+                    (LightType::Indirect, &lights.vpl_vertex.indirect),
+                    (LightType::Volume, &lights.vpl_vertex.volume),
+                ] {
+                    let tree = limited.get(kind);
+                    let mut kept: Vec<u32> = (0..vertices.len() as u32)
+                        .filter(|&i| usize::from(vertices[i as usize]) <= k)
+                        .collect();
+                    let Some(root) = tree.root() else {
+                        assert!(kept.is_empty(), "{kind:?} v {v}: empty tree");
+                        continue;
+                    };
+                    let mut leaves = leaves_below(tree).swap_remove(0);
+                    leaves.sort_unstable();
+                    kept.sort_unstable();
+                    assert_eq!(leaves, kept, "{kind:?} v {v}");
+                    assert_eq!(root.count as usize, kept.len());
+                    let times = common::times(&lights, kind);
+                    for t in 0..instants {
+                        let sum = kept
+                            .iter()
+                            .filter(|&&i| LightTimes::present(times, i as usize, t))
+                            .fold(Rgb::ZERO, |s, &i| {
+                                s + light_data(&lights, kind, i as usize).2
+                            });
+                        let got = tree.intensity_at(0, t);
+                        assert!(
+                            close(got, sum, 1e-5),
+                            "{kind:?} v {v} t {t}: {got:?} vs {sum:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

@@ -192,3 +192,37 @@ pub fn light_trees(
         &lightcuts::lighttree::BuildOptions::agglomerative(scene.bounds.diagonal().length()),
     )
 }
+
+/// A lightcut at `sp` (with no BSDF samples beside it), asserting that its error against the
+/// exact sum `exact` stays within the sum of its clusters' bounds; `at` names the point in
+/// the message.
+#[allow(clippy::too_many_arguments)]
+pub fn cut_within_its_bound(
+    scene: &Scene,
+    lights: &lightcuts::lights::PointLights,
+    trees: &lightcuts::lighttree::LightTrees,
+    sp: &lightcuts::integrators::ShadingPoint,
+    opts: &lightcuts::cuts::CutOptions,
+    exact: lightcuts::color::Rgb,
+    rng: &mut lightcuts::math::sampling::Rng,
+    at: &str,
+) -> lightcuts::cuts::CutResult {
+    let mut st = lightcuts::integrators::SampleStats::default();
+    let cut = lightcuts::cuts::lightcut(
+        scene,
+        lights,
+        trees,
+        sp,
+        opts,
+        lightcuts::color::Rgb::ZERO,
+        rng,
+        &mut st,
+    );
+    let err = (cut.value.luminance() - exact.luminance()).abs();
+    assert!(
+        err <= cut.bound_sum * 1.0001 + 1e-6,
+        "error {err} exceeds the bound sum {} at {at}",
+        cut.bound_sum
+    );
+    cut
+}

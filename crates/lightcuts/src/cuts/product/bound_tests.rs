@@ -97,6 +97,7 @@ fn random_gather(rng: &mut Rng, centre: Vec3, n_bsdfs: usize) -> GatherTree {
                 time: 0,
                 medium: None,
                 lobe: None,
+                eye_vertex: 1,
             };
             GatherPoint {
                 sp,
@@ -266,6 +267,7 @@ fn pair_bound_is_tight_for_small_far_clusters() {
                         time: 0,
                         medium: None,
                         lobe: None,
+                        eye_vertex: 1,
                     },
                     strength: Rgb::splat(1.0 / 16.0),
                 }
@@ -411,6 +413,7 @@ fn turning_spots_are_refined_on_the_light_side() {
                 time: 0,
                 medium: None,
                 lobe: None,
+                eye_vertex: 1,
             },
             strength: Rgb::splat(0.125),
         })
