@@ -472,6 +472,12 @@ fn cmd_render(mut a: RenderArgs) -> Result<()> {
         s.shadow_rays
     );
     if let Some(path) = &a.stats {
+        // VPL trees for points behind delta bounces, built during the render.
+        let (sets, bytes) = trees.limited_built();
+        if let Some(info) = tree_info.as_object_mut() {
+            info.insert("vpl_depth_limited_sets".into(), json!(sets));
+            info.insert("vpl_depth_limited_bytes".into(), json!(bytes));
+        }
         let j = json!({
             "scene": scene.source,
             "output": output,

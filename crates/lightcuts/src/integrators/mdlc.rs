@@ -21,8 +21,10 @@ pub struct Mdlc<'a> {
     pub options: ProductOptions,
     /// Sum every pair exactly (one shadow ray per gather point and light) instead of cutting.
     pub exact: bool,
-    /// Lights present at each instant, for the pair counts.
-    present: Vec<u64>,
+    /// Lights present at each instant, for the pair counts: `present[k]` counting the VPLs at
+    /// particle vertices ≤ k (behind delta bounces, with a bounded max_depth), the last entry
+    /// all of them.
+    present: Vec<Vec<u64>>,
     /// The deepest particle vertex of any VPL (`VplVertices::deepest`).
     deepest: usize,
 }
@@ -56,7 +58,7 @@ impl<'a> Mdlc<'a> {
             trees,
             options,
             exact,
-            present: lights.present_per_instant(),
+            present: present_by_vertex(lights),
             deepest: lights.vpl_vertex.deepest(lights),
         }
     }
@@ -84,10 +86,15 @@ impl<'a> Mdlc<'a> {
         let t1 = Instant::now();
         st.trace_seconds = (t1 - t0).as_secs_f64();
         st.gather_points = gather.points.len() as u64;
+        let vertices = &self.lights.vpl_vertex;
+        let class = |g: &GatherPoint| vertices.deepest_at(g.sp.eye_vertex).min(self.deepest);
         st.pairs = gather
             .points
             .iter()
-            .map(|g| self.present.get(g.sp.time as usize).copied().unwrap_or(0))
+            .map(|g| {
+                let present = &self.present[class(g).min(self.present.len() - 1)];
+                present.get(g.sp.time as usize).copied().unwrap_or(0)
+            })
             .sum();
         let mut value = gather.emitted;
         // The BSDF samples' share of area and environment lights at glossy gather points, beside the cut.
@@ -113,8 +120,6 @@ impl<'a> Mdlc<'a> {
         let diagonal = scene.bounds.diagonal().length();
         // Gather points behind delta bounces may use fewer VPLs (a bounded max_depth): one cut
         // per class of points that share their light trees, nearly always one per pixel.
-        let vertices = &self.lights.vpl_vertex;
-        let class = |g: &GatherPoint| vertices.deepest_at(g.sp.eye_vertex).min(self.deepest);
         let mut classes: Vec<(usize, Vec<GatherPoint>)> = Vec::new();
         let mut points = gather.points;
         if let Some(first) = points.first().map(class) {
@@ -154,6 +159,20 @@ impl<'a> Mdlc<'a> {
         }
         (value, st)
     }
+}
+
+/// [`Mdlc::present`]: per VPL depth limit k below the deepest VPL (only with a bounded
+/// max_depth), then for all lights.
+fn present_by_vertex(lights: &PointLights) -> Vec<Vec<u64>> {
+    let limited = if lights.vpl_vertex.max_depth >= 0 {
+        lights.vpl_vertex.deepest(lights)
+    } else {
+        0
+    };
+    (0..limited)
+        .map(|k| lights.present_per_instant_within(k))
+        .chain(std::iter::once(lights.present_per_instant()))
+        .collect()
 }
 
 /// Totals of an mdlc render, for the stats JSON.

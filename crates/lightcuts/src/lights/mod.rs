@@ -169,22 +169,29 @@ impl PointLights {
     /// How many lights are present at each instant (index = instant; one entry without
     /// motion): the lights a receiver at that instant pairs with.
     pub fn present_per_instant(&self) -> Vec<u64> {
+        self.present_per_instant_within(usize::MAX)
+    }
+    /// [`present_per_instant`](Self::present_per_instant) counting only the VPLs at particle
+    /// vertices ≤ `deepest` (what a point behind delta bounces pairs with,
+    /// [`VplVertices::deepest_at`]).
+    pub fn present_per_instant_within(&self, deepest: usize) -> Vec<u64> {
         let t = &self.times;
         let n = t.instants.max(1) as usize;
         let mut counts = vec![0u64; n];
         let mut always = 0u64;
-        for (times, len) in [
-            (&t.omni, self.omni.len()),
-            (&t.oriented, self.oriented.len()),
-            (&t.directional, self.directional.len()),
-            (&t.indirect, self.indirect.len()),
-            (&t.volume, self.volume.len()),
+        let (kv, vv) = (&self.vpl_vertex.indirect[..], &self.vpl_vertex.volume[..]);
+        for (times, len, vertices) in [
+            (&t.omni, self.omni.len(), None),
+            (&t.oriented, self.oriented.len(), None),
+            (&t.directional, self.directional.len(), None),
+            (&t.indirect, self.indirect.len(), Some(kv)),
+            (&t.volume, self.volume.len(), Some(vv)),
         ] {
-            if times.is_empty() {
-                always += len as u64;
-                continue;
-            }
-            for &k in times {
+            for i in 0..len {
+                if vertices.is_some_and(|v| VplVertices::of(v, i) > deepest) {
+                    continue;
+                }
+                let k = times.get(i).copied().unwrap_or(ALWAYS);
                 match counts.get_mut(k as usize) {
                     Some(c) if k != ALWAYS => *c += 1,
                     _ => always += 1,
@@ -213,6 +220,7 @@ impl PointLights {
             + self.indirect.capacity() * size_of::<OrientedLight>()
             + self.volume.capacity() * size_of::<VolumeLight>()
             + self.times.bytes()
+            + (self.vpl_vertex.indirect.capacity() + self.vpl_vertex.volume.capacity()) * 2
             + self.omni_tint_index.capacity() * 4
             + self.omni_tints.capacity() * size_of::<OmniTint>()
     }

@@ -339,6 +339,14 @@ impl LightTrees {
             }),
         }
     }
+    /// The VPL-limited trees built so far ([`LightTrees::for_eye_vertex`]): how many sets and
+    /// the bytes of their own (VPL) trees.
+    pub fn limited_built(&self) -> (usize, usize) {
+        let built = self.limited.iter().filter_map(|c| c.get());
+        built.fold((0, 0), |(n, b), t| {
+            (n + 1, b + t.indirect.bytes() + t.volume.bytes())
+        })
+    }
     pub fn bytes(&self) -> usize {
         self.iter().map(|t| t.bytes()).sum()
     }

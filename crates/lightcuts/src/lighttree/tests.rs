@@ -882,3 +882,40 @@ fn vpl_trees_limited_to_the_eye_vertex() {
         }
     }
 }
+
+/// The pair counts' lights per instant, limited to the VPLs at vertices ≤ k, counted by hand.
+#[test]
+fn lights_present_per_instant_within_a_vpl_depth() {
+    use crate::lights::LightTimes;
+    let instants = 4;
+    let mut lights = random_timed_lights(50, 7, instants);
+    lights.vpl_vertex.indirect = (0..lights.indirect.len())
+        .map(|i| 1 + (i % 3) as u16)
+        .collect();
+    lights.vpl_vertex.volume = (0..lights.volume.len())
+        .map(|i| 1 + (i % 2) as u16)
+        .collect();
+    for k in [0, 1, 2, 3, usize::MAX] {
+        let got = lights.present_per_instant_within(k);
+        for t in 0..instants {
+            let mut want = 0;
+            for kind in LightType::ALL {
+                let times = common::times(&lights, kind);
+                let vertices: &[u16] = match kind {
+                    LightType::Indirect => &lights.vpl_vertex.indirect,
+                    LightType::Volume => &lights.vpl_vertex.volume,
+                    _ => &[],
+                };
+                want += (0..type_len(&lights, kind))
+                    .filter(|&i| LightTimes::present(times, i, t))
+                    .filter(|&i| vertices.get(i).is_none_or(|&v| usize::from(v) <= k))
+                    .count() as u64;
+            }
+            assert_eq!(got[t as usize], want, "k {k} t {t}");
+        }
+    }
+    assert_eq!(
+        lights.present_per_instant(),
+        lights.present_per_instant_within(usize::MAX)
+    );
+}
