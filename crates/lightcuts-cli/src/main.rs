@@ -200,6 +200,12 @@ struct RenderArgs {
     /// on the gather side (at most 2, a shadow ray each), at most 1 on the light side.
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(0..=4))]
     estimate_depth: u8,
+    /// mdlc: eye samples per pixel for the light it sees directly (emitters, the environment
+    /// and their images in mirrors and glass), traced beside the `--spp` gather points when
+    /// more; they need no cut, and resolve lamp edges the gather points leave in 1/spp steps
+    /// (default: 8 × spp, at most 64).
+    #[arg(long)]
+    emission_samples: Option<u32>,
     /// Lightcuts: where a cut stops at --max-cut (in shadow), its clusters are estimated from
     /// the lights this many levels down, each with its own shadow ray (0 = as other cuts).
     #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u8).range(0..=4))]
@@ -375,7 +381,7 @@ fn cmd_render(mut a: RenderArgs) -> Result<()> {
     } else {
         LightTrees::build(&PointLights::default(), &BuildOptions::agglomerative(1.0))
     };
-    let mdlc = Mdlc::new(
+    let mut mdlc = Mdlc::new(
         &lights,
         &trees,
         ProductOptions {
@@ -390,6 +396,7 @@ fn cmd_render(mut a: RenderArgs) -> Result<()> {
         },
         matches!(a.integrator, IntegratorKind::MdlcBrute),
     );
+    mdlc.emission_samples = a.emission_samples;
     let integrator: Box<dyn Integrator + '_> = match a.integrator {
         IntegratorKind::Brute | IntegratorKind::Mdlc | IntegratorKind::MdlcBrute => {
             Box::new(Brute { lights: &lights })

@@ -11,5 +11,5 @@ pub(crate) mod tree;
 #[cfg(test)]
 mod tests;
 
-pub use points::{gather_points, push_eye_vertex, GatherPoint, PixelGather};
+pub use points::{emission, gather_points, push_eye_vertex, GatherPoint, PixelGather};
 pub use tree::{GatherNode, GatherTree};

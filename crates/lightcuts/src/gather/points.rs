@@ -79,6 +79,44 @@ fn permutation(n: u32, rng: &mut Rng) -> Vec<u32> {
 /// independent permutation, time instants a third one over `scene.instants()`. Deterministic
 /// for a given `rng` state, so the exact reference sees the same gather points.
 pub fn gather_points(scene: &Scene, fx: usize, fy: usize, spp: u32, rng: &mut Rng) -> PixelGather {
+    let (eyes, weight_sum) = eye_samples(scene, fx, fy, spp, rng);
+    let mut out = PixelGather {
+        samples: spp.max(1),
+        ..Default::default()
+    };
+    if weight_sum > 0.0 {
+        for (eye, w) in &eyes {
+            push_eye_vertex(&mut out, eye, w / weight_sum);
+        }
+    }
+    out
+}
+
+/// The light pixel (`fx`, `fy`) sees directly, from `n` eye samples stratified as
+/// [`gather_points`] does: emitters and the environment, straight or through specular chains
+/// (a mirror's or a smooth coat's image of them), with nothing gathered. Emission needs eye
+/// rays alone, so a pixel may take many more of these than gather points: a lamp's edge or a
+/// map's mirror image is resolved by them, not by the gather points' few.
+pub fn emission(scene: &Scene, fx: usize, fy: usize, n: u32, rng: &mut Rng) -> Rgb {
+    let (eyes, weight_sum) = eye_samples(scene, fx, fy, n, rng);
+    if !(weight_sum > 0.0) {
+        return Rgb::ZERO;
+    }
+    let sum = eyes
+        .iter()
+        .fold(Rgb::ZERO, |acc, (eye, w)| acc + eye.emitted * *w);
+    sum * (1.0 / weight_sum)
+}
+
+/// `spp` stratified eye samples of pixel (`fx`, `fy`), traced, each with its filter weight
+/// (samples of weight 0 are dropped), and the sum of the weights.
+fn eye_samples(
+    scene: &Scene,
+    fx: usize,
+    fy: usize,
+    spp: u32,
+    rng: &mut Rng,
+) -> (Vec<(EyeVertex, f32)>, f32) {
     let spp = spp.max(1);
     let filter = scene.film.filter;
     let radius = filter.radius();
@@ -104,14 +142,5 @@ pub fn gather_points(scene: &Scene, fx: usize, fy: usize, spp: u32, rng: &mut Rn
         eyes.push((trace_eye(scene, ray, t_max, time, rng), w));
         weight_sum += w;
     }
-    let mut out = PixelGather {
-        samples: spp,
-        ..Default::default()
-    };
-    if weight_sum > 0.0 {
-        for (eye, w) in &eyes {
-            push_eye_vertex(&mut out, eye, w / weight_sum);
-        }
-    }
-    out
+    (eyes, weight_sum)
 }
