@@ -200,9 +200,9 @@ struct RenderArgs {
     /// on the gather side (at most 2, a shadow ray each), at most 1 on the light side.
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(0..=4))]
     estimate_depth: u8,
-    /// mdlc: eye samples per pixel for the light it sees directly (emitters, the environment
-    /// and their images in mirrors and glass), traced beside the `--spp` gather points when
-    /// more; they need no cut, and resolve lamp edges the gather points leave in 1/spp steps
+    /// Eye samples per pixel for the light it sees directly (emitters, the environment and
+    /// their images in mirrors and glass), traced beside the `--spp` shaded samples when
+    /// more; they need no cut, and resolve lamp edges the shaded samples leave in 1/spp steps
     /// (default: 8 × spp, at most 64).
     #[arg(long)]
     emission_samples: Option<u32>,
@@ -333,13 +333,14 @@ fn cmd_render(mut a: RenderArgs) -> Result<()> {
     // From the start, so that a signal during loading also ends in a partial file.
     interrupt::install();
     let load_start = std::time::Instant::now();
-    let (scene, diag) = load(
+    let (mut scene, diag) = load(
         &a.scene,
         a.width,
         a.height,
         a.rfilter.map(FilterKind::filter),
         a.crop,
     )?;
+    scene.film.emission_samples = a.emission_samples;
     let lights = lights::from_scene(&scene, &light_options(&a.scene, a.seed, &scene));
     let load_seconds = load_start.elapsed().as_secs_f64();
     let mut tree_info = serde_json::Value::Null;
@@ -381,7 +382,7 @@ fn cmd_render(mut a: RenderArgs) -> Result<()> {
     } else {
         LightTrees::build(&PointLights::default(), &BuildOptions::agglomerative(1.0))
     };
-    let mut mdlc = Mdlc::new(
+    let mdlc = Mdlc::new(
         &lights,
         &trees,
         ProductOptions {
@@ -396,7 +397,6 @@ fn cmd_render(mut a: RenderArgs) -> Result<()> {
         },
         matches!(a.integrator, IntegratorKind::MdlcBrute),
     );
-    mdlc.emission_samples = a.emission_samples;
     let integrator: Box<dyn Integrator + '_> = match a.integrator {
         IntegratorKind::Brute | IntegratorKind::Mdlc | IntegratorKind::MdlcBrute => {
             Box::new(Brute { lights: &lights })

@@ -11,7 +11,7 @@ use crate::error::{Error, Result};
 use crate::film::{Film, Image, TileFilm};
 use crate::integrators::mdlc::MdlcStats;
 use crate::integrators::{trace_eye, Integrator, Mdlc, SampleStats};
-use crate::math::sampling::{grid_for, hash64, stratified_2d, Rng};
+use crate::math::sampling::{hash64, rooks_for, stratum, Rng};
 use crate::math::Vec2;
 use crate::scene::Scene;
 use crate::stats;
@@ -61,6 +61,8 @@ pub struct RenderOutput {
 
 struct TileResult {
     film: TileFilm,
+    /// The light seen directly, from its own eye samples (`FilmSpec::emission_samples`).
+    emission: Option<TileFilm>,
     x0: usize,
     y0: usize,
     w: usize,
@@ -88,11 +90,16 @@ pub fn render(
     let film = Film::new(ww, wh, scene.film.filter);
     let threads = pool.current_num_threads();
     let spp = opts.spp.max(1);
+    // Directly seen light from more eye samples than are shaded: a film of its own.
+    let emission =
+        (scene.film.emission_samples_at(spp) > spp).then(|| Film::new(ww, wh, scene.film.filter));
     let results = run_tiles(&pool, &tiles, progress, cancel, |tile| {
-        render_tile(scene, integrator, &film, (wx, wy), tile, spp, opts.seed)
+        let films = (&film, emission.as_ref());
+        render_tile(scene, integrator, films, (wx, wy), tile, spp, opts.seed)
     });
 
     let mut film = film;
+    let mut emission = emission;
     let n = ww * wh;
     let (mut shadow, mut cuts, mut maxcut) = (vec![0f32; n], vec![0f32; n], vec![0f32; n]);
     let mut total = RenderStats {
@@ -103,6 +110,9 @@ pub fn render(
     let mut max_hits = 0u64;
     for r in results.iter().flatten() {
         film.merge(&r.film);
+        if let (Some(e), Some(t)) = (emission.as_mut(), r.emission.as_ref()) {
+            e.merge(t);
+        }
         for y in 0..r.h {
             for x in 0..r.w {
                 let i = (r.y0 + y) * ww + r.x0 + x;
@@ -132,13 +142,13 @@ pub fn render(
         ("cut_size", cuts),
         ("max_cut_hit", maxcut),
     ];
-    Ok(finish(
-        (ww, wh),
-        &film.develop(),
-        aovs,
-        total,
-        (start, cpu0),
-    ))
+    let mut image = film.develop();
+    if let Some(e) = &emission {
+        for (p, q) in image.iter_mut().zip(e.develop()) {
+            *p += q;
+        }
+    }
+    Ok(finish((ww, wh), &image, aovs, total, (start, cpu0)))
 }
 
 /// The output image (RGB and the AOV channels) and the totals, with what is derived from
@@ -181,17 +191,21 @@ fn instant(s: u32, spp: u32, shift: u32, instants: u32, rng: &mut Rng) -> u32 {
 /// Mixed into a pixel's seed for its shading stream (see `render_tile`).
 const SHADING_STREAM: u64 = 0x5eed_5a4d_e000_0001;
 
+/// One tile's samples: `spp` shaded eye samples per pixel into `film`, and with an
+/// `emission` film the directly seen light from its own `FilmSpec::emission_samples` eye
+/// samples there instead (what the shaded samples saw of it is then left out).
 fn render_tile(
     scene: &Scene,
     integrator: &dyn Integrator,
-    film: &Film,
+    (film, emission): (&Film, Option<&Film>),
     window_origin: (usize, usize),
     (tx, ty, tw, th): (usize, usize, usize, usize),
     spp: u32,
     seed: u64,
 ) -> TileResult {
     let mut tile = film.tile(tx, ty, tx + tw, ty + th);
-    let (gx, gy) = grid_for(spp);
+    let mut emission_tile = emission.map(|e| e.tile(tx, ty, tx + tw, ty + th));
+    let emission_spp = scene.film.emission_samples_at(spp);
     let mut st = RenderStats::default();
     let mut cut_sum = 0u64;
     let mut max_hits = 0u64;
@@ -219,15 +233,20 @@ fn render_tile(
             } else {
                 0
             };
+            let rooks = rooks_for(spp, &mut rng);
             for s in 0..spp {
                 // Stratified over the pixel; a permutation decorrelates the lens sample.
-                let offset = stratified_2d(s % (gx * gy), gx, gy, rng.next_2d());
+                let offset = stratum(s, spp, &rooks, rng.next_2d());
                 let lens = rng.next_2d();
                 let film_pos = Vec2::new(fx as f32, fy as f32) + offset;
                 let time = instant(s, spp, time_shift, scene.instants(), &mut rng);
                 let (ray, t_max) = scene.camera.generate_ray_at(film_pos, lens, time);
                 let eye = trace_eye(scene, ray, t_max, time, &mut rng);
-                let mut value = eye.emitted;
+                let mut value = if emission_tile.is_some() {
+                    Rgb::ZERO
+                } else {
+                    eye.emitted
+                };
                 // Volume gather points are shaded like the surface point (their material is
                 // the medium's phase function).
                 for sp in eye.shading.iter().chain(&eye.volume) {
@@ -252,6 +271,24 @@ fn render_tile(
                 let local = film_pos - Vec2::new(window_origin.0 as f32, window_origin.1 as f32);
                 tile.add_sample(local, value);
             }
+            if let Some(et) = emission_tile.as_mut() {
+                // Stratified as the shaded samples are, on their own grid; eye rays only.
+                let rooks = rooks_for(emission_spp, &mut rng);
+                for s in 0..emission_spp {
+                    let offset = stratum(s, emission_spp, &rooks, rng.next_2d());
+                    let lens = rng.next_2d();
+                    let film_pos = Vec2::new(fx as f32, fy as f32) + offset;
+                    let time = instant(s, emission_spp, time_shift, scene.instants(), &mut rng);
+                    let (ray, t_max) = scene.camera.generate_ray_at(film_pos, lens, time);
+                    let mut value = trace_eye(scene, ray, t_max, time, &mut rng).emitted;
+                    if !value.is_finite() {
+                        st.nonfinite_samples += 1;
+                        value = Rgb::ZERO;
+                    }
+                    let origin = Vec2::new(window_origin.0 as f32, window_origin.1 as f32);
+                    et.add_sample(film_pos - origin, value);
+                }
+            }
             let i = y * tw + x;
             aov_rays[i] = px.shadow_rays as f32 / spp as f32;
             aov_cut[i] = px.cut_size as f32 / spp as f32;
@@ -264,6 +301,7 @@ fn render_tile(
     }
     TileResult {
         film: tile,
+        emission: emission_tile,
         x0: tx,
         y0: ty,
         w: tw,

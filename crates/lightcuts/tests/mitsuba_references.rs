@@ -35,14 +35,16 @@ fn bundled_cornell_box_matches_mitsuba_direct_light() {
     common::assert_close(&s, 0.02, 0.01, "scenes/cornell-box");
 }
 
-/// mdlc's light seen directly from more eye samples than gather points: at 4 gather points
-/// per pixel the bundled box's lamp has edges in quarter steps of its coverage; the default
-/// 32 emission samples (8 per gather point) bring the window around the lamp at least twice
-/// as close to Mitsuba's 16384-spp image.
+/// The bundled box's lamp against Mitsuba's 16384-spp image. Eye samples that fill no grid
+/// still cover every pixel (its edge rows' means within 6%), and the light seen directly
+/// from more eye samples than are shaded: at 4 spp the lamp has edges in quarter steps of
+/// its coverage; the default 32 emission samples (8 per shaded sample) bring the window
+/// around the lamp at least twice as close, with mdlc (gather points) and with lightcuts (a
+/// cut per eye sample).
 #[test]
-fn mdlc_resolves_the_lamps_edges_with_emission_samples() {
-    use lightcuts::cuts::ProductOptions;
-    use lightcuts::integrators::Mdlc;
+fn the_lamps_edges_match_mitsuba_with_even_strata_and_emission_samples() {
+    use lightcuts::cuts::{CutOptions, ProductOptions};
+    use lightcuts::integrators::{Lightcuts, Mdlc};
     use lightcuts::lights::{self, LightOptions};
     use lightcuts::lighttree::{BuildOptions, LightTrees};
     use lightcuts::scene::{self, LoadOptions};
@@ -58,7 +60,7 @@ fn mdlc_resolves_the_lamps_edges_with_emission_samples() {
         ..Default::default()
     };
     let path = root.join("scenes/cornell-box/scene.xml");
-    let scene = scene::load(&path, &opts, &lightcuts::Diagnostics::new(false))
+    let mut scene = scene::load(&path, &opts, &lightcuts::Diagnostics::new(false))
         .unwrap_or_else(|e| panic!("{e}"));
     let lights = lights::from_scene(
         &scene,
@@ -72,13 +74,7 @@ fn mdlc_resolves_the_lamps_edges_with_emission_samples() {
         &BuildOptions::agglomerative(scene.bounds.diagonal().length()),
     );
     let want = reference.rgb().unwrap();
-    let rel_rmse = |n: Option<u32>| {
-        let mut m = Mdlc::new(&lights, &trees, ProductOptions::default(), false);
-        m.emission_samples = n;
-        let got = common::render_mdlc_with(&scene, &m, 4, 1)
-            .image
-            .rgb()
-            .unwrap();
+    let rel_rmse = |got: Vec<lightcuts::color::Rgb>| {
         let (mut se, mut sum) = (0.0f64, 0.0f64);
         for y in 0..h {
             for x in 0..w {
@@ -90,7 +86,60 @@ fn mdlc_resolves_the_lamps_edges_with_emission_samples() {
         }
         (se / (w * h) as f64).sqrt() / (sum / (w * h) as f64)
     };
-    let (own, more) = (rel_rmse(Some(4)), rel_rmse(None));
-    eprintln!("lamp window, mdlc 4 spp: rel. RMSE {own:.4} with the gather points' emission, {more:.4} with 32 emission samples");
-    assert!(more <= 0.5 * own, "{more} against {own}");
+    // 8 eye samples fill no grid (3 × 3 has 9 cells): N-rooks strata, so that every part of
+    // a pixel is sampled. Before, the grid's last cell went unsampled in every pixel, and over
+    // 16 seeds the lamp's top-edge row came out 23.7% too dark, its bottom-edge row 5.9% too
+    // bright.
+    let row_mean = |img: &[lightcuts::color::Rgb], stride: usize, y: usize, x: usize| {
+        (x..x + 40)
+            .map(|x| img[y * stride + x].luminance() as f64)
+            .sum::<f64>()
+            / 40.0
+    };
+    scene.film.emission_samples = Some(8);
+    let lc = Lightcuts {
+        lights: &lights,
+        trees: &trees,
+        options: CutOptions::default(),
+    };
+    let mut sum = vec![lightcuts::color::Rgb::ZERO; w * h];
+    for seed in 1..=16 {
+        let img = common::render_with(&scene, &lc, 8, seed)
+            .image
+            .rgb()
+            .unwrap();
+        sum.iter_mut()
+            .zip(img)
+            .for_each(|(s, v)| *s += v * (1.0 / 16.0));
+    }
+    for y in [31, 40] {
+        let (got, ref_) = (
+            row_mean(&sum, w, y - y0, 12),
+            row_mean(&want, reference.width, y, x0 + 12),
+        );
+        let bias = got / ref_ - 1.0;
+        eprintln!("lamp edge row {y}, lightcuts 8 spp × 16 seeds: {bias:+.4} against Mitsuba");
+        assert!(bias.abs() <= 0.06, "row {y}: {bias:+.4}");
+    }
+    for integrator in ["mdlc", "lightcuts"] {
+        let mut errors = Vec::new();
+        for n in [Some(4), None] {
+            scene.film.emission_samples = n;
+            let img = if integrator == "mdlc" {
+                let m = Mdlc::new(&lights, &trees, ProductOptions::default(), false);
+                common::render_mdlc_with(&scene, &m, 4, 1).image
+            } else {
+                let lc = Lightcuts {
+                    lights: &lights,
+                    trees: &trees,
+                    options: CutOptions::default(),
+                };
+                common::render_with(&scene, &lc, 4, 1).image
+            };
+            errors.push(rel_rmse(img.rgb().unwrap()));
+        }
+        let (own, more) = (errors[0], errors[1]);
+        eprintln!("lamp window, {integrator} 4 spp: rel. RMSE {own:.4} with the shaded samples' emission, {more:.4} with 32 emission samples");
+        assert!(more <= 0.5 * own, "{integrator}: {more} against {own}");
+    }
 }

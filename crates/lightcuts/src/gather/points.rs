@@ -5,7 +5,7 @@
 
 use crate::color::Rgb;
 use crate::integrators::{trace_eye, EyeVertex, ShadingPoint};
-use crate::math::sampling::{grid_for, stratified_2d, Rng};
+use crate::math::sampling::{permutation, stratum, Rng};
 use crate::math::Vec2;
 use crate::scene::Scene;
 
@@ -43,31 +43,6 @@ pub fn push_eye_vertex(out: &mut PixelGather, eye: &EyeVertex, w: f32) {
             out.points.push(GatherPoint { sp: *sp, strength });
         }
     }
-}
-
-/// Sample `i` of `n` stratified over [0, 1)²: a jittered grid when `n` is a square-ish
-/// `nx × ny` exactly, else N-rooks (stratum i in x, `rooks[i]` in y), which covers the square
-/// evenly for any `n` where a partly filled grid would leave its last row short.
-fn stratum(i: u32, n: u32, rooks: &[u32], jitter: Vec2) -> Vec2 {
-    let (gx, gy) = grid_for(n);
-    if gx * gy == n {
-        stratified_2d(i, gx, gy, jitter)
-    } else {
-        Vec2::new(
-            (i as f32 + jitter.x) / n as f32,
-            (rooks[i as usize] as f32 + jitter.y) / n as f32,
-        )
-    }
-}
-
-/// A random permutation of 0..n (Fisher–Yates).
-fn permutation(n: u32, rng: &mut Rng) -> Vec<u32> {
-    let mut p: Vec<u32> = (0..n).collect();
-    for i in (1..n as usize).rev() {
-        let j = (rng.next_u32() as usize) % (i + 1);
-        p.swap(i, j);
-    }
-    p
 }
 
 /// The gather points of pixel (`fx`, `fy`) of the full film from `spp` eye samples.

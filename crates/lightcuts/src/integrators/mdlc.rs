@@ -21,27 +21,12 @@ pub struct Mdlc<'a> {
     pub options: ProductOptions,
     /// Sum every pair exactly (one shadow ray per gather point and light) instead of cutting.
     pub exact: bool,
-    /// Eye samples per pixel for the light it sees directly (emitters, the environment, their
-    /// images in mirrors and glass), traced beside the gather points when more than `spp`
-    /// ([`crate::gather::emission`]); at most `spp`: the gather points' own. `None`:
-    /// [`auto_emission_samples`].
-    pub emission_samples: Option<u32>,
     /// Lights present at each instant, for the pair counts: `present[k]` counting the VPLs at
     /// particle vertices ≤ k (behind delta bounces, with a bounded max_depth), the last entry
     /// all of them.
     present: Vec<Vec<u64>>,
     /// The deepest particle vertex of any VPL (`VplVertices::deepest`).
     deepest: usize,
-}
-
-/// [`Mdlc::emission_samples`] unless set: 8 per gather point, at most 64 (never fewer than
-/// `spp`). A lamp's edge in a pixel of 8 gather points is 1/8-steps of its coverage, and
-/// those few pixels held 99.7% of the squared error of Bitterli's Cornell box against
-/// Mitsuba's reference (docs/equal-time-public); 64 took its relative RMSE from 0.241 to
-/// 0.091 for 0.39 CPU s more (of 17–20). An eye sample costs a fraction of a gather point's
-/// cut, but on a cheap scene at 1 spp 64 of them would add a quarter (the motion wheel).
-pub fn auto_emission_samples(spp: u32) -> u32 {
-    spp.saturating_mul(8).min(64).max(spp)
 }
 
 /// What one pixel cost.
@@ -73,7 +58,6 @@ impl<'a> Mdlc<'a> {
             trees,
             options,
             exact,
-            emission_samples: None,
             present: present_by_vertex(lights),
             deepest: lights.vpl_vertex.deepest(lights),
         }
@@ -100,9 +84,8 @@ impl<'a> Mdlc<'a> {
         let t0 = Instant::now();
         let gather = gather_points(scene, fx, fy, spp, rng);
         // The light seen directly: from more eye samples than gather points where asked.
-        let n = self
-            .emission_samples
-            .unwrap_or_else(|| auto_emission_samples(spp));
+        // (`FilmSpec::emission_samples`; at most `spp`: the gather points' own).
+        let n = scene.film.emission_samples_at(spp);
         let mut value = if n > spp {
             emission(scene, fx, fy, n, rng)
         } else {

@@ -74,6 +74,45 @@ pub fn stratified_2d(i: u32, nx: u32, ny: u32, jitter: Vec2) -> Vec2 {
     )
 }
 
+/// Sample `i` of `n` stratified over [0, 1)²: a jittered grid when `n` is a square-ish
+/// `nx × ny` exactly, else N-rooks (stratum i in x, `rooks[i]` in y, `rooks` a permutation
+/// of 0..n), which covers the square evenly for any `n` where a partly filled grid would
+/// leave its last row short (and part of every pixel unsampled).
+pub fn stratum(i: u32, n: u32, rooks: &[u32], jitter: Vec2) -> Vec2 {
+    let (gx, gy) = grid_for(n);
+    if gx * gy == n {
+        stratified_2d(i, gx, gy, jitter)
+    } else {
+        Vec2::new(
+            (i as f32 + jitter.x) / n as f32,
+            (rooks[i as usize] as f32 + jitter.y) / n as f32,
+        )
+    }
+}
+
+/// The N-rooks permutation [`stratum`] needs for `n` samples that fill no grid exactly
+/// (empty, drawing nothing, when they do). Before it, `s % (nx·ny)` over a partly filled
+/// grid left part of every pixel unsampled: at 8 spp its bottom-right ninth, at 32 most of
+/// its bottom sixth, so a lamp's horizontal edges came out up to 16% off at 32 spp.
+pub fn rooks_for(n: u32, rng: &mut Rng) -> Vec<u32> {
+    let (gx, gy) = grid_for(n);
+    if gx * gy == n {
+        Vec::new()
+    } else {
+        permutation(n, rng)
+    }
+}
+
+/// A random permutation of 0..n (Fisher–Yates).
+pub fn permutation(n: u32, rng: &mut Rng) -> Vec<u32> {
+    let mut p: Vec<u32> = (0..n).collect();
+    for i in (1..n as usize).rev() {
+        let j = (rng.next_u32() as usize) % (i + 1);
+        p.swap(i, j);
+    }
+    p
+}
+
 /// A near-square grid `nx × ny` with `nx * ny >= n`.
 pub fn grid_for(n: u32) -> (u32, u32) {
     let nx = (n as f32).sqrt().ceil().max(1.0) as u32;
@@ -174,6 +213,30 @@ mod tests {
         for _ in 0..1000 {
             let (b1, b2) = square_to_triangle(r.next_2d());
             assert!(b1 >= 0.0 && b2 >= 0.0 && b1 + b2 <= 1.0 + 1e-6);
+        }
+    }
+
+    /// Every sample count covers the square evenly: each column and row band (of the grid,
+    /// or 1/n wide for N-rooks) holds its share, so no part of a pixel goes unsampled.
+    #[test]
+    fn strata_cover_the_square_evenly_for_every_count() {
+        let mut rng = Rng::new(4, 2);
+        for n in 1..=70u32 {
+            let rooks = rooks_for(n, &mut rng);
+            let (gx, gy) = grid_for(n);
+            let (bx, by) = if gx * gy == n { (gx, gy) } else { (n, n) };
+            let (mut cols, mut rows) = (vec![0u32; bx as usize], vec![0u32; by as usize]);
+            for i in 0..n {
+                let p = stratum(i, n, &rooks, rng.next_2d());
+                assert!(
+                    (0.0..1.0).contains(&p.x) && (0.0..1.0).contains(&p.y),
+                    "{n}: {p:?}"
+                );
+                cols[(p.x * bx as f32) as usize] += 1;
+                rows[(p.y * by as f32) as usize] += 1;
+            }
+            assert!(cols.iter().all(|&c| c == n / bx), "n {n}: columns {cols:?}");
+            assert!(rows.iter().all(|&c| c == n / by), "n {n}: rows {rows:?}");
         }
     }
 }

@@ -485,6 +485,7 @@ impl<'a> Builder<'a> {
                 height,
                 crop,
                 filter,
+                emission_samples: None,
             },
             spp,
         ))

@@ -37,9 +37,30 @@ pub struct FilmSpec {
     /// (x, y, width, height) of the rendered window; the full film when `None`.
     pub crop: Option<(usize, usize, usize, usize)>,
     pub filter: RFilter,
+    /// Eye samples per pixel for the light it sees directly (emitters, the environment,
+    /// their images in mirrors and glass), traced beside the `spp` samples that are shaded
+    /// when more than those (`--emission-samples`); `None`: [`auto_emission_samples`].
+    pub emission_samples: Option<u32>,
+}
+
+/// [`FilmSpec::emission_samples`] unless set: 8 per shaded eye sample, at most 64 (never
+/// fewer than `spp`). A lamp's edge in a pixel of 8 eye samples is 1/8-steps of its
+/// coverage, and those few pixels held 99.7% of the squared error of an 8-spp mdlc render of
+/// Bitterli's Cornell box against Mitsuba's reference (docs/equal-time-public); 64 took its
+/// relative RMSE from 0.241 to 0.091 for 0.39 CPU s more (of 17–20). An eye sample costs a
+/// fraction of a shading point's cut, but on a cheap scene at 1 spp 64 of them would add a
+/// quarter (the motion wheel, direct light).
+pub fn auto_emission_samples(spp: u32) -> u32 {
+    spp.saturating_mul(8).min(64).max(spp)
 }
 
 impl FilmSpec {
+    /// Eye samples per pixel for directly seen light at `spp` shaded samples: more than
+    /// `spp` means a separate set ([`crate::gather::emission`], `render::render`).
+    pub fn emission_samples_at(&self, spp: u32) -> u32 {
+        self.emission_samples
+            .unwrap_or_else(|| auto_emission_samples(spp))
+    }
     /// The rendered window (x0, y0, width, height).
     pub fn window(&self) -> (usize, usize, usize, usize) {
         self.crop.unwrap_or((0, 0, self.width, self.height))
