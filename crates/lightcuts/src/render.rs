@@ -10,7 +10,7 @@ use crate::color::Rgb;
 use crate::error::{Error, Result};
 use crate::film::{Film, Image, TileFilm};
 use crate::integrators::mdlc::MdlcStats;
-use crate::integrators::{trace_eye, Integrator, Mdlc, SampleStats};
+use crate::integrators::{trace_eye, EyeVertex, Integrator, Mdlc, SampleStats};
 use crate::math::sampling::{hash64, rooks_for, stratum, Rng};
 use crate::math::Vec2;
 use crate::scene::Scene;
@@ -188,6 +188,23 @@ fn instant(s: u32, spp: u32, shift: u32, instants: u32, rng: &mut Rng) -> u32 {
     ((u * instants as f64) as u32).min(instants - 1)
 }
 
+/// Eye sample `s` of `n` (`rooks` from [`rooks_for`]) at the pixel whose corner is `pixel`:
+/// its film position, stratified over the pixel (a fresh draw decorrelates the lens sample),
+/// and what its eye path found at its instant.
+fn eye_sample(
+    scene: &Scene,
+    pixel: Vec2,
+    (s, n, rooks): (u32, u32, &[u32]),
+    time_shift: u32,
+    rng: &mut Rng,
+) -> (Vec2, EyeVertex) {
+    let film_pos = pixel + stratum(s, n, rooks, rng.next_2d());
+    let lens = rng.next_2d();
+    let time = instant(s, n, time_shift, scene.instants(), rng);
+    let (ray, t_max) = scene.camera.generate_ray_at(film_pos, lens, time);
+    (film_pos, trace_eye(scene, ray, t_max, time, rng))
+}
+
 /// Mixed into a pixel's seed for its shading stream (see `render_tile`).
 const SHADING_STREAM: u64 = 0x5eed_5a4d_e000_0001;
 
@@ -233,15 +250,12 @@ fn render_tile(
             } else {
                 0
             };
+            let pixel = Vec2::new(fx as f32, fy as f32);
+            let origin = Vec2::new(window_origin.0 as f32, window_origin.1 as f32);
             let rooks = rooks_for(spp, &mut rng);
             for s in 0..spp {
-                // Stratified over the pixel; a permutation decorrelates the lens sample.
-                let offset = stratum(s, spp, &rooks, rng.next_2d());
-                let lens = rng.next_2d();
-                let film_pos = Vec2::new(fx as f32, fy as f32) + offset;
-                let time = instant(s, spp, time_shift, scene.instants(), &mut rng);
-                let (ray, t_max) = scene.camera.generate_ray_at(film_pos, lens, time);
-                let eye = trace_eye(scene, ray, t_max, time, &mut rng);
+                let (film_pos, eye) =
+                    eye_sample(scene, pixel, (s, spp, &rooks), time_shift, &mut rng);
                 let mut value = if emission_tile.is_some() {
                     Rgb::ZERO
                 } else {
@@ -268,24 +282,19 @@ fn render_tile(
                     st.nonfinite_samples += 1;
                     value = Rgb::ZERO;
                 }
-                let local = film_pos - Vec2::new(window_origin.0 as f32, window_origin.1 as f32);
-                tile.add_sample(local, value);
+                tile.add_sample(film_pos - origin, value);
             }
             if let Some(et) = emission_tile.as_mut() {
                 // Stratified as the shaded samples are, on their own grid; eye rays only.
                 let rooks = rooks_for(emission_spp, &mut rng);
                 for s in 0..emission_spp {
-                    let offset = stratum(s, emission_spp, &rooks, rng.next_2d());
-                    let lens = rng.next_2d();
-                    let film_pos = Vec2::new(fx as f32, fy as f32) + offset;
-                    let time = instant(s, emission_spp, time_shift, scene.instants(), &mut rng);
-                    let (ray, t_max) = scene.camera.generate_ray_at(film_pos, lens, time);
-                    let mut value = trace_eye(scene, ray, t_max, time, &mut rng).emitted;
+                    let strata = (s, emission_spp, &rooks[..]);
+                    let (film_pos, eye) = eye_sample(scene, pixel, strata, time_shift, &mut rng);
+                    let mut value = eye.emitted;
                     if !value.is_finite() {
                         st.nonfinite_samples += 1;
                         value = Rgb::ZERO;
                     }
-                    let origin = Vec2::new(window_origin.0 as f32, window_origin.1 as f32);
                     et.add_sample(film_pos - origin, value);
                 }
             }

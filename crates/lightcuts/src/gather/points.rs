@@ -54,7 +54,8 @@ pub fn push_eye_vertex(out: &mut PixelGather, eye: &EyeVertex, w: f32) {
 /// independent permutation, time instants a third one over `scene.instants()`. Deterministic
 /// for a given `rng` state, so the exact reference sees the same gather points.
 pub fn gather_points(scene: &Scene, fx: usize, fy: usize, spp: u32, rng: &mut Rng) -> PixelGather {
-    let (eyes, weight_sum) = eye_samples(scene, fx, fy, spp, rng);
+    let mut eyes = Vec::with_capacity(spp as usize);
+    let weight_sum = eye_samples(scene, fx, fy, spp, rng, |eye, w| eyes.push((eye, w)));
     let mut out = PixelGather {
         samples: spp.max(1),
         ..Default::default()
@@ -73,25 +74,24 @@ pub fn gather_points(scene: &Scene, fx: usize, fy: usize, spp: u32, rng: &mut Rn
 /// rays alone, so a pixel may take many more of these than gather points: a lamp's edge or a
 /// map's mirror image is resolved by them, not by the gather points' few.
 pub fn emission(scene: &Scene, fx: usize, fy: usize, n: u32, rng: &mut Rng) -> Rgb {
-    let (eyes, weight_sum) = eye_samples(scene, fx, fy, n, rng);
+    let mut sum = Rgb::ZERO;
+    let weight_sum = eye_samples(scene, fx, fy, n, rng, |eye, w| sum += eye.emitted * w);
     if !(weight_sum > 0.0) {
         return Rgb::ZERO;
     }
-    let sum = eyes
-        .iter()
-        .fold(Rgb::ZERO, |acc, (eye, w)| acc + eye.emitted * *w);
     sum * (1.0 / weight_sum)
 }
 
-/// `spp` stratified eye samples of pixel (`fx`, `fy`), traced, each with its filter weight
-/// (samples of weight 0 are dropped), and the sum of the weights.
+/// `spp` stratified eye samples of pixel (`fx`, `fy`), each traced and handed to `each` with
+/// its filter weight (samples of weight 0 are dropped); returns the sum of the weights.
 fn eye_samples(
     scene: &Scene,
     fx: usize,
     fy: usize,
     spp: u32,
     rng: &mut Rng,
-) -> (Vec<(EyeVertex, f32)>, f32) {
+    mut each: impl FnMut(EyeVertex, f32),
+) -> f32 {
     let spp = spp.max(1);
     let filter = scene.film.filter;
     let radius = filter.radius();
@@ -100,7 +100,6 @@ fn eye_samples(
     let time_perm = permutation(spp, rng);
     let rooks = [permutation(spp, rng), permutation(spp, rng)];
     let instants = scene.instants().max(1);
-    let mut eyes = Vec::with_capacity(spp as usize);
     let mut weight_sum = 0.0f32;
     for s in 0..spp {
         let u = stratum(s, spp, &rooks[0], rng.next_2d());
@@ -114,8 +113,8 @@ fn eye_samples(
             continue;
         }
         let (ray, t_max) = scene.camera.generate_ray(centre + offset, lens);
-        eyes.push((trace_eye(scene, ray, t_max, time, rng), w));
+        each(trace_eye(scene, ray, t_max, time, rng), w);
         weight_sum += w;
     }
-    (eyes, weight_sum)
+    weight_sum
 }

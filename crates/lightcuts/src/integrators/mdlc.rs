@@ -25,8 +25,6 @@ pub struct Mdlc<'a> {
     /// particle vertices ≤ k (behind delta bounces, with a bounded max_depth), the last entry
     /// all of them.
     present: Vec<Vec<u64>>,
-    /// The deepest particle vertex of any VPL (`VplVertices::deepest`).
-    deepest: usize,
 }
 
 /// What one pixel cost.
@@ -59,7 +57,6 @@ impl<'a> Mdlc<'a> {
             options,
             exact,
             present: present_by_vertex(lights),
-            deepest: lights.vpl_vertex.deepest(lights),
         }
     }
 
@@ -94,14 +91,19 @@ impl<'a> Mdlc<'a> {
         let t1 = Instant::now();
         st.trace_seconds = (t1 - t0).as_secs_f64();
         st.gather_points = gather.points.len() as u64;
+        // A gather point's class: the index of its light counts, which also picks its trees
+        // (`LightTrees::for_eye_vertex`; the last class is every light).
         let vertices = &self.lights.vpl_vertex;
-        let class = |g: &GatherPoint| vertices.deepest_at(g.sp.eye_vertex).min(self.deepest);
+        let last = self.present.len() - 1;
+        let class = |g: &GatherPoint| vertices.deepest_at(g.sp.eye_vertex).min(last);
         st.pairs = gather
             .points
             .iter()
             .map(|g| {
-                let present = &self.present[class(g).min(self.present.len() - 1)];
-                present.get(g.sp.time as usize).copied().unwrap_or(0)
+                self.present[class(g)]
+                    .get(g.sp.time as usize)
+                    .copied()
+                    .unwrap_or(0)
             })
             .sum();
         // The BSDF samples' share of area and environment lights at glossy gather points, beside the cut.
@@ -127,26 +129,15 @@ impl<'a> Mdlc<'a> {
         let diagonal = scene.bounds.diagonal().length();
         // Gather points behind delta bounces may use fewer VPLs (a bounded max_depth): one cut
         // per class of points that share their light trees, nearly always one per pixel.
-        let mut classes: Vec<(usize, Vec<GatherPoint>)> = Vec::new();
+        // A stable sort: a pixel of one class keeps its points' order.
         let mut points = gather.points;
-        if let Some(first) = points.first().map(class) {
-            if points.iter().any(|g| class(g) != first) {
-                for g in points.drain(..) {
-                    let c = class(&g);
-                    match classes.iter_mut().find(|(k, _)| *k == c) {
-                        Some((_, list)) => list.push(g),
-                        None => classes.push((c, vec![g])),
-                    }
-                }
-            } else {
-                classes.push((first, points));
-            }
-        }
-        for (_, points) in classes {
-            let eye_vertex = points[0].sp.eye_vertex;
+        points.sort_by_key(class);
+        while let Some(c) = points.last().map(class) {
+            let group = points.split_off(points.partition_point(|g| class(g) < c));
+            let eye_vertex = group[0].sp.eye_vertex;
             let trees = self.trees.for_eye_vertex(self.lights, eye_vertex);
             let t_tree = Instant::now();
-            let tree = GatherTree::build(points, &scene.bsdfs, diagonal);
+            let tree = GatherTree::build(group, &scene.bsdfs, diagonal);
             let t_cut = Instant::now();
             st.tree_seconds += (t_cut - t_tree).as_secs_f64();
             let r = product_cut(
