@@ -116,6 +116,13 @@ struct SceneArgs {
     /// reflects a large lamp or a bright sky).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(0..=64))]
     bsdf_samples: u32,
+    /// Directions sampled per shading point for caustics: light that reaches it through
+    /// glass, mirrors or other delta surfaces from an area emitter or the environment, which
+    /// no point light gives (as Mitsuba's path tracer finds it, by BSDF sampling). Traced only
+    /// in scenes with delta surfaces and max_depth of 3 or more; 0: none.
+    #[arg(long, default_value_t = lightcuts::integrators::caustics::DEFAULT_SAMPLES,
+          value_parser = clap::value_parser!(u32).range(0..=1024))]
+    caustic_samples: u32,
     /// Particle paths traced from the emitters for indirect light; each path leaves one
     /// virtual point light per diffuse bounce (used when max_depth > 2 or -1).
     #[arg(long, default_value_t = 100_000)]
@@ -321,6 +328,7 @@ fn light_options(a: &SceneArgs, seed: u64, scene: &Scene) -> LightOptions {
         max_depth: scene.integrator.max_depth,
         vpl_min_distance: a.vpl_min_distance,
         bsdf_samples: a.bsdf_samples,
+        caustic_samples: a.caustic_samples,
     }
 }
 

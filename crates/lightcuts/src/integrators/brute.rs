@@ -122,9 +122,12 @@ impl Integrator for Brute<'_> {
         rng: &mut Rng,
         stats: &mut SampleStats,
     ) -> Rgb {
-        // The BSDF samples' share of the shared lights first (the same draws as lightcuts').
+        // The BSDF samples' share of the shared lights and the caustics first (the same draws
+        // as lightcuts').
         let shared = super::bsdf_mis::bsdf_samples(scene, self.lights, sp, rng, stats);
-        shared + self.shade_points(scene, sp, stats)
+        let caustic =
+            super::caustics::caustic_samples(scene, &self.lights.caustics, sp, rng, stats);
+        shared + caustic + self.shade_points(scene, sp, stats)
     }
 }
 

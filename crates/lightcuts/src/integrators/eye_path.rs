@@ -8,7 +8,7 @@ use crate::math::{offset_origin, Frame, Ray, Vec2, Vec3};
 use crate::scene::Scene;
 
 /// Longest chain of delta bounces (and mask pass-throughs) followed before giving up.
-const MAX_SPECULAR_CHAIN: usize = 32;
+pub(crate) const MAX_SPECULAR_CHAIN: usize = 32;
 
 /// A surface point ready for shading.
 #[derive(Clone, Copy, Debug)]
@@ -111,7 +111,7 @@ pub(crate) fn surface_past_null(scene: &Scene, r: &Ray, time: u32) -> Option<Sur
 }
 
 /// Area emission seen from direction `to_view` at a hit (front side only, as Mitsuba).
-fn emission(scene: &Scene, s: &SurfaceHit, to_view: Vec3) -> Rgb {
+pub(crate) fn emission(scene: &Scene, s: &SurfaceHit, to_view: Vec3) -> Rgb {
     match scene.shapes[s.shape].emitter {
         Some(e) if s.ng.dot(to_view) > 0.0 => match &scene.emitters[e] {
             crate::emitters::Emitter::Area(a) => a.radiance.eval(s.uv),
@@ -122,7 +122,7 @@ fn emission(scene: &Scene, s: &SurfaceHit, to_view: Vec3) -> Rgb {
 }
 
 /// Radiance along a ray that leaves the scene: the environment, if there is one.
-fn escaped(scene: &Scene, dir: Vec3) -> Rgb {
+pub(crate) fn escaped(scene: &Scene, dir: Vec3) -> Rgb {
     scene.environment().map_or(Rgb::ZERO, |env| env.eval(dir))
 }
 

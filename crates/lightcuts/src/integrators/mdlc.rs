@@ -10,6 +10,7 @@ use crate::color::Rgb;
 use crate::cuts::{product_cut, ProductOptions};
 use crate::gather::{emission, gather_points, GatherPoint, GatherTree};
 use crate::integrators::bsdf_mis::bsdf_samples;
+use crate::integrators::caustics::caustic_samples;
 use crate::lights::PointLights;
 use crate::lighttree::LightTrees;
 use crate::math::sampling::Rng;
@@ -107,8 +108,12 @@ impl<'a> Mdlc<'a> {
             })
             .sum();
         // The BSDF samples' share of area and environment lights at glossy gather points, beside the cut.
+        // And the light that reaches them through delta surfaces (caustics), which no light
+        // node holds.
         for g in &gather.points {
-            value += g.strength * bsdf_samples(scene, self.lights, &g.sp, rng, &mut st.sample);
+            let shared = bsdf_samples(scene, self.lights, &g.sp, rng, &mut st.sample);
+            let caustic = caustic_samples(scene, &self.lights.caustics, &g.sp, rng, &mut st.sample);
+            value += g.strength * (shared + caustic);
         }
         if self.exact {
             let brute = Brute {

@@ -9,6 +9,7 @@
 
 pub mod brute;
 pub mod bsdf_mis;
+pub mod caustics;
 pub mod eye_path;
 pub mod lightcuts;
 pub mod mdlc;

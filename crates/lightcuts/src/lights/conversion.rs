@@ -32,6 +32,9 @@ pub struct LightOptions {
     /// BSDF samples per shading point that share area and environment lights with their points at
     /// glossy receivers (`--bsdf-samples`, as Mitsuba's `direct`; 0: the points alone).
     pub bsdf_samples: u32,
+    /// Directions per shading point for caustics (`--caustic-samples`; 0: none), traced only
+    /// where the scene can have them ([`crate::integrators::caustics`]).
+    pub caustic_samples: u32,
 }
 
 impl Default for LightOptions {
@@ -44,6 +47,7 @@ impl Default for LightOptions {
             max_depth: 2,
             vpl_min_distance: DEFAULT_VPL_MIN_DISTANCE,
             bsdf_samples: 1,
+            caustic_samples: crate::integrators::caustics::DEFAULT_SAMPLES,
         }
     }
 }
@@ -100,6 +104,8 @@ pub fn from_scene(scene: &Scene, opts: &LightOptions) -> PointLights {
     let counts = allocate(&powers, opts.area_samples);
     let t_count = scene.instants();
     lights.mis.bsdf_samples = opts.bsdf_samples;
+    lights.caustics =
+        crate::integrators::caustics::Caustics::for_scene(scene, opts.caustic_samples);
     lights.mis.shape_area = vec![Vec::new(); scene.meshes.len()];
     for (k, (a, n)) in areas.iter().zip(counts).enumerate() {
         let seed = opts.seed ^ (k as u64).wrapping_mul(0x9e37_79b9);

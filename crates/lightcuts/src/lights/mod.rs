@@ -50,6 +50,9 @@ pub struct PointLights {
     /// needs: the sample count and the densities the points were drawn with
     /// ([`crate::integrators::bsdf_mis`]).
     pub mis: crate::integrators::bsdf_mis::LightMis,
+    /// How many directions each shading point samples for the light that reaches it through
+    /// delta surfaces, which no point light gives ([`crate::integrators::caustics`]).
+    pub caustics: crate::integrators::caustics::Caustics,
 }
 
 /// The particle vertex k of each VPL (1 = the first hit from an emitter), parallel to

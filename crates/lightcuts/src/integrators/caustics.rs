@@ -1,0 +1,338 @@
+//! Caustics: light that reaches a non-specular point through delta surfaces (glass, mirrors,
+//! a smooth plastic's coat, a thin window) from an area emitter or the environment.
+//!
+//! Why apart from the cuts: point lights are reached by shadow rays, and shadow rays stop at
+//! delta surfaces (as Mitsuba's do), so no point light gives a path emitter → delta
+//! surfaces → shading point (L S+ D in Heckbert's notation): the floor under a glass block
+//! stays in full shadow. Mitsuba's path tracer finds that light by BSDF sampling, a sampled
+//! direction that passes through the glass and happens to reach the lamp. So do we:
+//! - `samples` directions per shading point, cosine-weighted on the viewer's side of a surface
+//!   (uniform over the sphere at a volume point), with the weight f · cos / pdf;
+//! - a direction whose first surface has a delta lobe is followed through the chain of delta
+//!   bounces (the lobe chosen as the eye path chooses it), and the emission seen at the chain's
+//!   surfaces, or the environment it escapes to, counts;
+//! - a direction whose first surface has no delta lobe counts nothing: its light is the point
+//!   lights' (direct) or the VPLs' (indirect). So no path is counted twice, and no MIS weight
+//!   is needed: no other strategy here samples a path with a delta vertex in this place.
+//!
+//! Path length as Mitsuba's `path`: from a shading point at eye vertex v, the chain's j-th
+//! surface is vertex v + j; emission counts there up to `max_depth`, and a delta bounce is
+//! followed only if the next vertex is still allowed.
+//!
+//! Not covered: light that a delta chain brings from a lit non-emitting surface (L D S+ D,
+//! which would need a cut at the chain's end), and caustics of point, spot and directional
+//! emitters and the sun, which no sampled direction reaches (Mitsuba misses those too).
+
+use crate::bsdfs::Bsdf;
+use crate::color::Rgb;
+use crate::integrators::eye_path::{emission, escaped, surface, MAX_SPECULAR_CHAIN};
+use crate::integrators::{SampleStats, ShadingPoint};
+use crate::math::sampling::{square_to_cosine_hemisphere, square_to_uniform_cone, Rng};
+use crate::math::{offset_origin, Frame, Ray, Vec3};
+use crate::scene::Scene;
+use std::f32::consts::PI;
+
+/// Directions per shading point by default (`--caustic-samples`).
+pub const DEFAULT_SAMPLES: u32 = 4;
+
+/// How many caustic directions each shading point traces: 0 where the scene can have no
+/// caustic.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Caustics {
+    pub samples: u32,
+}
+
+impl Caustics {
+    /// `samples` for `scene`, or 0 where no caustic path fits: no surface with a delta lobe,
+    /// no area emitter or environment to end on, or a `max_depth` below 3 (the shortest
+    /// caustic path, emitter → delta surface → shading point → camera, has three segments).
+    pub fn for_scene(scene: &Scene, samples: u32) -> Caustics {
+        let depth = scene.integrator.max_depth;
+        let long_enough = depth < 0 || depth >= 3;
+        let delta = scene.shapes.iter().any(|s| {
+            let b = &scene.bsdfs[s.bsdf];
+            b.has_delta() && !matches!(b, Bsdf::Null)
+        });
+        let emits = scene.environment().is_some()
+            || scene
+                .emitters
+                .iter()
+                .any(|e| matches!(e, crate::emitters::Emitter::Area(_)));
+        Caustics {
+            samples: if long_enough && delta && emits {
+                samples
+            } else {
+                0
+            },
+        }
+    }
+}
+
+/// The caustic light reflected towards the viewer at `sp` (not yet weighted by its eye
+/// path): the mean over `caustics.samples` directions. No random numbers are drawn where the
+/// count is 0 or the point's eye vertex leaves no room for a caustic path. The rays count as
+/// shadow rays.
+pub fn caustic_samples(
+    scene: &Scene,
+    caustics: &Caustics,
+    sp: &ShadingPoint,
+    rng: &mut Rng,
+    stats: &mut SampleStats,
+) -> Rgb {
+    let n = caustics.samples;
+    let limit = usize::try_from(scene.integrator.max_depth).unwrap_or(usize::MAX);
+    let v = sp.eye_vertex as usize;
+    if n == 0 || v.saturating_add(2) > limit {
+        return Rgb::ZERO;
+    }
+    let bsdf = &scene.bsdfs[sp.bsdf];
+    let volume = matches!(bsdf, Bsdf::Phase(_));
+    let mut sum = Rgb::ZERO;
+    for _ in 0..n {
+        let u = rng.next_2d();
+        let (wi, inv_pdf) = if volume {
+            // Uniform over the sphere: the phase function takes light from everywhere.
+            (square_to_uniform_cone(u, -1.0), 4.0 * PI)
+        } else {
+            let mut wi = square_to_cosine_hemisphere(u);
+            if sp.to_view.z < 0.0 {
+                // The back of a two-sided BSDF: the viewer's side.
+                wi.z = -wi.z;
+            }
+            if wi.z == 0.0 {
+                continue;
+            }
+            (wi, PI / wi.z.abs())
+        };
+        let f = bsdf.eval(sp.uv, sp.to_view, wi);
+        let dir = sp.frame.to_world(wi);
+        if f.is_black() || !(volume || sp.same_side(dir)) {
+            continue;
+        }
+        stats.shadow_rays += 1;
+        let found = through_delta_chain(scene, sp, dir, (v, limit), rng);
+        sum += f * found * inv_pdf;
+    }
+    sum * (1.0 / n as f32)
+}
+
+/// Radiance arriving at `sp` from unit `dir` along paths whose first surface has a delta
+/// lobe: the emission seen after one or more delta bounces (zero when the first surface is
+/// not a delta one). `(v, limit)`: the point's eye vertex and the last vertex allowed.
+fn through_delta_chain(
+    scene: &Scene,
+    sp: &ShadingPoint,
+    dir: Vec3,
+    (v, limit): (usize, usize),
+    rng: &mut Rng,
+) -> Rgb {
+    let mut ray = Ray::new(sp.ray_origin(dir), dir);
+    let mut from = sp.p;
+    let mut medium = sp.medium;
+    let mut weight = Rgb::ONE;
+    let mut found = Rgb::ZERO;
+    // The vertex of the next surface hit, and whether a delta bounce came before it.
+    let mut vertex = v + 1;
+    let mut bounced = false;
+    for _ in 0..MAX_SPECULAR_CHAIN {
+        let hit = surface(scene, &ray, f32::INFINITY, sp.time);
+        if let Some(m) = scene.media.get(medium) {
+            let seg = hit
+                .as_ref()
+                .map_or(f32::INFINITY, |s| (s.p - from).length());
+            weight *= m.model.transmittance(seg);
+            if weight.is_black() {
+                break;
+            }
+        }
+        let Some(s) = hit else {
+            if bounced {
+                found += weight * escaped(scene, ray.d);
+            }
+            break;
+        };
+        if bounced {
+            found += weight * emission(scene, &s, -ray.d);
+        }
+        let bsdf = &scene.bsdfs[scene.shapes[s.shape].bsdf];
+        let opacity = bsdf.opacity(s.uv);
+        if opacity < 1.0 {
+            // As on the eye path: through a `mask` with probability 1 − α (not a vertex).
+            if rng.next_f32() >= opacity {
+                medium = scene.media.after_crossing(s.shape, s.ng, ray.d, medium);
+                ray = Ray::new(offset_origin(s.p, s.ng, ray.d), ray.d);
+                from = s.p;
+                continue;
+            }
+            weight *= 1.0 / opacity;
+        }
+        if !bsdf.has_delta() || vertex >= limit {
+            break;
+        }
+        let frame = Frame::from_normal(s.ns);
+        let to_view = frame.to_local(-ray.d);
+        // `None`: a mixed BSDF's non-delta part was chosen (its light is not a caustic) or
+        // nothing continues.
+        let Some((wi, w)) = bsdf.sample_delta(s.uv, to_view, rng.next_2d()) else {
+            break;
+        };
+        weight *= w;
+        if weight.is_black() {
+            break;
+        }
+        let d = frame.to_world(wi).normalize();
+        if d.dot(s.ng) * ray.d.dot(s.ng) > 0.0 {
+            medium = scene.media.after_crossing(s.shape, s.ng, d, medium);
+        }
+        ray = Ray::new(offset_origin(s.p, s.ng, d), d);
+        from = s.p;
+        vertex += 1;
+        bounced = true;
+    }
+    found
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::Diagnostics;
+    use crate::scene::{load_str, LoadOptions};
+    use std::path::Path;
+
+    fn scene(xml: &str, max_depth: i64) -> Scene {
+        let mut s = load_str(
+            xml,
+            Path::new("."),
+            &LoadOptions::default(),
+            &Diagnostics::default(),
+        )
+        .unwrap();
+        s.integrator.max_depth = max_depth;
+        s
+    }
+
+    /// A floor at y = 0 (diffuse, reflectance 0.5) that also emits radiance 2 upwards, under
+    /// a ceiling at y = 1 facing down: `ceiling` is its BSDF (and emitter).
+    fn floor_under(ceiling: &str) -> String {
+        format!(
+            r#"<scene version="3.0.0">
+            <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="4"/>
+                <integer name="height" value="4"/></film></sensor>
+            <shape type="rectangle"><transform name="to_world"><scale value="1000"/>
+                <rotate x="1" angle="-90"/></transform>
+                <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf>
+                <emitter type="area"><rgb name="radiance" value="2"/></emitter></shape>
+            <shape type="rectangle"><transform name="to_world"><scale value="1000"/>
+                <rotate x="1" angle="90"/><translate y="1"/></transform>{ceiling}</shape>
+            </scene>"#
+        )
+    }
+
+    const MIRROR: &str = r#"<bsdf type="conductor"/>"#;
+
+    /// The floor point at the origin, facing up, seen from straight above, at `eye_vertex`.
+    fn floor_point(scene: &Scene, eye_vertex: u16) -> ShadingPoint {
+        let frame = Frame::from_normal(Vec3::Y);
+        ShadingPoint {
+            p: Vec3::ZERO,
+            ng: Vec3::Y,
+            frame,
+            uv: crate::math::Vec2::ZERO,
+            to_view: frame.to_local(Vec3::Y),
+            to_view_world: Vec3::Y,
+            bsdf: scene.shapes[0].bsdf,
+            weight: Rgb::ONE,
+            time: 0,
+            medium: None,
+            lobe: None,
+            eye_vertex,
+        }
+    }
+
+    fn caustic(ceiling: &str, max_depth: i64, eye_vertex: u16, n: u32) -> (Rgb, u64) {
+        let s = scene(&floor_under(ceiling), max_depth);
+        let c = Caustics::for_scene(&s, n);
+        let sp = floor_point(&s, eye_vertex);
+        let mut rng = Rng::new(1, 0);
+        let mut st = SampleStats::default();
+        (
+            caustic_samples(&s, &c, &sp, &mut rng, &mut st),
+            st.shadow_rays,
+        )
+    }
+
+    /// Under a perfect mirror every direction from the floor comes back to the emitting
+    /// floor after one delta bounce: the caustic is ρ · L = 0.5 · 2 for every sample.
+    #[test]
+    fn mirror_over_an_emitting_floor_reflects_its_light() {
+        let (v, rays) = caustic(MIRROR, -1, 1, 16);
+        assert_eq!(rays, 16);
+        for c in [v.r(), v.g(), v.b()] {
+            assert!((c - 1.0).abs() < 1e-3, "{v:?}");
+        }
+    }
+
+    /// Path length: the floor seen directly (vertex 1), mirror (2), floor again (3) needs
+    /// max_depth 3; behind one delta bounce (vertex 2) it needs 4.
+    #[test]
+    fn caustic_paths_respect_max_depth() {
+        assert!(caustic(MIRROR, 2, 1, 4).0.is_black());
+        assert!(!caustic(MIRROR, 3, 1, 4).0.is_black());
+        assert!(caustic(MIRROR, 3, 2, 4).0.is_black());
+        assert!(!caustic(MIRROR, 4, 2, 4).0.is_black());
+        let s = scene(&floor_under(MIRROR), 2);
+        assert_eq!(Caustics::for_scene(&s, 4).samples, 0);
+    }
+
+    /// An emitter or a diffuse surface seen straight from the point is not a caustic (the
+    /// point lights and VPLs have that light): nothing counts, and a scene without delta
+    /// surfaces traces no caustic rays at all.
+    #[test]
+    fn first_surface_without_a_delta_lobe_counts_nothing() {
+        let lamp = r#"<bsdf type="diffuse"/><emitter type="area"><rgb name="radiance" value="5"/></emitter>"#;
+        let s = scene(&floor_under(lamp), -1);
+        assert_eq!(Caustics::for_scene(&s, 4).samples, 0);
+        let c = Caustics { samples: 8 };
+        let mut st = SampleStats::default();
+        let v = caustic_samples(&s, &c, &floor_point(&s, 1), &mut Rng::new(3, 0), &mut st);
+        assert!(v.is_black(), "{v:?}");
+        assert_eq!(st.shadow_rays, 8);
+    }
+
+    /// A smooth dielectric slab's chosen lobe carries the Fresnel weight over its selection
+    /// probability: the mean over many samples converges to ρ · L · R̄, where R̄ is the
+    /// cosine-weighted mean reflectance of the glass's top face (the refracted part leaves
+    /// through the slab and the ceiling's back to nothing).
+    #[test]
+    fn glass_reflects_the_fresnel_share_on_average() {
+        let glass = r#"<bsdf type="dielectric"/>"#;
+        let n = 64;
+        let rounds = 400;
+        let s = scene(&floor_under(glass), -1);
+        let c = Caustics::for_scene(&s, n);
+        let sp = floor_point(&s, 1);
+        let mut rng = Rng::new(7, 0);
+        let mut st = SampleStats::default();
+        let mut sum = 0.0f64;
+        for _ in 0..rounds {
+            sum += caustic_samples(&s, &c, &sp, &mut rng, &mut st).r() as f64;
+        }
+        let mean = sum / rounds as f64;
+        // R̄ = ∫ F(μ) 2μ dμ over μ = cos θ by the midpoint rule (Mitsuba's defaults: BK7
+        // inside, air outside).
+        let eta = 1.5046f32 / 1.000277;
+        let steps = 20000;
+        let mut r_bar = 0.0f64;
+        for i in 0..steps {
+            let cos = (i as f32 + 0.5) / steps as f32;
+            r_bar +=
+                crate::bsdfs::fresnel::fresnel_dielectric(cos, eta).r as f64 * 2.0 * cos as f64
+                    / steps as f64;
+        }
+        let expect = 0.5 * 2.0 * r_bar;
+        assert!(
+            (mean - expect).abs() < 0.03 * expect,
+            "mean {mean}, expected {expect}"
+        );
+    }
+}
