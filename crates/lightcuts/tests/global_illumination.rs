@@ -299,6 +299,48 @@ fn vpls_behind_delta_bounces_keep_mitsubas_path_length() {
     }
 }
 
+/// Caustics: the lamp's light that the mirror and the glass cube of `scenes/glass-depth`
+/// throw onto the floor reaches it through delta surfaces, which shadow rays stop at; only the
+/// caustic samples (BSDF directions through the delta chain, `integrators::caustics`) find
+/// it. The floor window in front of the cube against Mitsuba's `path` (seed 1, 8 spp): with
+/// them lightcuts +0.4%, mdlc −0.5%; without, both 27.7% too dark.
+#[test]
+fn caustics_on_the_floor_match_mitsuba() {
+    let path = common::repo_root().join("scenes/glass-depth/scene.xml");
+    let reference =
+        film::read_image(&common::repo_root().join("scenes/references/glass-depth-gi.exr"))
+            .unwrap_or_else(|e| panic!("{e}"));
+    let window = (30, 98, 40, 16);
+    let want = window_luminance(&reference, Some(window));
+    let scene = load(&path, &[], reference.width, Some(window));
+    for caustics in [true, false] {
+        let mut lights = point_lights(&scene, 100_000);
+        if !caustics {
+            lights.caustics = Default::default();
+        }
+        let trees = trees(&scene, &lights);
+        let lc = Lightcuts {
+            lights: &lights,
+            trees: &trees,
+            options: CutOptions::default(),
+        };
+        let (img, _) = render_with(&scene, &lc, 8);
+        let m = Mdlc::new(&lights, &trees, ProductOptions::default(), false);
+        let mdlc = common::render_mdlc_with(&scene, &m, 8, 1).image;
+        for (name, img) in [("lightcuts", img), ("mdlc", mdlc)] {
+            let bias = window_luminance(&img, None) / want - 1.0;
+            eprintln!(
+                "glass-depth floor caustic, caustics {caustics}: {name} {bias:+.4} against Mitsuba"
+            );
+            if caustics {
+                assert!(bias.abs() <= 0.03, "{name}: {bias:+.4} against Mitsuba");
+            } else {
+                assert!(bias < -0.2, "{name} without caustics: {bias:+.4}");
+            }
+        }
+    }
+}
+
 /// The exact sum drops the same VPLs as the cut's trees: at points behind delta bounces it
 /// equals the exact sum over the lights with the too-deep VPLs removed by hand, and the cut
 /// stays within its error bound of it.

@@ -6,8 +6,14 @@
 //! surfaces → shading point (L S+ D in Heckbert's notation): the floor under a glass block
 //! stays in full shadow. Mitsuba's path tracer finds that light by BSDF sampling, a sampled
 //! direction that passes through the glass and happens to reach the lamp. So do we:
-//! - `samples` directions per shading point, cosine-weighted on the viewer's side of a surface
-//!   (uniform over the sphere at a volume point), with the weight f · cos / pdf;
+//! - `samples` directions per shading point, each uniform in the cone of one delta shape's
+//!   bounding sphere (a shape chosen uniformly), weighted f · cos over the mixture's density,
+//!   the sum over the cones that hold it. Only a direction inside some such cone can meet a
+//!   delta surface first, so nothing is missed; where the point is inside a sphere its cone is
+//!   replaced by cosine-weighted directions on the viewer's side (uniform over the sphere at a
+//!   volume point), and moving delta shapes, which get no sphere, take half the samples from
+//!   that base density. The cones matter: a glass block seen from the floor under it covers a
+//!   small solid angle that cosine samples mostly miss (the disk test below: 1 in 26);
 //! - a direction whose first surface has a delta lobe is followed through the chain of delta
 //!   bounces (the lobe chosen as the eye path chooses it), and the emission seen at the chain's
 //!   surfaces, or the environment it escapes to, counts;
@@ -28,18 +34,26 @@ use crate::color::Rgb;
 use crate::integrators::eye_path::{emission, escaped, surface, MAX_SPECULAR_CHAIN};
 use crate::integrators::{SampleStats, ShadingPoint};
 use crate::math::sampling::{square_to_cosine_hemisphere, square_to_uniform_cone, Rng};
-use crate::math::{offset_origin, Frame, Ray, Vec3};
+use crate::math::{offset_origin, Bounds3, Frame, Ray, Vec3};
 use crate::scene::Scene;
 use std::f32::consts::PI;
 
 /// Directions per shading point by default (`--caustic-samples`).
 pub const DEFAULT_SAMPLES: u32 = 4;
 
-/// How many caustic directions each shading point traces: 0 where the scene can have no
-/// caustic.
-#[derive(Clone, Copy, Debug, Default)]
+/// Delta shapes aimed at one by one; past this many, one sphere bounds them all.
+const MAX_TARGETS: usize = 16;
+
+/// How many caustic directions each shading point traces (0 where the scene can have no
+/// caustic) and the delta shapes' bounding spheres the cone samples aim at.
+#[derive(Clone, Debug, Default)]
 pub struct Caustics {
     pub samples: u32,
+    /// (centre, radius) of each static delta shape.
+    targets: Vec<(Vec3, f32)>,
+    /// True when some delta shape moves: it has no sphere, and the base density (cosine or
+    /// uniform) takes half the samples so that every direction to it can be drawn.
+    moving: bool,
 }
 
 impl Caustics {
@@ -58,14 +72,98 @@ impl Caustics {
                 .emitters
                 .iter()
                 .any(|e| matches!(e, crate::emitters::Emitter::Area(_)));
+        if !(long_enough && delta && emits) || samples == 0 {
+            return Caustics::default();
+        }
+        let is_delta = |i: usize| {
+            let b = &scene.bsdfs[scene.shapes[i].bsdf];
+            b.has_delta() && !matches!(b, Bsdf::Null)
+        };
+        let moving = (0..scene.shapes.len()).any(|i| is_delta(i) && scene.shape_moves(i));
+        let boxes: Vec<Bounds3> = (0..scene.shapes.len())
+            .filter(|&i| is_delta(i) && !scene.shape_moves(i))
+            .map(|i| scene.meshes[i].bounds())
+            .filter(|b| !b.is_empty())
+            .collect();
+        let sphere = |b: &Bounds3| (b.center(), 0.5 * b.diagonal().length());
+        let mut targets: Vec<(Vec3, f32)> = if boxes.len() > MAX_TARGETS {
+            let all = boxes.iter().fold(Bounds3::default(), |a, b| a.union(*b));
+            vec![sphere(&all)]
+        } else {
+            boxes.iter().map(sphere).collect()
+        };
+        // The area lamps' images in flat mirrors: where a lamp shows in a mirror the delta
+        // shape's cone is mostly wasted (glass-depth's wall mirror, a 2 × 2 square reflecting
+        // a 0.5 × 0.5 lamp onto the floor). More density there, and the cones above still
+        // cover every caustic direction.
+        let fixed = |i: &usize| !scene.shape_moves(*i);
+        let lamps: Vec<(Vec3, f32)> = (0..scene.shapes.len())
+            .filter(fixed)
+            .filter(|&i| {
+                scene.shapes[i]
+                    .emitter
+                    .is_some_and(|e| matches!(scene.emitters[e], crate::emitters::Emitter::Area(_)))
+            })
+            .map(|i| sphere(&scene.meshes[i].bounds()))
+            .collect();
+        let mirrors = (0..scene.shapes.len())
+            .filter(fixed)
+            .filter(|&i| is_mirror(&scene.bsdfs[scene.shapes[i].bsdf]))
+            .filter_map(|i| plane_of(&scene.meshes[i]));
+        let images: Vec<(Vec3, f32)> = mirrors
+            .flat_map(|(o, n)| {
+                lamps
+                    .iter()
+                    .map(move |&(c, r)| (c - 2.0 * (c - o).dot(n) * n, r))
+            })
+            .collect();
+        if images.len() <= MAX_TARGETS {
+            targets.extend(images);
+        }
         Caustics {
-            samples: if long_enough && delta && emits {
-                samples
-            } else {
-                0
-            },
+            samples,
+            targets,
+            moving,
         }
     }
+}
+
+/// A smooth conductor, one- or two-sided: what reflects a lamp's image whole.
+fn is_mirror(b: &Bsdf) -> bool {
+    match b {
+        Bsdf::Conductor(_) => true,
+        Bsdf::TwoSided(t) => is_mirror(&t.front),
+        _ => false,
+    }
+}
+
+/// A point on and the unit normal of the plane that holds every vertex of `mesh`, if one does.
+fn plane_of(mesh: &crate::shapes::TriangleMesh) -> Option<(Vec3, Vec3)> {
+    let n = (0..mesh.triangle_count())
+        .map(|t| mesh.face_normal(t))
+        .find(|n| n.length_squared() > 0.0)?
+        .normalize();
+    let o = *mesh.positions.first()?;
+    let tol = 1e-4 * mesh.bounds().diagonal().length();
+    mesh.positions
+        .iter()
+        .all(|p| (*p - o).dot(n).abs() <= tol)
+        .then_some((o, n))
+}
+
+/// The cone from `p` that holds the sphere `(c, r)`: its unit axis, cos of its half-angle
+/// and its solid angle; `None` when `p` is inside the sphere.
+fn cone_to(p: Vec3, (c, r): (Vec3, f32)) -> Option<(Vec3, f32, f32)> {
+    let d = c - p;
+    let dist2 = d.length_squared();
+    let ratio = r * r / dist2;
+    if !(ratio < 1.0) {
+        return None;
+    }
+    let cos_max = (1.0 - ratio).sqrt();
+    // 1 − cos_max without cancellation for small cones.
+    let solid = 2.0 * PI * ratio / (1.0 + cos_max);
+    Some((d / dist2.sqrt(), cos_max, solid))
 }
 
 /// The caustic light reflected towards the viewer at `sp` (not yet weighted by its eye
@@ -87,31 +185,82 @@ pub fn caustic_samples(
     }
     let bsdf = &scene.bsdfs[sp.bsdf];
     let volume = matches!(bsdf, Bsdf::Phase(_));
+    // The base density: cosine-weighted on the viewer's side (in the shading frame), or
+    // uniform over the sphere in a volume.
+    let side = if sp.to_view.z < 0.0 { -1.0 } else { 1.0 };
+    let base_pdf = |wi: Vec3| {
+        if volume {
+            0.25 / PI
+        } else {
+            (wi.z * side).max(0.0) / PI
+        }
+    };
+    let sample_base = |u| {
+        if volume {
+            square_to_uniform_cone(u, -1.0)
+        } else {
+            let w = square_to_cosine_hemisphere(u);
+            Vec3::new(w.x, w.y, w.z * side)
+        }
+    };
+    let cones: Vec<Option<(Vec3, f32, f32)>> =
+        caustics.targets.iter().map(|&t| cone_to(sp.p, t)).collect();
+    let k = cones.len();
+    // Only a direction inside some delta shape's sphere can reach a caustic, so the cones
+    // alone cover every caustic path unless a delta shape moves.
+    let p_base = match (k, caustics.moving) {
+        (0, _) => 1.0,
+        (_, true) => 0.5,
+        (_, false) => 0.0,
+    };
     let mut sum = Rgb::ZERO;
     for _ in 0..n {
-        let u = rng.next_2d();
-        let (wi, inv_pdf) = if volume {
-            // Uniform over the sphere: the phase function takes light from everywhere.
-            (square_to_uniform_cone(u, -1.0), 4.0 * PI)
+        // One number picks the half and the cone; none is drawn where there is no choice.
+        let pick = if (p_base > 0.0 && p_base < 1.0) || k > 1 {
+            rng.next_f32()
         } else {
-            let mut wi = square_to_cosine_hemisphere(u);
-            if sp.to_view.z < 0.0 {
-                // The back of a two-sided BSDF: the viewer's side.
-                wi.z = -wi.z;
-            }
-            if wi.z == 0.0 {
-                continue;
-            }
-            (wi, PI / wi.z.abs())
+            0.0
         };
-        let f = bsdf.eval(sp.uv, sp.to_view, wi);
+        let u = rng.next_2d();
+        let wi = if pick < p_base {
+            sample_base(u)
+        } else {
+            let j = (((pick - p_base) / (1.0 - p_base) * k as f32) as usize).min(k - 1);
+            match cones[j] {
+                Some((axis, cos_max, _)) => sp.frame.to_local(
+                    Frame::from_normal(axis).to_world(square_to_uniform_cone(u, cos_max)),
+                ),
+                // Inside the shape's sphere: it may be anywhere, as the base half samples.
+                None => sample_base(u),
+            }
+        };
         let dir = sp.frame.to_world(wi);
+        // The mixture's density at `wi`, whichever half drew it.
+        let pdf_base = base_pdf(wi);
+        let pdf_cones: f32 = cones
+            .iter()
+            .map(|c| match c {
+                Some((axis, cos_max, solid)) => {
+                    if dir.dot(*axis) >= *cos_max {
+                        1.0 / solid
+                    } else {
+                        0.0
+                    }
+                }
+                None => pdf_base,
+            })
+            .sum();
+        let pdf = p_base * pdf_base + (1.0 - p_base) * pdf_cones / k.max(1) as f32;
+        if !(pdf > 0.0) {
+            continue;
+        }
+        let f = bsdf.eval(sp.uv, sp.to_view, wi);
         if f.is_black() || !(volume || sp.same_side(dir)) {
             continue;
         }
         stats.shadow_rays += 1;
         let found = through_delta_chain(scene, sp, dir, (v, limit), rng);
-        sum += f * found * inv_pdf;
+        sum += f * found * (1.0 / pdf);
     }
     sum * (1.0 / n as f32)
 }
@@ -292,7 +441,11 @@ mod tests {
         let lamp = r#"<bsdf type="diffuse"/><emitter type="area"><rgb name="radiance" value="5"/></emitter>"#;
         let s = scene(&floor_under(lamp), -1);
         assert_eq!(Caustics::for_scene(&s, 4).samples, 0);
-        let c = Caustics { samples: 8 };
+        let c = Caustics {
+            samples: 8,
+            targets: Vec::new(),
+            moving: false,
+        };
         let mut st = SampleStats::default();
         let v = caustic_samples(&s, &c, &floor_point(&s, 1), &mut Rng::new(3, 0), &mut st);
         assert!(v.is_black(), "{v:?}");
@@ -333,6 +486,59 @@ mod tests {
         assert!(
             (mean - expect).abs() < 0.03 * expect,
             "mean {mean}, expected {expect}"
+        );
+    }
+
+    /// A small mirror disk (radius 0.2) facing down at height 1 over the emitting floor: the
+    /// caustic at the point under it is ρ · L · F with the disk's form factor
+    /// F = r² / (r² + h²). Cone samples and cosine samples alone both converge to it, the cones
+    /// with about a fifth of the spread (half of them hit the disk, 1 in 26 cosine samples do).
+    #[test]
+    fn cones_to_small_delta_shapes_keep_the_mean_and_cut_the_noise() {
+        let disk = r#"<shape type="disk"><transform name="to_world"><scale value="0.2"/>
+            <rotate x="1" angle="90"/><translate y="1"/></transform><bsdf type="conductor"/></shape>"#;
+        let xml = floor_under(r#"<bsdf type="diffuse"/>"#).replace(
+            r#"<shape type="rectangle"><transform name="to_world"><scale value="1000"/>
+                <rotate x="1" angle="90"/>"#,
+            r#"<shape type="rectangle"><transform name="to_world"><scale value="1000"/>
+                <rotate x="1" angle="90"/><translate y="-5"/>"#,
+        );
+        // The big ceiling, diffuse, moved below the floor (it sees none of it), the disk added.
+        let xml = xml.replace("</scene>", &format!("{disk}</scene>"));
+        let s = scene(&xml, -1);
+        let expect = 0.5 * 2.0 * 0.04 / 1.04;
+        let with_cones = Caustics::for_scene(&s, 4);
+        assert_eq!(with_cones.targets.len(), 1);
+        let cosine_only = Caustics {
+            samples: 4,
+            targets: Vec::new(),
+            moving: false,
+        };
+        let sp = floor_point(&s, 1);
+        let run = |c: &Caustics| {
+            let mut rng = Rng::new(11, 0);
+            let mut st = SampleStats::default();
+            let vals: Vec<f64> = (0..40000)
+                .map(|_| caustic_samples(&s, c, &sp, &mut rng, &mut st).r() as f64)
+                .collect();
+            let mean = vals.iter().sum::<f64>() / vals.len() as f64;
+            let var = vals.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / vals.len() as f64;
+            (mean, var.sqrt())
+        };
+        let (m_cone, sd_cone) = run(&with_cones);
+        let (m_cos, sd_cos) = run(&cosine_only);
+        assert!(
+            (m_cone - expect).abs() < 0.015 * expect,
+            "cones {m_cone}, expected {expect}"
+        );
+        // 160 000 samples each: the means' standard errors are 0.3% (cones) and 1.2% (cosine).
+        assert!(
+            (m_cos - expect).abs() < 0.05 * expect,
+            "cosine {m_cos}, expected {expect}"
+        );
+        assert!(
+            sd_cone < 0.3 * sd_cos,
+            "spread: cones {sd_cone}, cosine {sd_cos}"
         );
     }
 }
