@@ -49,8 +49,8 @@ const MAX_TARGETS: usize = 16;
 #[derive(Clone, Debug, Default)]
 pub struct Caustics {
     pub samples: u32,
-    /// (centre, radius) of each static delta shape.
-    targets: Vec<(Vec3, f32)>,
+    /// Each static delta shape's bounding sphere, then the lamps' images in flat mirrors.
+    targets: Vec<Target>,
     /// True when some delta shape moves: it has no sphere, and the base density (cosine or
     /// uniform) takes half the samples so that every direction to it can be drawn.
     moving: bool,
@@ -80,25 +80,44 @@ impl Caustics {
             b.has_delta() && !matches!(b, Bsdf::Null)
         };
         let moving = (0..scene.shapes.len()).any(|i| is_delta(i) && scene.shape_moves(i));
-        let boxes: Vec<Bounds3> = (0..scene.shapes.len())
+        let shapes: Vec<(usize, Bounds3)> = (0..scene.shapes.len())
             .filter(|&i| is_delta(i) && !scene.shape_moves(i))
-            .map(|i| scene.meshes[i].bounds())
-            .filter(|b| !b.is_empty())
+            .map(|i| (i, scene.meshes[i].bounds()))
+            .filter(|(_, b)| !b.is_empty())
             .collect();
         let sphere = |b: &Bounds3| (b.center(), 0.5 * b.diagonal().length());
-        let mut targets: Vec<(Vec3, f32)> = if boxes.len() > MAX_TARGETS {
-            let all = boxes.iter().fold(Bounds3::default(), |a, b| a.union(*b));
-            vec![sphere(&all)]
-        } else {
-            boxes.iter().map(sphere).collect()
-        };
-        // The area lamps' images in flat mirrors: where a lamp shows in a mirror the delta
-        // shape's cone is mostly wasted (glass-depth's wall mirror, a 2 × 2 square reflecting
-        // a 0.5 × 0.5 lamp onto the floor). More density there, and the cones above still
-        // cover every caustic direction.
-        let fixed = |i: &usize| !scene.shape_moves(*i);
+        if shapes.len() > MAX_TARGETS {
+            let all = shapes
+                .iter()
+                .fold(Bounds3::default(), |a, (_, b)| a.union(*b));
+            let (centre, radius) = sphere(&all);
+            return Caustics {
+                samples,
+                targets: vec![Target {
+                    centre,
+                    radius,
+                    inside: None,
+                }],
+                moving,
+            };
+        }
+        let mut targets: Vec<Target> = shapes
+            .iter()
+            .map(|(_, b)| {
+                let (centre, radius) = sphere(b);
+                Target {
+                    centre,
+                    radius,
+                    inside: None,
+                }
+            })
+            .collect();
+        // The area lamps' images in flat mirrors: where a lamp shows in a mirror most of the
+        // mirror's cone is wasted (glass-depth: a 0.9 × 1.2 mirror throwing a 0.6 × 0.6
+        // lamp onto the floor). More density there; the cones above still cover every caustic
+        // direction, and a point inside an image's sphere uses its mirror's cone.
         let lamps: Vec<(Vec3, f32)> = (0..scene.shapes.len())
-            .filter(fixed)
+            .filter(|&i| !scene.shape_moves(i))
             .filter(|&i| {
                 scene.shapes[i]
                     .emitter
@@ -106,17 +125,19 @@ impl Caustics {
             })
             .map(|i| sphere(&scene.meshes[i].bounds()))
             .collect();
-        let mirrors = (0..scene.shapes.len())
-            .filter(fixed)
-            .filter(|&i| is_mirror(&scene.bsdfs[scene.shapes[i].bsdf]))
-            .filter_map(|i| plane_of(&scene.meshes[i]));
-        let images: Vec<(Vec3, f32)> = mirrors
-            .flat_map(|(o, n)| {
-                lamps
-                    .iter()
-                    .map(move |&(c, r)| (c - 2.0 * (c - o).dot(n) * n, r))
-            })
-            .collect();
+        let mut images = Vec::new();
+        for (t, &(i, _)) in shapes.iter().enumerate() {
+            let plane = is_mirror(&scene.bsdfs[scene.shapes[i].bsdf])
+                .then(|| plane_of(&scene.meshes[i]))
+                .flatten();
+            if let Some((o, n)) = plane {
+                images.extend(lamps.iter().map(|&(c, radius)| Target {
+                    centre: c - 2.0 * (c - o).dot(n) * n,
+                    radius,
+                    inside: Some(t),
+                }));
+            }
+        }
         if images.len() <= MAX_TARGETS {
             targets.extend(images);
         }
@@ -126,6 +147,16 @@ impl Caustics {
             moving,
         }
     }
+}
+
+/// A sphere the cone samples aim at.
+#[derive(Clone, Debug)]
+struct Target {
+    centre: Vec3,
+    radius: f32,
+    /// The target whose cone stands in when the point is inside this sphere; `None`: the
+    /// base density (cosine-weighted or uniform).
+    inside: Option<usize>,
 }
 
 /// A smooth conductor, one- or two-sided: what reflects a lamp's image whole.
@@ -203,8 +234,16 @@ pub fn caustic_samples(
             Vec3::new(w.x, w.y, w.z * side)
         }
     };
-    let cones: Vec<Option<(Vec3, f32, f32)>> =
-        caustics.targets.iter().map(|&t| cone_to(sp.p, t)).collect();
+    let own: Vec<Option<(Vec3, f32, f32)>> = caustics
+        .targets
+        .iter()
+        .map(|t| cone_to(sp.p, (t.centre, t.radius)))
+        .collect();
+    let cones: Vec<Option<(Vec3, f32, f32)>> = own
+        .iter()
+        .zip(&caustics.targets)
+        .map(|(c, t)| c.or_else(|| t.inside.and_then(|j| own[j])))
+        .collect();
     let k = cones.len();
     // Only a direction inside some delta shape's sphere can reach a caustic, so the cones
     // alone cover every caustic path unless a delta shape moves.
@@ -508,7 +547,9 @@ mod tests {
         let s = scene(&xml, -1);
         let expect = 0.5 * 2.0 * 0.04 / 1.04;
         let with_cones = Caustics::for_scene(&s, 4);
-        assert_eq!(with_cones.targets.len(), 1);
+        // The disk, and the floor's image in it (whose sphere holds the point: the disk's
+        // cone stands in).
+        assert_eq!(with_cones.targets.len(), 2);
         let cosine_only = Caustics {
             samples: 4,
             targets: Vec::new(),
