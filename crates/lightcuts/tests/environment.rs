@@ -86,7 +86,9 @@ fn matpreview_matches_mitsuba_direct_light() {
         return;
     };
     check(
-        &load(&path, &[], (128, 96)),
+        // The reference's max_depth (scripts/envmap_references.sh); the file's own −1 also
+        // asks for caustics through the plastic coat.
+        &load(&path, &[("max_depth", "2")], (128, 96)),
         "scenes/references/matpreview-direct.exr",
         32,
     );
@@ -101,7 +103,9 @@ fn matpreview_mdlc_matches_mitsuba_direct_light() {
         return;
     };
     check_with(
-        &load(&path, &[], (128, 96)),
+        // The reference's max_depth (scripts/envmap_references.sh); the file's own −1 also
+        // asks for caustics through the plastic coat.
+        &load(&path, &[("max_depth", "2")], (128, 96)),
         "scenes/references/matpreview-direct.exr",
         32,
         true,
