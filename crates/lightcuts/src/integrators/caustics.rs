@@ -39,7 +39,7 @@ use crate::scene::Scene;
 use std::f32::consts::PI;
 
 /// Directions per shading point by default (`--caustic-samples`).
-pub const DEFAULT_SAMPLES: u32 = 4;
+pub const DEFAULT_SAMPLES: u32 = 16;
 
 /// Delta shapes aimed at one by one; past this many, one sphere bounds them all.
 const MAX_TARGETS: usize = 16;
@@ -580,6 +580,105 @@ mod tests {
         assert!(
             sd_cone < 0.3 * sd_cos,
             "spread: cones {sd_cone}, cosine {sd_cos}"
+        );
+    }
+
+    /// A small lamp (0.2 × 0.2 at height 0.5, facing up) under a big perfect mirror at
+    /// height 1: a floor point beside it gets the light of the lamp's image at height 1.5,
+    /// facing down, which no shadow ray reaches. The estimate against ρ/π · L ∫ cos cos / r² dA
+    /// over the image (midpoint rule); the image's cone is one of the targets.
+    #[test]
+    fn a_lamp_in_a_flat_mirror_lights_the_floor_as_its_image_would() {
+        let xml = r#"<scene version="3.0.0">
+            <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="4"/>
+                <integer name="height" value="4"/></film></sensor>
+            <shape type="rectangle"><transform name="to_world"><scale value="1000"/>
+                <rotate x="1" angle="-90"/></transform>
+                <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf></shape>
+            <shape type="rectangle"><transform name="to_world"><scale value="10"/>
+                <rotate x="1" angle="90"/><translate y="1"/></transform>
+                <bsdf type="conductor"/></shape>
+            <shape type="rectangle"><transform name="to_world"><scale value="0.1"/>
+                <rotate x="1" angle="-90"/><translate y="0.5"/></transform>
+                <bsdf type="diffuse"><rgb name="reflectance" value="0"/></bsdf>
+                <emitter type="area"><rgb name="radiance" value="10"/></emitter></shape>
+            </scene>"#;
+        let s = scene(xml, -1);
+        let c = Caustics::for_scene(&s, 16);
+        // The mirror's sphere, the lamp's image.
+        assert_eq!(c.targets.len(), 2);
+        let mut sp = floor_point(&s, 1);
+        let x0 = 0.5f32;
+        sp.p = Vec3::new(x0, 0.0, 0.0);
+        let mut rng = Rng::new(5, 0);
+        let mut st = SampleStats::default();
+        let rounds = 20000;
+        let mut sum = 0.0f64;
+        for _ in 0..rounds {
+            sum += caustic_samples(&s, &c, &sp, &mut rng, &mut st).r() as f64;
+        }
+        let mean = sum / rounds as f64;
+        let (h, steps) = (1.5f64, 200);
+        let mut e = 0.0f64;
+        for i in 0..steps {
+            for j in 0..steps {
+                let x = -0.1 + 0.2 * (i as f64 + 0.5) / steps as f64 - x0 as f64;
+                let z = -0.1 + 0.2 * (j as f64 + 0.5) / steps as f64;
+                let r2 = x * x + z * z + h * h;
+                e += 10.0 * h * h / (r2 * r2) * (0.2 / steps as f64).powi(2);
+            }
+        }
+        let expect = 0.5 / std::f64::consts::PI * e;
+        assert!(
+            (mean - expect).abs() < 0.01 * expect,
+            "mean {mean}, expected {expect}"
+        );
+    }
+
+    /// A glass slab (thickness 0.2) between the floor point and an emitting ceiling: the light
+    /// that comes through is, per direction, T² Σ R²ᵏ = (1 − F) / (1 + F) of the ceiling's
+    /// radiance (F the Fresnel reflectance at that angle, the same at both faces of a parallel
+    /// slab; the 1/η² of going in and coming out cancel). The mean over the cosine-weighted
+    /// hemisphere against ρ · L · ∫ (1 − F)/(1 + F) 2μ dμ.
+    #[test]
+    fn light_through_a_glass_slab_keeps_what_fresnel_transmits() {
+        let xml = r#"<scene version="3.0.0">
+            <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="4"/>
+                <integer name="height" value="4"/></film></sensor>
+            <shape type="rectangle"><transform name="to_world"><scale value="1000"/>
+                <rotate x="1" angle="-90"/></transform>
+                <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf></shape>
+            <shape type="cube"><transform name="to_world"><scale x="1000" y="0.1" z="1000"/>
+                <translate y="1"/></transform><bsdf type="dielectric"/></shape>
+            <shape type="rectangle"><transform name="to_world"><scale value="1000"/>
+                <rotate x="1" angle="90"/><translate y="2"/></transform>
+                <bsdf type="diffuse"><rgb name="reflectance" value="0"/></bsdf>
+                <emitter type="area"><rgb name="radiance" value="2"/></emitter></shape>
+            </scene>"#;
+        let s = scene(xml, -1);
+        let c = Caustics::for_scene(&s, 64);
+        let sp = floor_point(&s, 1);
+        let mut rng = Rng::new(9, 0);
+        let mut st = SampleStats::default();
+        let rounds = 400;
+        let mut sum = 0.0f64;
+        for _ in 0..rounds {
+            sum += caustic_samples(&s, &c, &sp, &mut rng, &mut st).r() as f64;
+        }
+        let mean = sum / rounds as f64;
+        let eta = 1.5046f32 / 1.000277;
+        let steps = 20000;
+        let mut t_bar = 0.0f64;
+        for i in 0..steps {
+            let cos = (i as f32 + 0.5) / steps as f32;
+            let f = crate::bsdfs::fresnel::fresnel_dielectric(cos, eta).r as f64;
+            t_bar += (1.0 - f) / (1.0 + f) * 2.0 * cos as f64 / steps as f64;
+        }
+        let expect = 0.5 * 2.0 * t_bar;
+
+        assert!(
+            (mean - expect).abs() < 0.01 * expect,
+            "mean {mean}, expected {expect}"
         );
     }
 }
