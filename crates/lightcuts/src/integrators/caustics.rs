@@ -62,7 +62,7 @@ impl Caustics {
     /// caustic path, emitter → delta surface → shading point → camera, has three segments).
     pub fn for_scene(scene: &Scene, samples: u32) -> Caustics {
         let depth = scene.integrator.max_depth;
-        let long_enough = depth < 0 || depth >= 3;
+        let long_enough = !(0..3).contains(&depth);
         let delta = scene.shapes.iter().any(|s| {
             let b = &scene.bsdfs[s.bsdf];
             b.has_delta() && !matches!(b, Bsdf::Null)
