@@ -12,8 +12,10 @@
 //!   delta surface first, so nothing is missed; where the point is inside a sphere its cone is
 //!   replaced by cosine-weighted directions on the viewer's side (uniform over the sphere at a
 //!   volume point), and moving delta shapes, which get no sphere, take half the samples from
-//!   that base density. The cones matter: a glass block seen from the floor under it covers a
-//!   small solid angle that cosine samples mostly miss (the disk test below: 1 in 26);
+//!   that base density. The area lamps' images in the delta shapes' flat faces are aimed at
+//!   too (a lamp in a mirror, in a glass block's top face). The cones matter: a glass block
+//!   seen from the floor under it covers a small solid angle that cosine samples mostly miss
+//!   (the disk test below: 1 in 26);
 //! - a direction whose first surface has a delta lobe is followed through the chain of delta
 //!   bounces (the lobe chosen as the eye path chooses it), and the emission seen at the chain's
 //!   surfaces, or the environment it escapes to, counts;
@@ -43,13 +45,18 @@ pub const DEFAULT_SAMPLES: u32 = 16;
 
 /// Delta shapes aimed at one by one; past this many, one sphere bounds them all.
 const MAX_TARGETS: usize = 16;
+/// Lamp images aimed at; past this many, none.
+const MAX_IMAGES: usize = 32;
+/// Flat faces per delta shape that lamps are mirrored in; a shape with more (a sphere, a
+/// curved mesh) has no images.
+const MAX_FACETS: usize = 8;
 
 /// How many caustic directions each shading point traces (0 where the scene can have no
 /// caustic) and the delta shapes' bounding spheres the cone samples aim at.
 #[derive(Clone, Debug, Default)]
 pub struct Caustics {
     pub samples: u32,
-    /// Each static delta shape's bounding sphere, then the lamps' images in flat mirrors.
+    /// Each static delta shape's bounding sphere, then the lamps' images in their flat faces.
     targets: Vec<Target>,
     /// True when some delta shape moves: it has no sphere, and the base density (cosine or
     /// uniform) takes half the samples so that every direction to it can be drawn.
@@ -112,10 +119,12 @@ impl Caustics {
                 }
             })
             .collect();
-        // The area lamps' images in flat mirrors: where a lamp shows in a mirror most of the
-        // mirror's cone is wasted (glass-depth: a 0.9 × 1.2 mirror throwing a 0.6 × 0.6
-        // lamp onto the floor). More density there; the cones above still cover every caustic
-        // direction, and a point inside an image's sphere uses its mirror's cone.
+        // The area lamps' images in the flat faces of delta shapes: where a lamp shows in a
+        // mirror (or in a glass face's Fresnel reflection) most of the shape's cone is wasted
+        // (glass-depth: a 0.9 × 1.2 mirror throwing a 0.6 × 0.6 lamp onto the floor, the
+        // cube's top face throwing it onto the ceiling). More density there; the cones above
+        // still cover every caustic direction, and a point inside an image's sphere uses its
+        // shape's cone.
         let lamps: Vec<(Vec3, f32)> = (0..scene.shapes.len())
             .filter(|&i| !scene.shape_moves(i))
             .filter(|&i| {
@@ -127,18 +136,22 @@ impl Caustics {
             .collect();
         let mut images = Vec::new();
         for (t, &(i, _)) in shapes.iter().enumerate() {
-            let plane = is_mirror(&scene.bsdfs[scene.shapes[i].bsdf])
-                .then(|| plane_of(&scene.meshes[i]))
-                .flatten();
-            if let Some((o, n)) = plane {
-                images.extend(lamps.iter().map(|&(c, radius)| Target {
-                    centre: c - 2.0 * (c - o).dot(n) * n,
-                    radius,
-                    inside: Some(t),
-                }));
+            let two_sided = matches!(scene.bsdfs[scene.shapes[i].bsdf], Bsdf::TwoSided(_));
+            for (o, n) in facets_of(&scene.meshes[i]).unwrap_or_default() {
+                for &(c, radius) in &lamps {
+                    let h = (c - o).dot(n);
+                    // In front of the face (behind a one-sided one nothing reflects).
+                    if h > 0.0 || (two_sided && h < 0.0) {
+                        images.push(Target {
+                            centre: c - 2.0 * h * n,
+                            radius,
+                            inside: Some(t),
+                        });
+                    }
+                }
             }
         }
-        if images.len() <= MAX_TARGETS {
+        if images.len() <= MAX_IMAGES {
             targets.extend(images);
         }
         Caustics {
@@ -159,27 +172,29 @@ struct Target {
     inside: Option<usize>,
 }
 
-/// A smooth conductor, one- or two-sided: what reflects a lamp's image whole.
-fn is_mirror(b: &Bsdf) -> bool {
-    match b {
-        Bsdf::Conductor(_) => true,
-        Bsdf::TwoSided(t) => is_mirror(&t.front),
-        _ => false,
-    }
-}
-
-/// A point on and the unit normal of the plane that holds every vertex of `mesh`, if one does.
-fn plane_of(mesh: &crate::shapes::TriangleMesh) -> Option<(Vec3, Vec3)> {
-    let n = (0..mesh.triangle_count())
-        .map(|t| mesh.face_normal(t))
-        .find(|n| n.length_squared() > 0.0)?
-        .normalize();
-    let o = *mesh.positions.first()?;
+/// The planes of a mesh made of a few flat faces (a rectangle, a cube, a slab): a point on
+/// each and its unit normal (outward for a closed mesh), or `None` past [`MAX_FACETS`].
+fn facets_of(mesh: &crate::shapes::TriangleMesh) -> Option<Vec<(Vec3, Vec3)>> {
     let tol = 1e-4 * mesh.bounds().diagonal().length();
-    mesh.positions
-        .iter()
-        .all(|p| (*p - o).dot(n).abs() <= tol)
-        .then_some((o, n))
+    let mut planes: Vec<(Vec3, f32)> = Vec::new();
+    for t in 0..mesh.triangle_count() {
+        let n = mesh.face_normal(t);
+        if n.length_squared() == 0.0 {
+            continue;
+        }
+        let n = n.normalize();
+        let d = n.dot(mesh.vertices(t)[0]);
+        if !planes
+            .iter()
+            .any(|&(m, e)| m.dot(n) > 1.0 - 1e-5 && (e - d).abs() <= tol)
+        {
+            if planes.len() == MAX_FACETS {
+                return None;
+            }
+            planes.push((n, d));
+        }
+    }
+    Some(planes.into_iter().map(|(n, d)| (n * d, n)).collect())
 }
 
 /// The cone from `p` that holds the sphere `(c, r)`: its unit axis, cos of its half-angle
