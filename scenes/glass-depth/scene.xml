@@ -99,12 +99,14 @@
         </bsdf>
     </shape>
 
-    <!-- Cubes are [-1,1]^3: a glass block on the floor, left of centre. -->
+    <!-- Cubes are [-1,1]^3: a glass block 5 mm above the floor, left of centre (its bottom
+         face on the floor itself would be a coplanar pair that renderers resolve
+         differently: before, the floor in front of it differed from Mitsuba by +1.5%). -->
     <shape type="cube" id="glass">
         <transform name="to_world">
             <scale x="0.35" y="0.45" z="0.35"/>
             <rotate y="1" angle="25"/>
-            <translate x="-0.35" y="-0.55" z="-0.1"/>
+            <translate x="-0.35" y="-0.545" z="-0.1"/>
         </transform>
         <bsdf type="dielectric">
             <float name="int_ior" value="1.5"/>

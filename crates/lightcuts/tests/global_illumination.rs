@@ -302,9 +302,8 @@ fn vpls_behind_delta_bounces_keep_mitsubas_path_length() {
 /// Caustics: the lamp's light that the mirror and the glass cube of `scenes/glass-depth`
 /// throw onto the floor reaches it through delta surfaces, which shadow rays stop at; only the
 /// caustic samples (BSDF directions through the delta chain, `integrators::caustics`) find
-/// it. The floor window in front of the cube against Mitsuba's `path` (8 spp): with them
-/// lightcuts +1.7%, mdlc +1.1% (seed 1; mdlc over seeds 2–7 +0.8% to +1.9%); without, both
-/// 27.7% too dark.
+/// it. The floor window in front of the cube against Mitsuba's `path` (8 spp, seed 1): with
+/// them lightcuts −0.7%, mdlc −0.1%; without, both 27.2% too dark.
 #[test]
 fn caustics_on_the_floor_match_mitsuba() {
     let path = common::repo_root().join("scenes/glass-depth/scene.xml");
