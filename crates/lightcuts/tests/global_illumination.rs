@@ -257,6 +257,22 @@ fn window_luminance(img: &Image, window: Option<(usize, usize, usize, usize)>) -
     sum / (w * h) as f64
 }
 
+/// A cropped scene (one window of a film) rendered with lightcuts and mdlc at 8 spp, seed 1:
+/// each one's mean luminance over `want` (the reference's over the same window) minus 1.
+fn window_biases(scene: &Scene, lights: &PointLights, want: f64) -> [(&'static str, f64); 2] {
+    let trees = trees(scene, lights);
+    let lc = Lightcuts {
+        lights,
+        trees: &trees,
+        options: CutOptions::default(),
+    };
+    let (img, _) = render_with(scene, &lc, 8);
+    let m = Mdlc::new(lights, &trees, ProductOptions::default(), false);
+    let mdlc = common::render_mdlc_with(scene, &m, 8, 1).image;
+    let bias = |img: &Image| window_luminance(img, None) / want - 1.0;
+    [("lightcuts", bias(&img)), ("mdlc", bias(&mdlc))]
+}
+
 /// Mitsuba counts every delta bounce as a path vertex: in `scenes/glass-depth` (max_depth 4)
 /// the walls seen through the glass cube (two refractions) get direct light only, those seen
 /// in the mirror one bounce of indirect light. Before the VPLs were limited by the eye
@@ -278,18 +294,8 @@ fn vpls_behind_delta_bounces_keep_mitsubas_path_length() {
         let scene = load(&path, &[], reference.width, Some(window));
         assert_eq!(scene.integrator.max_depth, 4);
         let lights = point_lights(&scene, 100_000);
-        let trees = trees(&scene, &lights);
         let want = window_luminance(&reference, Some(window));
-        let lc = Lightcuts {
-            lights: &lights,
-            trees: &trees,
-            options: CutOptions::default(),
-        };
-        let (img, _) = render_with(&scene, &lc, 8);
-        let m = Mdlc::new(&lights, &trees, ProductOptions::default(), false);
-        let mdlc = common::render_mdlc_with(&scene, &m, 8, 1).image;
-        for (name, img) in [("lightcuts", img), ("mdlc", mdlc)] {
-            let bias = window_luminance(&img, None) / want - 1.0;
+        for (name, bias) in window_biases(&scene, &lights, want) {
             eprintln!("glass-depth, {what}: {name} {bias:+.4} against Mitsuba");
             assert!(
                 bias.abs() <= 0.03,
@@ -318,17 +324,7 @@ fn caustics_on_the_floor_match_mitsuba() {
         if !caustics {
             lights.caustics = Default::default();
         }
-        let trees = trees(&scene, &lights);
-        let lc = Lightcuts {
-            lights: &lights,
-            trees: &trees,
-            options: CutOptions::default(),
-        };
-        let (img, _) = render_with(&scene, &lc, 8);
-        let m = Mdlc::new(&lights, &trees, ProductOptions::default(), false);
-        let mdlc = common::render_mdlc_with(&scene, &m, 8, 1).image;
-        for (name, img) in [("lightcuts", img), ("mdlc", mdlc)] {
-            let bias = window_luminance(&img, None) / want - 1.0;
+        for (name, bias) in window_biases(&scene, &lights, want) {
             eprintln!(
                 "glass-depth floor caustic, caustics {caustics}: {name} {bias:+.4} against Mitsuba"
             );

@@ -33,10 +33,12 @@
 
 use crate::bsdfs::Bsdf;
 use crate::color::Rgb;
-use crate::integrators::eye_path::{emission, escaped, surface, MAX_SPECULAR_CHAIN};
+use crate::integrators::eye_path::{
+    delta_bounce, emission, escaped, leave, surface, MAX_SPECULAR_CHAIN,
+};
 use crate::integrators::{SampleStats, ShadingPoint};
 use crate::math::sampling::{square_to_cosine_hemisphere, square_to_uniform_cone, Rng};
-use crate::math::{offset_origin, Bounds3, Frame, Ray, Vec3};
+use crate::math::{Bounds3, Frame, Ray, Vec3};
 use crate::scene::Scene;
 use std::f32::consts::PI;
 
@@ -70,10 +72,11 @@ impl Caustics {
     pub fn for_scene(scene: &Scene, samples: u32) -> Caustics {
         let depth = scene.integrator.max_depth;
         let long_enough = !(0..3).contains(&depth);
-        let delta = scene.shapes.iter().any(|s| {
-            let b = &scene.bsdfs[s.bsdf];
+        let is_delta = |i: usize| {
+            let b = &scene.bsdfs[scene.shapes[i].bsdf];
             b.has_delta() && !matches!(b, Bsdf::Null)
-        });
+        };
+        let delta = (0..scene.shapes.len()).any(is_delta);
         let emits = scene.environment().is_some()
             || scene
                 .emitters
@@ -82,10 +85,6 @@ impl Caustics {
         if !(long_enough && delta && emits) || samples == 0 {
             return Caustics::default();
         }
-        let is_delta = |i: usize| {
-            let b = &scene.bsdfs[scene.shapes[i].bsdf];
-            b.has_delta() && !matches!(b, Bsdf::Null)
-        };
         let moving = (0..scene.shapes.len()).any(|i| is_delta(i) && scene.shape_moves(i));
         let shapes: Vec<(usize, Bounds3)> = (0..scene.shapes.len())
             .filter(|&i| is_delta(i) && !scene.shape_moves(i))
@@ -249,17 +248,14 @@ pub fn caustic_samples(
             Vec3::new(w.x, w.y, w.z * side)
         }
     };
-    let own: Vec<Option<(Vec3, f32, f32)>> = caustics
-        .targets
-        .iter()
-        .map(|t| cone_to(sp.p, (t.centre, t.radius)))
-        .collect();
-    let cones: Vec<Option<(Vec3, f32, f32)>> = own
-        .iter()
-        .zip(&caustics.targets)
-        .map(|(c, t)| c.or_else(|| t.inside.and_then(|j| own[j])))
-        .collect();
-    let k = cones.len();
+    // On the stack: this runs per shading point. A lamp image's stand-in is a delta shape's
+    // cone, which comes before it.
+    let mut cones = [None; MAX_TARGETS + MAX_IMAGES];
+    let k = caustics.targets.len();
+    for (i, t) in caustics.targets.iter().enumerate() {
+        cones[i] = cone_to(sp.p, (t.centre, t.radius)).or_else(|| t.inside.and_then(|j| cones[j]));
+    }
+    let cones = &cones[..k];
     // Only a direction inside some delta shape's sphere can reach a caustic, so the cones
     // alone cover every caustic path unless a delta shape moves.
     let p_base = match (k, caustics.moving) {
@@ -362,8 +358,7 @@ fn through_delta_chain(
         if opacity < 1.0 {
             // As on the eye path: through a `mask` with probability 1 − α (not a vertex).
             if rng.next_f32() >= opacity {
-                medium = scene.media.after_crossing(s.shape, s.ng, ray.d, medium);
-                ray = Ray::new(offset_origin(s.p, s.ng, ray.d), ray.d);
+                (ray, medium) = leave(scene, &s, ray.d, ray.d, medium);
                 from = s.p;
                 continue;
             }
@@ -372,22 +367,12 @@ fn through_delta_chain(
         if !bsdf.has_delta() || vertex >= limit {
             break;
         }
-        let frame = Frame::from_normal(s.ns);
-        let to_view = frame.to_local(-ray.d);
-        // `None`: a mixed BSDF's non-delta part was chosen (its light is not a caustic) or
-        // nothing continues.
-        let Some((wi, w)) = bsdf.sample_delta(s.uv, to_view, rng.next_2d()) else {
+        // `None` also where a mixed BSDF's non-delta part was chosen: its light is no caustic.
+        let Some((next, next_medium, w)) = delta_bounce(scene, &s, bsdf, ray.d, medium, rng) else {
             break;
         };
         weight *= w;
-        if weight.is_black() {
-            break;
-        }
-        let d = frame.to_world(wi).normalize();
-        if d.dot(s.ng) * ray.d.dot(s.ng) > 0.0 {
-            medium = scene.media.after_crossing(s.shape, s.ng, d, medium);
-        }
-        ray = Ray::new(offset_origin(s.p, s.ng, d), d);
+        (ray, medium) = (next, next_medium);
         from = s.p;
         vertex += 1;
         bounced = true;
@@ -414,21 +399,59 @@ mod tests {
         s
     }
 
-    /// A floor at y = 0 (diffuse, reflectance 0.5) that also emits radiance 2 upwards, under
-    /// a ceiling at y = 1 facing down: `ceiling` is its BSDF (and emitter).
-    fn floor_under(ceiling: &str) -> String {
+    /// A scene of a floor at y = 0 facing up (diffuse, reflectance 0.5; `floor_emitter` nested
+    /// in it) and `shapes`: the floor is shape 0, what [`floor_point`] shades.
+    fn on_floor(floor_emitter: &str, shapes: &str) -> String {
         format!(
             r#"<scene version="3.0.0">
             <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="4"/>
                 <integer name="height" value="4"/></film></sensor>
             <shape type="rectangle"><transform name="to_world"><scale value="1000"/>
                 <rotate x="1" angle="-90"/></transform>
-                <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf>
-                <emitter type="area"><rgb name="radiance" value="2"/></emitter></shape>
-            <shape type="rectangle"><transform name="to_world"><scale value="1000"/>
-                <rotate x="1" angle="90"/><translate y="1"/></transform>{ceiling}</shape>
-            </scene>"#
+                <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf>{floor_emitter}</shape>
+            {shapes}</scene>"#
         )
+    }
+
+    /// A big rectangle facing down at height `y` with `inside` (its BSDF, and emitter).
+    fn ceiling(y: f32, inside: &str) -> String {
+        format!(
+            r#"<shape type="rectangle"><transform name="to_world"><scale value="1000"/>
+                <rotate x="1" angle="90"/><translate y="{y}"/></transform>{inside}</shape>"#
+        )
+    }
+
+    const FLOOR_LAMP: &str = r#"<emitter type="area"><rgb name="radiance" value="2"/></emitter>"#;
+
+    /// The floor (radiance 2 upwards) under a ceiling at y = 1: `inside` is its BSDF (and
+    /// emitter).
+    fn floor_under(inside: &str) -> String {
+        on_floor(FLOOR_LAMP, &ceiling(1.0, inside))
+    }
+
+    /// The mean red value of `rounds` caustic estimates at `sp`.
+    fn mean_caustic(s: &Scene, c: &Caustics, sp: &ShadingPoint, seed: u64, rounds: u32) -> f64 {
+        let mut rng = Rng::new(seed, 0);
+        let mut st = SampleStats::default();
+        let sum: f64 = (0..rounds)
+            .map(|_| caustic_samples(s, c, sp, &mut rng, &mut st).r() as f64)
+            .sum();
+        sum / rounds as f64
+    }
+
+    /// ∫ g(F(μ)) 2μ dμ over μ = cos θ in (0, 1] by the midpoint rule, F the Fresnel
+    /// reflectance of Mitsuba's default `dielectric` (BK7 inside, air outside): the
+    /// cosine-weighted mean of g(F) over the hemisphere.
+    fn cosine_mean_of_fresnel(g: impl Fn(f64) -> f64) -> f64 {
+        let eta = 1.5046f32 / 1.000277;
+        let steps = 20000;
+        (0..steps)
+            .map(|i| {
+                let cos = (i as f32 + 0.5) / steps as f32;
+                let f = crate::bsdfs::fresnel::fresnel_dielectric(cos, eta).r as f64;
+                g(f) * 2.0 * cos as f64 / steps as f64
+            })
+            .sum()
     }
 
     const MIRROR: &str = r#"<bsdf type="conductor"/>"#;
@@ -512,31 +535,10 @@ mod tests {
     /// through the slab and the ceiling's back to nothing).
     #[test]
     fn glass_reflects_the_fresnel_share_on_average() {
-        let glass = r#"<bsdf type="dielectric"/>"#;
-        let n = 64;
-        let rounds = 400;
-        let s = scene(&floor_under(glass), -1);
-        let c = Caustics::for_scene(&s, n);
-        let sp = floor_point(&s, 1);
-        let mut rng = Rng::new(7, 0);
-        let mut st = SampleStats::default();
-        let mut sum = 0.0f64;
-        for _ in 0..rounds {
-            sum += caustic_samples(&s, &c, &sp, &mut rng, &mut st).r() as f64;
-        }
-        let mean = sum / rounds as f64;
-        // R̄ = ∫ F(μ) 2μ dμ over μ = cos θ by the midpoint rule (Mitsuba's defaults: BK7
-        // inside, air outside).
-        let eta = 1.5046f32 / 1.000277;
-        let steps = 20000;
-        let mut r_bar = 0.0f64;
-        for i in 0..steps {
-            let cos = (i as f32 + 0.5) / steps as f32;
-            r_bar +=
-                crate::bsdfs::fresnel::fresnel_dielectric(cos, eta).r as f64 * 2.0 * cos as f64
-                    / steps as f64;
-        }
-        let expect = 0.5 * 2.0 * r_bar;
+        let s = scene(&floor_under(r#"<bsdf type="dielectric"/>"#), -1);
+        let c = Caustics::for_scene(&s, 64);
+        let mean = mean_caustic(&s, &c, &floor_point(&s, 1), 7, 400);
+        let expect = 0.5 * 2.0 * cosine_mean_of_fresnel(|f| f);
         assert!(
             (mean - expect).abs() < 0.03 * expect,
             "mean {mean}, expected {expect}"
@@ -551,15 +553,7 @@ mod tests {
     fn cones_to_small_delta_shapes_keep_the_mean_and_cut_the_noise() {
         let disk = r#"<shape type="disk"><transform name="to_world"><scale value="0.2"/>
             <rotate x="1" angle="90"/><translate y="1"/></transform><bsdf type="conductor"/></shape>"#;
-        let xml = floor_under(r#"<bsdf type="diffuse"/>"#).replace(
-            r#"<shape type="rectangle"><transform name="to_world"><scale value="1000"/>
-                <rotate x="1" angle="90"/>"#,
-            r#"<shape type="rectangle"><transform name="to_world"><scale value="1000"/>
-                <rotate x="1" angle="90"/><translate y="-5"/>"#,
-        );
-        // The big ceiling, diffuse, moved below the floor (it sees none of it), the disk added.
-        let xml = xml.replace("</scene>", &format!("{disk}</scene>"));
-        let s = scene(&xml, -1);
+        let s = scene(&on_floor(FLOOR_LAMP, disk), -1);
         let expect = 0.5 * 2.0 * 0.04 / 1.04;
         let with_cones = Caustics::for_scene(&s, 4);
         // The disk, and the floor's image in it (whose sphere holds the point: the disk's
@@ -604,35 +598,21 @@ mod tests {
     /// over the image (midpoint rule); the image's cone is one of the targets.
     #[test]
     fn a_lamp_in_a_flat_mirror_lights_the_floor_as_its_image_would() {
-        let xml = r#"<scene version="3.0.0">
-            <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="4"/>
-                <integer name="height" value="4"/></film></sensor>
-            <shape type="rectangle"><transform name="to_world"><scale value="1000"/>
-                <rotate x="1" angle="-90"/></transform>
-                <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf></shape>
-            <shape type="rectangle"><transform name="to_world"><scale value="10"/>
-                <rotate x="1" angle="90"/><translate y="1"/></transform>
-                <bsdf type="conductor"/></shape>
-            <shape type="rectangle"><transform name="to_world"><scale value="0.1"/>
+        let lamp = r#"<shape type="rectangle"><transform name="to_world"><scale value="0.1"/>
                 <rotate x="1" angle="-90"/><translate y="0.5"/></transform>
                 <bsdf type="diffuse"><rgb name="reflectance" value="0"/></bsdf>
-                <emitter type="area"><rgb name="radiance" value="10"/></emitter></shape>
-            </scene>"#;
-        let s = scene(xml, -1);
+                <emitter type="area"><rgb name="radiance" value="10"/></emitter></shape>"#;
+        let mirror = r#"<shape type="rectangle"><transform name="to_world"><scale value="10"/>
+                <rotate x="1" angle="90"/><translate y="1"/></transform>
+                <bsdf type="conductor"/></shape>"#;
+        let s = scene(&on_floor("", &format!("{mirror}{lamp}")), -1);
         let c = Caustics::for_scene(&s, 16);
         // The mirror's sphere, the lamp's image.
         assert_eq!(c.targets.len(), 2);
         let mut sp = floor_point(&s, 1);
         let x0 = 0.5f32;
         sp.p = Vec3::new(x0, 0.0, 0.0);
-        let mut rng = Rng::new(5, 0);
-        let mut st = SampleStats::default();
-        let rounds = 20000;
-        let mut sum = 0.0f64;
-        for _ in 0..rounds {
-            sum += caustic_samples(&s, &c, &sp, &mut rng, &mut st).r() as f64;
-        }
-        let mean = sum / rounds as f64;
+        let mean = mean_caustic(&s, &c, &sp, 5, 20000);
         let (h, steps) = (1.5f64, 200);
         let mut e = 0.0f64;
         for i in 0..steps {
@@ -657,40 +637,19 @@ mod tests {
     /// hemisphere against ρ · L · ∫ (1 − F)/(1 + F) 2μ dμ.
     #[test]
     fn light_through_a_glass_slab_keeps_what_fresnel_transmits() {
-        let xml = r#"<scene version="3.0.0">
-            <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="4"/>
-                <integer name="height" value="4"/></film></sensor>
-            <shape type="rectangle"><transform name="to_world"><scale value="1000"/>
-                <rotate x="1" angle="-90"/></transform>
-                <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf></shape>
-            <shape type="cube"><transform name="to_world"><scale x="1000" y="0.1" z="1000"/>
-                <translate y="1"/></transform><bsdf type="dielectric"/></shape>
-            <shape type="rectangle"><transform name="to_world"><scale value="1000"/>
-                <rotate x="1" angle="90"/><translate y="2"/></transform>
-                <bsdf type="diffuse"><rgb name="reflectance" value="0"/></bsdf>
-                <emitter type="area"><rgb name="radiance" value="2"/></emitter></shape>
-            </scene>"#;
-        let s = scene(xml, -1);
+        let slab = r#"<shape type="cube"><transform name="to_world">
+                <scale x="1000" y="0.1" z="1000"/><translate y="1"/></transform>
+                <bsdf type="dielectric"/></shape>"#;
+        let lamp = ceiling(
+            2.0,
+            r#"<bsdf type="diffuse"><rgb name="reflectance" value="0"/></bsdf>
+                <emitter type="area"><rgb name="radiance" value="2"/></emitter>"#,
+        );
+        let s = scene(&on_floor("", &format!("{slab}{lamp}")), -1);
         let c = Caustics::for_scene(&s, 64);
-        let sp = floor_point(&s, 1);
-        let mut rng = Rng::new(9, 0);
-        let mut st = SampleStats::default();
-        let rounds = 400;
-        let mut sum = 0.0f64;
-        for _ in 0..rounds {
-            sum += caustic_samples(&s, &c, &sp, &mut rng, &mut st).r() as f64;
-        }
-        let mean = sum / rounds as f64;
-        let eta = 1.5046f32 / 1.000277;
-        let steps = 20000;
-        let mut t_bar = 0.0f64;
-        for i in 0..steps {
-            let cos = (i as f32 + 0.5) / steps as f32;
-            let f = crate::bsdfs::fresnel::fresnel_dielectric(cos, eta).r as f64;
-            t_bar += (1.0 - f) / (1.0 + f) * 2.0 * cos as f64 / steps as f64;
-        }
+        let mean = mean_caustic(&s, &c, &floor_point(&s, 1), 9, 400);
+        let t_bar = cosine_mean_of_fresnel(|f| (1.0 - f) / (1.0 + f));
         let expect = 0.5 * 2.0 * t_bar;
-
         assert!(
             (mean - expect).abs() < 0.01 * expect,
             "mean {mean}, expected {expect}"

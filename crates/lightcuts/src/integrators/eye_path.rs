@@ -2,6 +2,7 @@
 //! scene, into the environment), tracking the medium it travels in: every segment inside a
 //! medium leaves volume gather points ([`volume_points`]) and attenuates what lies beyond.
 
+use crate::bsdfs::Bsdf;
 use crate::color::Rgb;
 use crate::math::sampling::Rng;
 use crate::math::{offset_origin, Frame, Ray, Vec2, Vec3};
@@ -121,6 +122,45 @@ pub(crate) fn emission(scene: &Scene, s: &SurfaceHit, to_view: Vec3) -> Rgb {
     }
 }
 
+/// The ray that leaves surface hit `s` in unit direction `d`, for a path that arrived along
+/// `arriving`, and the medium it travels in: switched where `d` crosses the surface (a
+/// refraction, a pass through a `mask` or `null`).
+pub(crate) fn leave(
+    scene: &Scene,
+    s: &SurfaceHit,
+    arriving: Vec3,
+    d: Vec3,
+    medium: Option<u32>,
+) -> (Ray, Option<u32>) {
+    let medium = if d.dot(s.ng) * arriving.dot(s.ng) > 0.0 {
+        scene.media.after_crossing(s.shape, s.ng, d, medium)
+    } else {
+        medium
+    };
+    (Ray::new(offset_origin(s.p, s.ng, d), d), medium)
+}
+
+/// One delta bounce at `s` of a path that arrived along `arriving`: the lobe `sample_delta`
+/// chooses, the ray and medium beyond, and the lobe's weight; `None` where nothing continues
+/// (or, for a BSDF with other lobes too, a non-delta one was chosen) or the weight is zero.
+pub(crate) fn delta_bounce(
+    scene: &Scene,
+    s: &SurfaceHit,
+    bsdf: &Bsdf,
+    arriving: Vec3,
+    medium: Option<u32>,
+    rng: &mut Rng,
+) -> Option<(Ray, Option<u32>, Rgb)> {
+    let frame = Frame::from_normal(s.ns);
+    let (wi, w) = bsdf.sample_delta(s.uv, frame.to_local(-arriving), rng.next_2d())?;
+    if w.is_black() {
+        return None;
+    }
+    let d = frame.to_world(wi).normalize();
+    let (ray, medium) = leave(scene, s, arriving, d, medium);
+    Some((ray, medium, w))
+}
+
 /// Radiance along a ray that leaves the scene: the environment, if there is one.
 pub(crate) fn escaped(scene: &Scene, dir: Vec3) -> Rgb {
     scene.environment().map_or(Rgb::ZERO, |env| env.eval(dir))
@@ -186,8 +226,7 @@ pub fn trace_eye(
             // Its eval already carries the factor α, which the 1/α here cancels. `null`
             // surfaces (α = 0) are always passed, switching the medium at its boundaries.
             if rng.next_f32() >= opacity {
-                medium = scene.media.after_crossing(s.shape, s.ng, ray.d, medium);
-                ray = Ray::new(offset_origin(s.p, s.ng, ray.d), ray.d);
+                (ray, medium) = leave(scene, &s, ray.d, ray.d, medium);
                 from = s.p;
                 t_max = f32::INFINITY;
                 continue;
@@ -197,19 +236,12 @@ pub fn trace_eye(
         let frame = Frame::from_normal(s.ns);
         let to_view = frame.to_local(to_view_world);
         if bsdf.is_delta_only() {
-            let Some((wi, w)) = bsdf.sample_delta(s.uv, to_view, rng.next_2d()) else {
+            let Some((next, next_medium, w)) = delta_bounce(scene, &s, bsdf, ray.d, medium, rng)
+            else {
                 break;
             };
             weight *= w;
-            if weight.is_black() {
-                break;
-            }
-            let d = frame.to_world(wi).normalize();
-            if d.dot(s.ng) * ray.d.dot(s.ng) > 0.0 {
-                // Refracted: into the medium on the other side.
-                medium = scene.media.after_crossing(s.shape, s.ng, d, medium);
-            }
-            ray = Ray::new(offset_origin(s.p, s.ng, d), d);
+            (ray, medium) = (next, next_medium);
             from = s.p;
             t_max = f32::INFINITY;
             vertex += 1;
