@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerate the bundled scenes' Mitsuba 3 references (exact commands used for the committed files).
 #   scripts/render_references.sh            # all
-#   scripts/render_references.sh cornell    # one of: cornell many bitterli veach glossy
+#   scripts/render_references.sh cornell    # one of: cornell many bitterli veach glossy ortho instances
 # Renders run one at a time (the machine is shared). Needs scripts/peers/setup-mitsuba.sh first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -36,5 +36,15 @@ fi
 if [ "$what" = all ] || [ "$what" = glossy ]; then
     # A gold sphere reflecting an HDR environment (tests/glossy_highlights.rs).
     $REF scenes/glossy-envmap/scene.xml -o scenes/references/glossy-envmap-direct.exr \
+        --variant llvm_ad_rgb --max-depth 2 --box-filter --halves --seed 0 --spp 16384
+fi
+if [ "$what" = all ] || [ "$what" = ortho ]; then
+    # Mitsuba's orthographic sensor (tests/mitsuba_references.rs).
+    $REF scenes/orthographic/scene.xml -o scenes/references/orthographic-direct.exr \
+        --variant llvm_ad_rgb --max-depth 2 --box-filter --halves --seed 0 --spp 16384
+fi
+if [ "$what" = all ] || [ "$what" = instances ]; then
+    # Mitsuba's shapegroup and instance (tests/mitsuba_references.rs).
+    $REF scenes/instances/scene.xml -o scenes/references/instances-direct.exr \
         --variant llvm_ad_rgb --max-depth 2 --box-filter --halves --seed 0 --spp 16384
 fi

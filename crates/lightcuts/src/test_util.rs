@@ -32,3 +32,24 @@ pub fn random_unit(rng: &mut crate::math::sampling::Rng) -> crate::math::Vec3 {
         }
     }
 }
+
+/// A `<tag type="kind">` plugin from `test.xml` with these properties, none read yet.
+pub fn plugin(
+    tag: &str,
+    kind: &str,
+    props: Vec<(&str, crate::scene_description::Value)>,
+) -> crate::scene_description::Plugin {
+    use crate::error::Location;
+    use crate::scene_description::{Plugin, Property};
+    let loc = Location::file(std::path::Path::new("test.xml"));
+    let mut p = Plugin::new(tag, kind, loc.clone());
+    for (name, value) in props {
+        p.props.push(Property {
+            name: name.into(),
+            value,
+            loc: loc.clone(),
+            used: std::cell::Cell::new(false),
+        });
+    }
+    p
+}

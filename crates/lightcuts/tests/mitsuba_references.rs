@@ -143,3 +143,31 @@ fn the_lamps_edges_match_mitsuba_with_even_strata_and_emission_samples() {
         assert!(more <= 0.5 * own, "{integrator}: {more} against {own}");
     }
 }
+
+/// Mitsuba's `orthographic` sensor (`scenes/orthographic`: parallel rays from a 6 m sensor
+/// plane, `to_world` scaled by 3), against its 16384-spp render. Before the sensor existed the
+/// file loaded with a warning as a perspective camera: another picture altogether.
+#[test]
+fn orthographic_sensor_matches_mitsuba() {
+    let s = check_against_reference(
+        "scenes/orthographic/scene.xml",
+        "scenes/references/orthographic-direct.exr",
+        32,
+        128,
+    );
+    common::assert_close(&s, 0.025, 0.01, "scenes/orthographic");
+}
+
+/// Mitsuba's `shapegroup` and `instance` (`scenes/instances`: one group of an OBJ gem, a
+/// sphere and a disk, placed four times, once mirrored), against its 16384-spp render.
+/// Before, the instances were left out with a warning.
+#[test]
+fn instances_match_mitsuba() {
+    let s = check_against_reference(
+        "scenes/instances/scene.xml",
+        "scenes/references/instances-direct.exr",
+        32,
+        128,
+    );
+    common::assert_close(&s, 0.025, 0.01, "scenes/instances");
+}

@@ -13,6 +13,7 @@ use crate::bsdfs::{self, Bsdf};
 use crate::emitters::{self, AreaEmitter, Emitter};
 use crate::error::{Diagnostics, Error, Result};
 use crate::film::RFilter;
+use crate::math::{AnimatedTransform, Transform};
 use crate::scene_description::{self, ParseOptions, Plugin};
 use crate::sensors::{self, Camera};
 use crate::shapes::{self, TriangleMesh};
@@ -74,6 +75,8 @@ struct Builder<'a> {
     medium_index: HashMap<*const Plugin, Option<u32>>,
     /// Plugins we built from, checked afterwards for properties nobody read.
     consumed: Vec<&'a Plugin>,
+    /// The meshes of shapegroups' shapes in the group's space, read once for all instances.
+    group_meshes: HashMap<*const Plugin, Option<TriangleMesh>>,
     /// What is animated (motion blur).
     pending: Pending<'a>,
 }
@@ -98,6 +101,7 @@ fn build<'a>(
         },
         medium_index: HashMap::new(),
         consumed: Vec::new(),
+        group_meshes: HashMap::new(),
         pending: Pending::default(),
     };
     let mut sensor: Option<&'a Plugin> = None;
@@ -108,7 +112,9 @@ fn build<'a>(
     for child in &root.children {
         let p = child.plugin.as_ref();
         match p.tag.as_str() {
-            "shape" => b.shape(p)?,
+            "shape" if p.kind == "shapegroup" => b.shapegroup(p)?,
+            "shape" if p.kind == "instance" => b.instance(p)?,
+            "shape" => b.shape(p, None)?,
             // A top-level area emitter with an id is a definition that shapes `<ref>`.
             "emitter" if p.kind == "area" && p.id.is_some() => {}
             "emitter" => {
@@ -224,21 +230,118 @@ fn build<'a>(
 }
 
 impl<'a> Builder<'a> {
-    fn shape(&mut self, p: &'a Plugin) -> Result<()> {
+    /// A `shapegroup`: a definition that renders nothing by itself, checked here as Mitsuba
+    /// does (shapes only, no emitters, no nesting); its `instance`s place copies of it.
+    fn shapegroup(&mut self, p: &'a Plugin) -> Result<()> {
+        self.consumed.push(p);
+        for c in &p.children {
+            let s = c.plugin.as_ref();
+            if s.tag != "shape" {
+                return Err(s.error(format!(
+                    "a shapegroup holds only shapes, found {}",
+                    s.describe()
+                )));
+            }
+            if matches!(s.kind.as_str(), "shapegroup" | "instance") {
+                return Err(s.error("nested instancing is not supported (as in Mitsuba)"));
+            }
+            if s.children_tagged("emitter").next().is_some() {
+                return Err(s.error("instancing of emitters is not supported (as in Mitsuba)"));
+            }
+            if s.animation("to_world").is_some() {
+                return Err(s.error(
+                    "a shape in a shapegroup cannot be animated (animate the instance instead)",
+                ));
+            }
+        }
+        if p.id.is_none() {
+            self.diag.warn_at(
+                &p.loc,
+                format!(
+                    "{}: a shapegroup without an id cannot be instanced",
+                    p.describe()
+                ),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// An `instance`: every shape of the shapegroup it refers to, placed by its `to_world`
+    /// (animated: per instant, as a moving shape). The copies are flattened into world-space
+    /// meshes (the group's files are read once): memory grows with the instances.
+    fn instance(&mut self, p: &'a Plugin) -> Result<()> {
+        self.consumed.push(p);
+        let mut refs = p.children.iter().filter(|c| c.plugin.tag == "shape");
+        let group = match (refs.next(), refs.next()) {
+            (Some(g), None) if g.plugin.kind == "shapegroup" => g.plugin.as_ref(),
+            (Some(g), None) => {
+                return Err(p.error(format!(
+                    "an instance must refer to a shapegroup, found {}",
+                    g.plugin.describe()
+                )))
+            }
+            (None, _) => return Err(p.error("an instance needs a <ref> to a shapegroup")),
+            (Some(_), Some(_)) => return Err(p.error("an instance refers to one shapegroup")),
+        };
+        if let Some(c) = p.children.iter().find(|c| c.plugin.tag != "shape") {
+            return Err(c.plugin.error(format!(
+                "an instance holds only its shapegroup's <ref>, found {}",
+                c.plugin.describe()
+            )));
+        }
+        let (place, anim) = match motion::animated(p, true) {
+            None => (p.transform("to_world")?, None),
+            Some((copy, anim, _)) => {
+                let t = copy.transform("to_world")?;
+                p.adopt_used(&copy);
+                (t, anim)
+            }
+        };
+        for c in group.children_tagged("shape") {
+            self.shape(&c.plugin, Some((&place, anim.as_ref())))?;
+        }
+        Ok(())
+    }
+
+    /// A shape; `placed`: a shapegroup's shape, by its instance's transform (and animation).
+    fn shape(
+        &mut self,
+        p: &'a Plugin,
+        placed: Option<(&Transform, Option<&AnimatedTransform>)>,
+    ) -> Result<()> {
         self.consumed.push(p);
         let index = self.meshes.len();
-        // A moving shape is loaded in object space and placed per instant later.
-        let loaded = match motion::animated(p, true) {
-            None => shapes::load(p, self.diag)?,
-            Some((copy, anim, _)) => {
-                let m = shapes::load(&copy, self.diag)?;
-                p.adopt_used(&copy);
-                if let (Some(a), Some(_)) = (anim, &m) {
-                    let outward = shapes::keeps_outward(&p.kind);
-                    self.pending.shapes.push((index, a, outward));
+        let loaded = match placed {
+            Some((place, anim)) => {
+                let key = p as *const Plugin;
+                if !self.group_meshes.contains_key(&key) {
+                    let m = shapes::load(p, self.diag)?;
+                    self.group_meshes.insert(key, m);
+                }
+                let mut m = self.group_meshes[&key].clone();
+                if let Some(m) = &mut m {
+                    // Mitsuba's instance moves normals as normals, so they stay outward for
+                    // every shape kind.
+                    m.transform(place, true);
+                    if let Some(a) = anim {
+                        self.pending.shapes.push((index, a.clone(), true));
+                    }
                 }
                 m
             }
+            // A moving shape is loaded in object space and placed per instant later.
+            None => match motion::animated(p, true) {
+                None => shapes::load(p, self.diag)?,
+                Some((copy, anim, _)) => {
+                    let m = shapes::load(&copy, self.diag)?;
+                    p.adopt_used(&copy);
+                    if let (Some(a), Some(_)) = (anim, &m) {
+                        let outward = shapes::keeps_outward(&p.kind);
+                        self.pending.shapes.push((index, a, outward));
+                    }
+                    m
+                }
+            },
         };
         let Some(mesh) = loaded else {
             return Ok(());
@@ -293,10 +396,13 @@ impl<'a> Builder<'a> {
             }
         }
         self.media.boundaries.push((interior, exterior));
-        let name = match &p.id {
+        let mut name = match &p.id {
             Some(id) => id.clone(),
             None => format!("{} at {}", p.describe(), p.loc),
         };
+        if placed.is_some() {
+            name = format!("{name} (instanced)");
+        }
         self.meshes.push(mesh);
         self.shapes.push(ShapeInfo {
             bsdf,

@@ -1,10 +1,12 @@
-//! Sensors, one file per Mitsuba plugin: `perspective` (pinhole) and `thinlens` (depth of
-//! field). Both become a [`Camera`] that maps film positions and lens samples to eye rays.
+//! Sensors, one file per Mitsuba plugin: `perspective` (pinhole), `thinlens` (depth of
+//! field) and `orthographic` (parallel rays). Each becomes a [`Camera`] that maps film
+//! positions and lens samples to eye rays.
 
+mod orthographic;
 mod perspective;
 mod thinlens;
 
-pub use perspective::{fov_x_degrees, Camera};
+pub use perspective::{fov_x_degrees, Camera, Projection};
 
 use crate::error::{Diagnostics, Result};
 use crate::scene_description::Plugin;
@@ -15,6 +17,7 @@ pub fn from_plugin(p: &Plugin, width: usize, height: usize, diag: &Diagnostics) 
     match p.kind.as_str() {
         "perspective" => perspective::from_plugin(p, width, height),
         "thinlens" => thinlens::from_plugin(p, width, height),
+        "orthographic" => orthographic::from_plugin(p, width, height),
         other => {
             diag.warn_at(
                 &p.loc,

@@ -2,14 +2,26 @@ use crate::error::Result;
 use crate::math::{sampling, Ray, Transform, Vec2, Vec3};
 use crate::scene_description::Plugin;
 
-/// A pinhole or thin-lens camera looking down local +z, with local +x to the image's left and
-/// +y up (Mitsuba's convention, so `lookat` and `to_world` matrices mean the same thing).
+/// How film positions become rays in the camera's local frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Projection {
+    /// Rays from the origin (or the lens) through the image plane (`perspective`, `thinlens`).
+    Perspective,
+    /// Parallel rays along +z from the sensor plane z = `near_clip` (`orthographic`).
+    Orthographic,
+}
+
+/// A pinhole, thin-lens or orthographic camera looking down local +z, with local +x to the
+/// image's left and +y up (Mitsuba's convention, so `lookat` and `to_world` matrices mean the
+/// same thing).
 #[derive(Clone, Debug)]
 pub struct Camera {
+    pub projection: Projection,
     pub to_world: Transform,
     /// `to_world` at each time instant for an animated sensor; empty when it does not move.
     pub motion: Vec<Transform>,
-    /// tan(fov/2) along x and y.
+    /// Perspective: tan(fov/2) along x and y. Orthographic: the sensor plane's half extent in
+    /// local units, (1, 1 / aspect) as in Mitsuba (`to_world`'s scale sizes it).
     pub tan_half: Vec2,
     pub width: usize,
     pub height: usize,
@@ -91,6 +103,7 @@ pub(super) fn from_plugin(p: &Plugin, width: usize, height: usize) -> Result<Cam
     // Mitsuba's perspective sensor accepts (and ignores) a focus distance.
     p.prop("focus_distance");
     Ok(Camera {
+        projection: Projection::Perspective,
         to_world: p.transform("to_world")?,
         motion: Vec::new(),
         tan_half: Vec2::new(tan_x, tan_x / aspect),
@@ -121,6 +134,9 @@ impl Camera {
     fn ray_from(&self, to_world: &Transform, pos: Vec2, lens: Vec2) -> (Ray, f32) {
         let u = pos.x / self.width as f32;
         let v = pos.y / self.height as f32;
+        if self.projection == Projection::Orthographic {
+            return self.orthographic_ray(to_world, u, v);
+        }
         let d_local = Vec3::new(
             (1.0 - 2.0 * u) * self.tan_half.x,
             (1.0 - 2.0 * v) * self.tan_half.y,
@@ -150,26 +166,30 @@ impl Camera {
     }
 }
 
+impl Camera {
+    /// Mitsuba's `orthographic`: the ray starts on the near plane and, as there, its length
+    /// is `far_clip − near_clip` in world units whatever `to_world`'s scale.
+    fn orthographic_ray(&self, to_world: &Transform, u: f32, v: f32) -> (Ray, f32) {
+        let o_local = Vec3::new(
+            (1.0 - 2.0 * u) * self.tan_half.x,
+            (1.0 - 2.0 * v) * self.tan_half.y,
+            self.near_clip,
+        );
+        let d = to_world.vector(Vec3::Z).normalize_or_zero();
+        (
+            Ray::new(to_world.point(o_local), d),
+            self.far_clip - self.near_clip,
+        )
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::error::Location;
-    use crate::scene_description::{Property, Value};
-    use std::cell::Cell;
-    use std::path::Path;
+    use crate::scene_description::Value;
 
     fn sensor(props: &[(&str, Value)]) -> Plugin {
-        let loc = Location::file(Path::new("test.xml"));
-        let mut p = Plugin::new("sensor", "perspective", loc.clone());
-        for (n, v) in props {
-            p.props.push(Property {
-                name: n.to_string(),
-                value: v.clone(),
-                loc: loc.clone(),
-                used: Cell::new(false),
-            });
-        }
-        p
+        crate::test_util::plugin("sensor", "perspective", props.to_vec())
     }
 
     #[test]

@@ -29,7 +29,8 @@ pub use serialized::{read_serialized, serialized_shape_count, SerializedMesh};
 pub use sphere::{sphere, SPHERE_RINGS, SPHERE_SEGMENTS};
 
 /// Builds the world-space mesh for a `<shape>` plugin. Ok(None) (after `diag.warn_at`) for
-/// shape kinds we do not support (e.g. `instance`, `shapegroup`, `bsplinecurve`, `sdfgrid`).
+/// shape kinds we do not support (e.g. `bsplinecurve`, `sdfgrid`). `shapegroup` and
+/// `instance` are the scene loader's: it places a group's meshes per instance.
 pub fn load(plugin: &Plugin, diag: &Diagnostics) -> Result<Option<TriangleMesh>> {
     let mesh = match plugin.kind.as_str() {
         "obj" => obj::load(plugin)?,
@@ -128,23 +129,12 @@ fn finish_analytic(
 
 #[cfg(test)]
 pub(crate) mod test_util {
-    use std::cell::Cell;
-    use std::path::{Path, PathBuf};
+    use std::path::PathBuf;
 
-    use crate::error::Location;
-    use crate::scene_description::{Plugin, Property, Value};
+    use crate::scene_description::{Plugin, Value};
 
     pub fn plugin(kind: &str, props: Vec<(&str, Value)>) -> Plugin {
-        let mut p = Plugin::new("shape", kind, Location::file(Path::new("test.xml")));
-        for (name, value) in props {
-            p.props.push(Property {
-                name: name.into(),
-                value,
-                loc: Location::file(Path::new("test.xml")),
-                used: Cell::new(false),
-            });
-        }
-        p
+        crate::test_util::plugin("shape", kind, props)
     }
 
     /// A fresh file under the system temp dir, unique per process and name.
@@ -168,10 +158,10 @@ mod tests {
     #[test]
     fn unsupported_kind_warns_and_is_skipped() {
         let diag = Diagnostics::new(false);
-        let p = plugin("instance", vec![]);
+        let p = plugin("bsplinecurve", vec![]);
         assert!(load(&p, &diag).unwrap().is_none());
         assert_eq!(diag.warnings().len(), 1);
-        assert!(diag.warnings()[0].contains("instance"));
+        assert!(diag.warnings()[0].contains("bsplinecurve"));
         let strict = Diagnostics::new(true);
         assert!(load(&p, &strict).is_err());
     }
