@@ -144,18 +144,26 @@ fn the_lamps_edges_match_mitsuba_with_even_strata_and_emission_samples() {
     }
 }
 
+/// `scenes/NAME/scene.xml` by brute force (32 spp, 128 area samples) against
+/// `scenes/references/NAME-direct.exr`: mean relative error ≤ 2.5%, bias within 1% (the
+/// references' own noise is 0.5–0.7%).
+fn matches_at_32_spp(name: &str) {
+    let scene = format!("scenes/{name}/scene.xml");
+    let s = check_against_reference(
+        &scene,
+        &format!("scenes/references/{name}-direct.exr"),
+        32,
+        128,
+    );
+    common::assert_close(&s, 0.025, 0.01, &scene);
+}
+
 /// Mitsuba's `orthographic` sensor (`scenes/orthographic`: parallel rays from a 6 m sensor
 /// plane, `to_world` scaled by 3), against its 16384-spp render. Before the sensor existed the
 /// file loaded with a warning as a perspective camera: another picture altogether.
 #[test]
 fn orthographic_sensor_matches_mitsuba() {
-    let s = check_against_reference(
-        "scenes/orthographic/scene.xml",
-        "scenes/references/orthographic-direct.exr",
-        32,
-        128,
-    );
-    common::assert_close(&s, 0.025, 0.01, "scenes/orthographic");
+    matches_at_32_spp("orthographic");
 }
 
 /// Mitsuba's `shapegroup` and `instance` (`scenes/instances`: one group of an OBJ gem, a
@@ -163,11 +171,14 @@ fn orthographic_sensor_matches_mitsuba() {
 /// Before, the instances were left out with a warning.
 #[test]
 fn instances_match_mitsuba() {
-    let s = check_against_reference(
-        "scenes/instances/scene.xml",
-        "scenes/references/instances-direct.exr",
-        32,
-        128,
-    );
-    common::assert_close(&s, 0.025, 0.01, "scenes/instances");
+    matches_at_32_spp("instances");
+}
+
+/// Mitsuba's `principled` (`scenes/principled`: five spheres and the floor, each showing
+/// other lobes — retro-reflection, metal, clearcoat, sheen with flatness, anisotropic tinted
+/// specular), against its 16384-spp render. Before, `principled` fell back to a grey
+/// diffuse with a warning.
+#[test]
+fn principled_bsdf_matches_mitsuba() {
+    matches_at_32_spp("principled");
 }

@@ -17,6 +17,7 @@ use std::rc::Rc;
 use super::fresnel::{fresnel_dielectric, fresnel_diffuse_reflectance};
 use super::microfacet::{MicrofacetDistribution, MicrofacetType};
 use super::plastic::rough_reflectance;
+use super::principled::{clearcoat_alpha, gtr1, schlick_weight, smith_ggx1, tint, Principled};
 use super::{Bsdf, Plastic, RoughConductor, RoughDielectric, RoughPlastic};
 use crate::color::Rgb;
 use crate::cuts::bounds::{cos_bound, cos_bound_z, to_local_box};
@@ -58,6 +59,7 @@ impl Bsdf {
             Bsdf::RoughPlastic(b) => rough_plastic_bound(b, uv, to_view, dirs),
             Bsdf::RoughConductor(b) => rough_conductor_bound(b, uv, to_view, dirs),
             Bsdf::RoughDielectric(b) => rough_dielectric_bound(b, uv, to_view, dirs),
+            Bsdf::Principled(b) => principled_bound(b, uv, to_view, dirs),
             Bsdf::Mask(m) => {
                 m.nested.eval_bound(uv, to_view, dirs) * m.opacity.eval_1(uv).clamp(0.0, 1.0)
             }
@@ -263,6 +265,96 @@ fn rough_conductor_bound(b: &RoughConductor, uv: Vec2, wi: Vec3, dirs: &Bounds3)
     let (lo, hi) = half_cos_range(wi, &up);
     let f = fresnel_conductor_max(b, uv, lo, hi);
     b.specular_reflectance.eval(uv) * f * (dv / (4.0 * wi.z))
+}
+
+/// `principled`: the sum of its lobes' bounds. With c = cos θ_o ≤ c_max over the box and
+/// to_view · h (= h · wo) in the half-vector range [h_lo, h_hi]:
+/// - specular: its Fresnel term is linear in the Schlick weight w ∈ [w(h_hi), w(h_lo)], so
+///   bounded at an end, times D over the half-vector cone and G ≤ G1(to_view);
+/// - clearcoat: Schlick ≤ its value at h_lo, GTR1 (rising with cos θ_h) at the cone's
+///   bound, G ≤ G1(to_view), times c_max;
+/// - diffuse: f_diff ≤ (1 − F_i/2)(1 − F_o,min/2), f_retro nondecreasing in F_o ≤ 1 and in
+///   R_r ≤ 2 roughness h_hi², so ≤ R_r,max (1 + F_i R_r,max); the flatness term
+///   c · f_ss ≤ 1.25 (Fss_max c_max / (c_max + cos θ_i) + c_max / 2), Fss ≤ max(1, R_r,max/2)²;
+/// - sheen: Schlick of h · wo ≤ its value at h_lo, times c_max.
+fn principled_bound(b: &Principled, uv: Vec2, wi: Vec3, dirs: &Bounds3) -> Rgb {
+    if wi.z <= 0.0 {
+        return Rgb::ZERO;
+    }
+    let Some(up) = clip_upper(dirs) else {
+        return Rgb::ZERO;
+    };
+    let c_max = cos_bound_z(&up).clamp(0.0, 1.0);
+    if c_max <= 0.0 {
+        return Rgb::ZERO;
+    }
+    let p = b.params(uv);
+    let (h_lo, h_hi) = half_cos_range(wi, &up);
+    let cos_h_max = half_vector_cos_bound(wi, &up);
+    let mut total = Rgb::ZERO;
+    // Main specular lobe.
+    let d = Principled::distribution(&p);
+    let dv = d_bound(&d, cos_h_max) * g_bound(&d, wi);
+    if dv > 0.0 {
+        let f_max = fresnel_dielectric_max(h_lo, h_hi, false, b.eta);
+        let one_m = 1.0 - p.metallic;
+        let front = one_m * (1.0 - p.spec_tint) * f_max;
+        // The weight uses the refracted angle when η < 1: any w in [0, 1] then.
+        let (w_lo, w_hi) = if b.eta > 1.0 {
+            (schlick_weight(h_hi), schlick_weight(h_lo))
+        } else {
+            (0.0, 1.0)
+        };
+        let t = one_m * p.spec_tint;
+        let r0 = ((b.eta - 1.0) / (b.eta + 1.0)).powi(2);
+        let weight = p.metallic + t;
+        let c = tint(p.base);
+        let f = Rgb(std::array::from_fn(|i| {
+            let r0_i = p.metallic * p.base.0[i] + c.0[i] * t * r0;
+            let at = |w: f32| r0_i + w * (weight - r0_i);
+            front + at(w_lo).max(at(w_hi))
+        }));
+        total += f * (dv / (4.0 * wi.z));
+    }
+    // Clearcoat.
+    if p.clearcoat > 0.0 {
+        let f_cc = if b.eta > 1.0 {
+            0.04 + 0.96 * schlick_weight(h_lo)
+        } else {
+            1.0
+        };
+        let d_cc = gtr1(
+            clearcoat_alpha(p.clearcoat_gloss),
+            cos_h_max.clamp(0.0, 1.0),
+        );
+        let g_cc = smith_ggx1(wi, wi, 0.25);
+        total += Rgb::splat(p.clearcoat * 0.25 * f_cc * d_cc * g_cc * c_max);
+    }
+    let one_m = 1.0 - p.metallic;
+    if one_m > 0.0 {
+        let f_i = schlick_weight(wi.z);
+        let f_o_min = schlick_weight(c_max);
+        let f_diff = (1.0 - 0.5 * f_i) * (1.0 - 0.5 * f_o_min);
+        let rr = 2.0 * p.roughness.max(0.0) * h_hi * h_hi;
+        let f_retro = rr * (1.0 + f_i * rr);
+        let plain = c_max * (f_diff + f_retro);
+        let lobe = if p.flatness != 0.0 {
+            let fss = (0.5 * rr).max(1.0).powi(2);
+            let ss = 1.25 * (fss * c_max / (c_max + wi.z) + 0.5 * c_max);
+            // Both terms are ≥ 0 (f_ss ≥ 5/8): a weight outside [0, 1] only drops one.
+            let fl = p.flatness;
+            ((1.0 - fl) * plain).max(0.0) + (fl * ss).max(0.0)
+        } else {
+            plain
+        };
+        total += p.base * (one_m * FRAC_1_PI * lobe);
+        if p.sheen > 0.0 {
+            let c = tint(p.base);
+            let sheen = Rgb(std::array::from_fn(|i| 1.0 + p.sheen_tint * (c.0[i] - 1.0)));
+            total += sheen * (p.sheen * one_m * schlick_weight(h_lo) * c_max);
+        }
+    }
+    total.map(|v| v.max(0.0) * (1.0 + REL_MARGIN) + 1e-7)
 }
 
 /// Mitsuba's coated-diffuse factor, as `plastic.rs` computes it.
@@ -734,6 +826,25 @@ mod tests {
                 },
                 specular_reflectance: c(Rgb::ONE),
             }),
+            10 => {
+                let mut f = || c(Rgb::splat(rng.next_f32()));
+                let (roughness, anisotropic, metallic, spec_tint) = (f(), f(), f(), f());
+                let (sheen, sheen_tint, flatness, clearcoat, clearcoat_gloss) =
+                    (f(), f(), f(), f(), f());
+                Bsdf::Principled(Box::new(Principled {
+                    base_color: c(rgb(rng, 0.0, 1.0)),
+                    roughness,
+                    anisotropic,
+                    metallic,
+                    spec_tint,
+                    sheen,
+                    sheen_tint,
+                    flatness,
+                    clearcoat,
+                    clearcoat_gloss,
+                    eta: eta(rng),
+                }))
+            }
             _ => Bsdf::ThinDielectric(ThinDielectric {
                 eta: 1.5,
                 specular_reflectance: c(Rgb::ONE),
@@ -800,7 +911,7 @@ mod tests {
             }
         }
         // Non-delta variants must actually have been exercised with non-zero values.
-        if which < 8 {
+        if which < 8 || which == 10 {
             assert!(positive > cases * 10, "{which}: {positive}");
         }
     }
@@ -824,6 +935,10 @@ mod tests {
     #[test]
     fn rough_dielectric_bound_holds() {
         check_variant(4, 4_000, 5);
+    }
+    #[test]
+    fn principled_bound_holds() {
+        check_variant(10, 4_000, 11);
     }
     #[test]
     fn twosided_mask_blend_bounds_hold() {

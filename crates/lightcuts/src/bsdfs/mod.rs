@@ -1,6 +1,6 @@
 //! BSDFs, one file per Mitsuba plugin: `diffuse`, `twosided`, `plastic`/`roughplastic`,
 //! `conductor`/`roughconductor`, `dielectric`/`thindielectric`/`roughdielectric`, `mask`,
-//! `blendbsdf`, `null` (medium boundaries), with the shared
+//! `blendbsdf`, `principled` (without transmission), `null` (medium boundaries), with the shared
 //! `fresnel`, `microfacet` and `ior` vocabulary.
 //!
 //! Conventions, as Mitsuba 3: directions are unit vectors in the local shading frame
@@ -18,6 +18,7 @@ pub mod mask;
 pub mod microfacet;
 pub mod null;
 pub mod plastic;
+pub mod principled;
 pub mod twosided;
 
 use crate::color::Rgb;
@@ -34,6 +35,7 @@ pub use diffuse::Diffuse;
 pub use mask::Mask;
 pub use microfacet::{MicrofacetDistribution, MicrofacetType, Roughness};
 pub use plastic::{Plastic, RoughPlastic};
+pub use principled::Principled;
 pub use twosided::TwoSided;
 
 #[derive(Clone, Debug)]
@@ -49,6 +51,7 @@ pub enum Bsdf {
     RoughDielectric(RoughDielectric),
     Mask(Box<Mask>),
     Blend(Box<BlendBsdf>),
+    Principled(Box<Principled>),
     /// Mitsuba's `null` (see [`null`]).
     Null,
     /// Not a surface: the phase function of a medium, the "material" of volume gather points
@@ -72,6 +75,7 @@ impl Bsdf {
             Bsdf::RoughDielectric(b) => b.eval(uv, to_view, to_light),
             Bsdf::Mask(b) => b.eval(uv, to_view, to_light),
             Bsdf::Blend(b) => b.eval(uv, to_view, to_light),
+            Bsdf::Principled(b) => b.eval(uv, to_view, to_light),
             Bsdf::Phase(p) => Rgb::splat(p.eval(to_view, to_light)),
             Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) | Bsdf::Null => {
                 Rgb::ZERO
@@ -138,6 +142,7 @@ impl Bsdf {
             | Bsdf::RoughPlastic(_)
             | Bsdf::RoughConductor(_)
             | Bsdf::RoughDielectric(_)
+            | Bsdf::Principled(_)
             | Bsdf::Phase(_) => None,
         }
     }
@@ -164,6 +169,7 @@ impl Bsdf {
             Bsdf::RoughPlastic(b) => b.diffuse_reflectance(uv),
             Bsdf::Mask(b) => b.diffuse_reflectance(uv),
             Bsdf::Blend(b) => b.diffuse_reflectance(uv),
+            Bsdf::Principled(b) => b.diffuse_reflectance(uv),
             Bsdf::Conductor(_)
             | Bsdf::RoughConductor(_)
             | Bsdf::Dielectric(_)
@@ -198,6 +204,7 @@ pub const PLUGINS: &[&str] = &[
     "roughdielectric",
     "mask",
     "blendbsdf",
+    "principled",
     "null",
 ];
 
@@ -217,6 +224,7 @@ pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Bsdf> {
         "roughdielectric" => Bsdf::RoughDielectric(RoughDielectric::from_plugin(plugin, diag)?),
         "mask" => Bsdf::Mask(Box::new(Mask::from_plugin(plugin, diag)?)),
         "blendbsdf" => Bsdf::Blend(Box::new(BlendBsdf::from_plugin(plugin, diag)?)),
+        "principled" => Bsdf::Principled(Box::new(Principled::from_plugin(plugin, diag)?)),
         "null" => null::from_plugin(plugin)?,
         "bumpmap" | "normalmap" => {
             let nested = plugin
