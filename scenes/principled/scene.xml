@@ -1,10 +1,12 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!--
-  Mitsuba 3's `principled` BSDF (the Disney BSDF, without transmission): five spheres on a
-  principled floor, each showing other lobes — a rough dielectric with retro-reflection, a
-  rough metal, a clearcoat over a dark base, sheen with flatness, and an anisotropic
-  tinted specular. Roughness ≥ 0.35 (GGX α ≥ 0.12): the lamp's highlights are lobes the
-  lights' points resolve. Lit by a 2 m × 1 m area panel and a point light. Units: metres.
+  Mitsuba 3's `principled` BSDF (the Disney BSDF): five spheres on a principled floor, each
+  showing other lobes — a rough dielectric with retro-reflection, a rough metal, a clearcoat
+  over a dark base, sheen with flatness, and an anisotropic tinted specular — and behind them
+  a pane of principled rough glass (`spec_trans` 1) with a point light behind it, whose light
+  the pane refracts towards the camera. Roughness ≥ 0.35 (GGX α ≥ 0.12): the highlights are
+  lobes the lights' points resolve. Lit by a 2 m × 1 m area panel and two point lights.
+  Units: metres.
 
   Overridable: mitsuba -D max_depth=.. -D spp=.. scene.xml
   max_depth 2 = direct light only (what a plain lightcut computes).
@@ -107,6 +109,25 @@
             <float name="spec_tint" value="0.7"/>
         </bsdf>
     </shape>
+
+    <!-- A 1.6 m × 1 m pane of rough glass behind the spheres, a light behind it. -->
+    <shape type="rectangle">
+        <transform name="to_world">
+            <scale x="0.8" y="0.5"/>
+            <rotate y="1" angle="-20"/>
+            <translate x="-1.4" y="1.2" z="-1.6"/>
+        </transform>
+        <bsdf type="principled">
+            <rgb name="base_color" value="0.9, 0.95, 1.0"/>
+            <float name="roughness" value="0.6"/>
+            <float name="spec_trans" value="1"/>
+            <float name="eta" value="1.5"/>
+        </bsdf>
+    </shape>
+    <emitter type="point">
+        <point name="position" x="-1.2" y="1.3" z="-2.9"/>
+        <rgb name="intensity" value="2, 2, 2"/>
+    </emitter>
 
     <emitter type="point">
         <point name="position" x="-3" y="3.5" z="3"/>

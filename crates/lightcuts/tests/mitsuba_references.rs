@@ -146,7 +146,8 @@ fn the_lamps_edges_match_mitsuba_with_even_strata_and_emission_samples() {
 
 /// `scenes/NAME/scene.xml` by brute force (32 spp, 128 area samples) against
 /// `scenes/references/NAME-direct.exr`: mean relative error ≤ 2.5%, bias within 1% (the
-/// references' own noise is 0.5–0.7%).
+/// references' own noise: 0.5–0.7% relative RMSE, 2.4% for principled's few pixels of a light
+/// seen through rough glass).
 fn matches_at_32_spp(name: &str) {
     let scene = format!("scenes/{name}/scene.xml");
     let s = check_against_reference(
@@ -176,7 +177,7 @@ fn instances_match_mitsuba() {
 
 /// Mitsuba's `principled` (`scenes/principled`: five spheres and the floor, each showing
 /// other lobes — retro-reflection, metal, clearcoat, sheen with flatness, anisotropic tinted
-/// specular), against its 16384-spp render. Before, `principled` fell back to a grey
+/// specular — and a rough-glass pane lit from behind), against its 16384-spp render. Before, `principled` fell back to a grey
 /// diffuse with a warning.
 #[test]
 fn principled_bsdf_matches_mitsuba() {

@@ -276,11 +276,34 @@ fn rough_conductor_bound(b: &RoughConductor, uv: Vec2, wi: Vec3, dirs: &Bounds3)
 /// - diffuse: f_diff ≤ (1 − F_i/2)(1 − F_o,min/2), f_retro nondecreasing in F_o ≤ 1 and in
 ///   R_r ≤ 2 roughness h_hi², so ≤ R_r,max (1 + F_i R_r,max); the flatness term
 ///   c · f_ss ≤ 1.25 (Fss_max c_max / (c_max + cos θ_i) + c_max / 2), Fss ≤ max(1, R_r,max/2)²;
-/// - sheen: Schlick of h · wo ≤ its value at h_lo, times c_max.
+/// - sheen: Schlick of h · wo ≤ its value at h_lo, times c_max;
+/// - the glass lobe: its `roughdielectric`'s bound (refraction from the front; everything
+///   from inside).
 fn principled_bound(b: &Principled, uv: Vec2, wi: Vec3, dirs: &Bounds3) -> Rgb {
-    if wi.z <= 0.0 {
+    if wi.z == 0.0 {
         return Rgb::ZERO;
     }
+    let p = b.params(uv);
+    let glass = Principled::glass_weight(&p);
+    let through = if glass != 0.0 {
+        let reflect = if wi.z < 0.0 { glass } else { 0.0 };
+        rough_dielectric_bound(&b.glass(&p, reflect), uv, wi, dirs)
+    } else {
+        Rgb::ZERO
+    };
+    if wi.z < 0.0 {
+        return through;
+    }
+    principled_front_bound(b, &p, wi, dirs) + through
+}
+
+/// [`principled_bound`]'s lobes above the surface (`wi` up).
+fn principled_front_bound(
+    b: &Principled,
+    p: &super::principled::Params,
+    wi: Vec3,
+    dirs: &Bounds3,
+) -> Rgb {
     let Some(up) = clip_upper(dirs) else {
         return Rgb::ZERO;
     };
@@ -288,7 +311,7 @@ fn principled_bound(b: &Principled, uv: Vec2, wi: Vec3, dirs: &Bounds3) -> Rgb {
     if c_max <= 0.0 {
         return Rgb::ZERO;
     }
-    let p = b.params(uv);
+    let p = *p;
     let (h_lo, h_hi) = half_cos_range(wi, &up);
     let cos_h_max = half_vector_cos_bound(wi, &up);
     let mut total = Rgb::ZERO;
@@ -347,7 +370,8 @@ fn principled_bound(b: &Principled, uv: Vec2, wi: Vec3, dirs: &Bounds3) -> Rgb {
         } else {
             plain
         };
-        total += p.base * (one_m * FRAC_1_PI * lobe);
+        let brdf = one_m * (1.0 - p.spec_trans);
+        total += p.base * (brdf * FRAC_1_PI * lobe);
         if p.sheen > 0.0 {
             let c = tint(p.base);
             let sheen = Rgb(std::array::from_fn(|i| 1.0 + p.sheen_tint * (c.0[i] - 1.0)));
@@ -831,6 +855,12 @@ mod tests {
                 let (roughness, anisotropic, metallic, spec_tint) = (f(), f(), f(), f());
                 let (sheen, sheen_tint, flatness, clearcoat, clearcoat_gloss) =
                     (f(), f(), f(), f(), f());
+                let spec_trans = f();
+                // Half the cases without the glass lobe (one-sided).
+                let spec_trans = match rng.next_u32() % 2 {
+                    0 => spec_trans,
+                    _ => c(Rgb::ZERO),
+                };
                 Bsdf::Principled(Box::new(Principled {
                     base_color: c(rgb(rng, 0.0, 1.0)),
                     roughness,
@@ -842,6 +872,7 @@ mod tests {
                     flatness,
                     clearcoat,
                     clearcoat_gloss,
+                    spec_trans,
                     eta: eta(rng),
                 }))
             }

@@ -1,6 +1,6 @@
 //! BSDFs, one file per Mitsuba plugin: `diffuse`, `twosided`, `plastic`/`roughplastic`,
 //! `conductor`/`roughconductor`, `dielectric`/`thindielectric`/`roughdielectric`, `mask`,
-//! `blendbsdf`, `principled` (without transmission), `null` (medium boundaries), with the shared
+//! `blendbsdf`, `principled`, `null` (medium boundaries), with the shared
 //! `fresnel`, `microfacet` and `ior` vocabulary.
 //!
 //! Conventions, as Mitsuba 3: directions are unit vectors in the local shading frame
@@ -113,6 +113,7 @@ impl Bsdf {
     pub fn has_transmission(&self) -> bool {
         match self {
             Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) | Bsdf::RoughDielectric(_) => true,
+            Bsdf::Principled(b) => b.has_transmission(),
             // Volume points receive light from every direction (no side test).
             Bsdf::Phase(_) => true,
             Bsdf::Mask(b) => b.nested.has_transmission(),

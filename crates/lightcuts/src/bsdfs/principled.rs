@@ -1,19 +1,21 @@
-//! Mitsuba 3's `principled` (Burley's Disney BSDF, 2012/2015) without its transmission lobe:
-//! a diffuse lobe with retro-reflection and the "flatness" fake subsurface, a sheen lobe, the
-//! main GGX specular lobe (dielectric Fresnel blended with Schlick terms towards the base
-//! colour by `metallic` and `spec_tint`) and a GTR1 clearcoat. The formulas follow Mitsuba's
-//! `principled.cpp` term by term, including where they depart from Burley's notes (the
-//! clearcoat is weighted by cos θ_o only); `tests` checks them against values Mitsuba 3.9.1
-//! itself returned.
+//! Mitsuba 3's `principled` (Burley's Disney BSDF, 2012/2015): a diffuse lobe with
+//! retro-reflection and the "flatness" fake subsurface, a sheen lobe, the main GGX specular
+//! lobe (dielectric Fresnel blended with Schlick terms towards the base colour by `metallic`
+//! and `spec_tint`), a GTR1 clearcoat and, weighted by (1 − metallic) `spec_trans`, a rough
+//! glass lobe. The formulas follow Mitsuba's `principled.cpp` term by term, including where
+//! they depart from Burley's notes (the clearcoat is weighted by cos θ_o only); `tests`
+//! checks them against values Mitsuba 3.9.1 itself returned.
 //!
-//! `spec_trans` > 0 (the glass-like lobe) is not supported: it warns and is taken as 0.
-//! One-sided: zero unless both directions are above the surface (Mitsuba's back side keeps a
-//! specular reflection weighted by the transmission lobe only, so it is zero here too).
+//! The glass lobe is a `roughdielectric` with the main lobe's GGX and η, transmittance
+//! √base_color: refraction from the front; from the back (inside) only it, reflecting and
+//! refracting, each weighted by (1 − metallic) `spec_trans` (so with `spec_trans` 0 the back
+//! is black, as Mitsuba's).
 
 use std::f32::consts::FRAC_1_PI;
 
+use super::dielectric::RoughDielectric;
 use super::fresnel::fresnel_dielectric;
-use super::microfacet::{MicrofacetDistribution, MicrofacetType};
+use super::microfacet::{MicrofacetDistribution, MicrofacetType, Roughness};
 use crate::color::Rgb;
 use crate::error::{Diagnostics, Result};
 use crate::math::{Vec2, Vec3};
@@ -32,6 +34,7 @@ pub struct Principled {
     pub flatness: Texture,
     pub clearcoat: Texture,
     pub clearcoat_gloss: Texture,
+    pub spec_trans: Texture,
     /// Interior / exterior IOR (from `eta`, or from `specular` as Mitsuba maps it).
     pub eta: f32,
 }
@@ -49,6 +52,7 @@ pub(crate) struct Params {
     pub flatness: f32,
     pub clearcoat: f32,
     pub clearcoat_gloss: f32,
+    pub spec_trans: f32,
 }
 
 /// Schlick's weight (1 − cos)⁵, cos clamped to [0, 1].
@@ -67,7 +71,8 @@ fn lerp(a: f32, b: f32, t: f32) -> f32 {
 pub(crate) fn gtr1(alpha: f32, cos_h: f32) -> f32 {
     let a2 = alpha * alpha;
     let norm = (a2 - 1.0) / (std::f32::consts::PI * a2.ln());
-    let d = norm / (1.0 + (a2 - 1.0) * cos_h * cos_h);
+    // As Mitsuba (one rounding): near the peak of a glossy coat the sum cancels to ~α².
+    let d = norm / (a2 - 1.0).mul_add(cos_h * cos_h, 1.0);
     if d * cos_h > 1e-20 {
         d
     } else {
@@ -125,28 +130,25 @@ impl Principled {
     /// Mitsuba's parameters and defaults; `eta` and `specular` exclude each other.
     pub fn from_plugin(plugin: &Plugin, diag: &Diagnostics) -> Result<Principled> {
         let f = |name: &str, default: f32| float_param(plugin, name, default, diag);
+        let spec_trans = f("spec_trans", 0.0)?;
+        // As Mitsuba: a glass lobe needs an interface, η ≠ 1 (specular ≠ 0).
+        let glass = spec_trans.max().max_component() > 0.0;
         let eta = match (plugin.float_opt("eta")?, plugin.float_opt("specular")?) {
             (Some(_), Some(_)) => {
                 return Err(plugin.error("specify either \"eta\" or \"specular\", not both"))
             }
+            (Some(eta), None) if glass && eta == 1.0 => 1.001,
             (Some(eta), None) => eta,
             (None, specular) => {
-                let s = specular.unwrap_or(0.5);
+                let s = match specular.unwrap_or(0.5) {
+                    s if glass && s == 0.0 => 1e-3,
+                    s => s,
+                };
                 2.0 / (1.0 - (0.08 * s).sqrt()) - 1.0
             }
         };
         if !(eta > 0.0 && eta.is_finite()) {
             return Err(plugin.error(format!("eta must be positive and finite, got {eta}")));
-        }
-        let spec_trans = f("spec_trans", 0.0)?;
-        if spec_trans.max().max_component() > 0.0 {
-            diag.warn_at(
-                &plugin.loc,
-                format!(
-                    "{}: spec_trans (the transmission lobe) is not supported; rendered as 0",
-                    plugin.describe()
-                ),
-            )?;
         }
         // Sampling rates steer Mitsuba's sampling only, not the value.
         for ignored in [
@@ -167,6 +169,7 @@ impl Principled {
             flatness: f("flatness", 0.0)?,
             clearcoat: f("clearcoat", 0.0)?,
             clearcoat_gloss: f("clearcoat_gloss", 0.0)?,
+            spec_trans,
             eta,
         })
     }
@@ -183,6 +186,35 @@ impl Principled {
             flatness: self.flatness.eval_1(uv),
             clearcoat: self.clearcoat.eval_1(uv),
             clearcoat_gloss: self.clearcoat_gloss.eval_1(uv),
+            spec_trans: self.spec_trans.eval_1(uv),
+        }
+    }
+
+    /// True where some texel has a glass lobe.
+    pub fn has_transmission(&self) -> bool {
+        self.spec_trans.max().max_component() > 0.0
+    }
+
+    /// The glass lobe's weight (1 − metallic) · spec_trans.
+    pub(crate) fn glass_weight(p: &Params) -> f32 {
+        (1.0 - p.metallic) * p.spec_trans
+    }
+
+    /// The glass lobe as a `roughdielectric` with the main lobe's GGX and η, reflectance
+    /// `reflect` and transmittance √base · (its weight).
+    pub(crate) fn glass(&self, p: &Params, reflect: f32) -> RoughDielectric {
+        let d = Self::distribution(p);
+        let w = Self::glass_weight(p);
+        RoughDielectric {
+            eta: self.eta,
+            specular_reflectance: Texture::Constant(Rgb::splat(reflect)),
+            specular_transmittance: Texture::Constant(p.base.map(|c| c.max(0.0).sqrt()) * w),
+            roughness: Roughness {
+                kind: MicrofacetType::Ggx,
+                alpha_u: Texture::Constant(Rgb::splat(d.alpha_u)),
+                alpha_v: Texture::Constant(Rgb::splat(d.alpha_v)),
+                sample_visible: true,
+            },
         }
     }
 
@@ -229,10 +261,26 @@ impl Principled {
     /// f · cos θ_light (Mitsuba's `eval`).
     pub fn eval(&self, uv: Vec2, to_view: Vec3, to_light: Vec3) -> Rgb {
         let (wi, wo) = (to_view, to_light);
-        if wi.z <= 0.0 || wo.z <= 0.0 {
+        if wi.z == 0.0 || wo.z == 0.0 {
             return Rgb::ZERO;
         }
         let p = self.params(uv);
+        let glass = Self::glass_weight(&p);
+        if wi.z < 0.0 || wo.z < 0.0 {
+            // Inside: the glass lobe alone, reflecting by its weight; from the front towards
+            // the back: its refraction.
+            if glass == 0.0 {
+                return Rgb::ZERO;
+            }
+            let reflect = if wi.z < 0.0 { glass } else { 0.0 };
+            return self.glass(&p, reflect).eval(uv, wi, wo);
+        }
+        self.eval_front(&p, wi, wo)
+    }
+
+    /// The lobes above the surface, both directions up.
+    fn eval_front(&self, p: &Params, wi: Vec3, wo: Vec3) -> Rgb {
+        let p = *p;
         let Some(wh) = (wi + wo).try_normalize() else {
             return Rgb::ZERO;
         };
@@ -251,6 +299,8 @@ impl Principled {
             value += Rgb::splat(p.clearcoat * 0.25 * f_cc * d_cc * g_cc * wo.z);
         }
         let one_m = 1.0 - p.metallic;
+        // The diffuse lobe's weight: what the metal and the glass lobes leave.
+        let brdf = one_m * (1.0 - p.spec_trans);
         if one_m > 0.0 {
             let (f_o, f_i) = (schlick_weight(wo.z), schlick_weight(wi.z));
             let f_diff = (1.0 - 0.5 * f_i) * (1.0 - 0.5 * f_o);
@@ -265,7 +315,7 @@ impl Principled {
                 let f_ss = 1.25 * (fss * (1.0 / (wo.z + wi.z) - 0.5) + 0.5);
                 lobe = lerp(lobe, f_ss, p.flatness);
             }
-            value += p.base * (one_m * wo.z * FRAC_1_PI * lobe);
+            value += p.base * (brdf * wo.z * FRAC_1_PI * lobe);
             if p.sheen > 0.0 {
                 let f_d = schlick_weight(cos_d.abs());
                 let c = tint(p.base);
@@ -276,11 +326,11 @@ impl Principled {
         value
     }
 
-    /// The diffuse lobe's albedo (1 − metallic) · base, for indirect-light VPLs (Burley's
-    /// retro-reflection and sheen are left out).
+    /// The diffuse lobe's albedo (1 − metallic)(1 − spec_trans) · base, for indirect-light
+    /// VPLs (Burley's retro-reflection and sheen are left out).
     pub fn diffuse_reflectance(&self, uv: Vec2) -> Rgb {
         let p = self.params(uv);
-        p.base * (1.0 - p.metallic).max(0.0)
+        p.base * ((1.0 - p.metallic) * (1.0 - p.spec_trans)).max(0.0)
     }
 }
 
@@ -316,8 +366,9 @@ mod tests {
     }
 
     /// Our eval against what Mitsuba 3.9.1's own `principled` returned
-    /// (`scripts/principled_eval_mitsuba.py`): 120 random parameter sets (each lobe present
-    /// in about half), 4 direction pairs each, a quarter near the mirror direction.
+    /// (`scripts/principled_eval_mitsuba.py`): 160 random parameter sets (each lobe present
+    /// in about half), 4 direction pairs each, a quarter near the mirror direction; with a glass
+    /// lobe also from inside and through the surface.
     #[test]
     fn eval_matches_mitsubas_principled() {
         let table: serde_json::Value =
@@ -328,12 +379,15 @@ mod tests {
             let b = from_params(case["params"].as_object().unwrap());
             for e in case["evals"].as_array().unwrap() {
                 let (wi, wo, want) = (vec3(&e[0]), vec3(&e[1]), vec3(&e[2]));
+                // Mitsuba's value is f32 too: where 1 ulp of a direction moves it (a sharp
+                // peak), allow twice that spread.
+                let tol = 2e-3 + 2.0 * e[3].as_f64().unwrap() as f32;
                 let got = b.eval(Vec2::new(0.5, 0.5), wi, wo);
                 for i in 0..3 {
                     let (g, w) = (got.0[i], want[i]);
                     let err = (g - w).abs() / w.abs().max(1e-3);
                     assert!(
-                        err < 2e-3,
+                        err < tol,
                         "{:?} wi {wi} wo {wo}: channel {i} ours {g}, Mitsuba {w}",
                         case["params"]
                     );
@@ -342,12 +396,12 @@ mod tests {
                 n += 1;
             }
         }
-        assert_eq!(n, 480);
+        assert_eq!(n, 640);
         eprintln!("principled vs Mitsuba: {n} evaluations, worst relative error {worst:e}");
     }
 
     #[test]
-    fn eta_and_specular_exclude_each_other_and_spec_trans_warns() {
+    fn eta_and_specular_exclude_each_other() {
         let p = with(
             with(plugin("bsdf", "principled"), "eta", Value::Float(1.5)),
             "specular",
@@ -358,20 +412,11 @@ mod tests {
             e.to_string().contains("either \"eta\" or \"specular\""),
             "{e}"
         );
-        let p = with(
-            plugin("bsdf", "principled"),
-            "spec_trans",
-            Value::Float(0.5),
-        );
-        let diag = Diagnostics::new(false);
-        Principled::from_plugin(&p, &diag).unwrap();
-        assert!(diag.warnings()[0].contains("spec_trans"));
-        assert!(Principled::from_plugin(&p, &Diagnostics::new(true)).is_err());
     }
 
-    /// One-sided: nothing from below or towards below.
+    /// Without the glass lobe, one-sided: nothing from below or towards below.
     #[test]
-    fn black_from_the_back() {
+    fn black_from_the_back_without_spec_trans() {
         let b = from_params(&serde_json::Map::new());
         let (up, down) = (Vec3::new(0.3, 0.0, 0.95), Vec3::new(0.3, 0.0, -0.95));
         assert!(b.eval(Vec2::ZERO, up, up).max_component() > 0.0);
