@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerate the bundled scenes' Mitsuba 3 references (exact commands used for the committed files).
 #   scripts/render_references.sh            # all
-#   scripts/render_references.sh cornell    # one of: cornell many bitterli veach glossy ortho instances principled
+#   scripts/render_references.sh cornell    # one of: cornell many bitterli veach glossy ortho instances principled anisotropic
 # Renders run one at a time (the machine is shared). Needs scripts/peers/setup-mitsuba.sh first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -51,5 +51,10 @@ fi
 if [ "$what" = all ] || [ "$what" = principled ]; then
     # Mitsuba's principled BSDF (tests/mitsuba_references.rs).
     $REF scenes/principled/scene.xml -o scenes/references/principled-direct.exr \
+        --variant llvm_ad_rgb --max-depth 2 --box-filter --halves --seed 0 --spp 16384
+fi
+if [ "$what" = all ] || [ "$what" = anisotropic ]; then
+    # Anisotropic lobes along ∂p/∂u (tests/mitsuba_references.rs).
+    $REF scenes/anisotropic/scene.xml -o scenes/references/anisotropic-direct.exr \
         --variant llvm_ad_rgb --max-depth 2 --box-filter --halves --seed 0 --spp 16384
 fi

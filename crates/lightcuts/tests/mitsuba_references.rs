@@ -183,3 +183,13 @@ fn instances_match_mitsuba() {
 fn principled_bsdf_matches_mitsuba() {
     matches_at_32_spp("principled");
 }
+
+/// Anisotropic lobes oriented as Mitsuba's, along ∂p/∂u (`scenes/anisotropic`: a brushed
+/// sphere with its pole towards the camera, a principled one on its side, a cylinder, a
+/// brushed floor), against its 16384-spp render. With the tangent of an arbitrary frame
+/// around the normal (before 2026-12-24) the sphere's radial streaks came out vertical:
+/// 185% mean error, −2.0% bias.
+#[test]
+fn anisotropic_lobes_follow_dp_du_as_in_mitsuba() {
+    matches_at_32_spp("anisotropic");
+}

@@ -66,7 +66,9 @@ pub struct EyeVertex {
     pub volume: Vec<ShadingPoint>,
 }
 
-/// A ray's first surface: position, unit geometric and shading normals, uv, shape index.
+/// A ray's first surface: position, unit geometric and shading normals, uv, shape index,
+/// tangent.
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct SurfaceHit {
     /// Ray parameter of the hit (units of the ray's direction).
     pub t: f32,
@@ -75,6 +77,25 @@ pub(crate) struct SurfaceHit {
     pub ns: Vec3,
     pub uv: Vec2,
     pub shape: usize,
+    /// ∂p/∂u (world), where the mesh has UVs: the shading frame's tangent.
+    pub dp_du: Option<Vec3>,
+}
+
+impl SurfaceHit {
+    /// The shading frame as Mitsuba's: normal `ns`, tangent ∂p/∂u made orthogonal to it
+    /// (Gram–Schmidt), else the tangent of the geometric normal's frame; anisotropic
+    /// BSDFs' `alpha_u` runs along it.
+    pub fn frame(&self) -> Frame {
+        let dp_du = self.dp_du.unwrap_or_else(|| Frame::from_normal(self.ng).s);
+        match (dp_du - self.ns * self.ns.dot(dp_du)).try_normalize() {
+            Some(s) => Frame {
+                s,
+                t: self.ns.cross(s),
+                n: self.ns,
+            },
+            None => Frame::from_normal(self.ns),
+        }
+    }
 }
 
 /// `time`: the instant whose geometry the ray sees.
@@ -91,6 +112,7 @@ pub(crate) fn surface(scene: &Scene, ray: &Ray, t_max: f32, time: u32) -> Option
         ns,
         uv,
         shape: hit.mesh as usize,
+        dp_du: mesh.dp_du(tri),
     })
 }
 
@@ -151,7 +173,7 @@ pub(crate) fn delta_bounce(
     medium: Option<u32>,
     rng: &mut Rng,
 ) -> Option<(Ray, Option<u32>, Rgb)> {
-    let frame = Frame::from_normal(s.ns);
+    let frame = s.frame();
     let (wi, w) = bsdf.sample_delta(s.uv, frame.to_local(-arriving), rng.next_2d())?;
     if w.is_black() {
         return None;
@@ -233,7 +255,7 @@ pub fn trace_eye(
             }
             weight *= 1.0 / opacity;
         }
-        let frame = Frame::from_normal(s.ns);
+        let frame = s.frame();
         let to_view = frame.to_local(to_view_world);
         if bsdf.is_delta_only() {
             let Some((next, next_medium, w)) = delta_bounce(scene, &s, bsdf, ray.d, medium, rng)
@@ -369,6 +391,38 @@ mod tests {
             &mut rng,
         );
         (!e.emitted.is_black(), e.shading.is_some())
+    }
+
+    /// The shading frame's tangent is ∂p/∂u made orthogonal to the shading normal (as
+    /// Mitsuba's), so anisotropic lobes keep their orientation on curved, smooth-shaded
+    /// meshes; a sphere's runs along φ, its u. Without ∂p/∂u: the geometric normal's frame.
+    #[test]
+    fn the_shading_frame_follows_dp_du() {
+        let xml = r#"<scene version="3.0.0">
+            <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="4"/>
+            <integer name="height" value="4"/></film></sensor>
+            <shape type="sphere"><point name="center" x="0" y="0" z="5"/></shape></scene>"#;
+        let scene = load_str(
+            xml,
+            Path::new("."),
+            &LoadOptions::default(),
+            &Diagnostics::default(),
+        )
+        .unwrap();
+        let dir = Vec3::new(0.1, 0.15, 1.0).normalize();
+        let s = surface(&scene, &Ray::new(Vec3::ZERO, dir), f32::INFINITY, 0).unwrap();
+        let f = s.frame();
+        let local = s.p - Vec3::new(0.0, 0.0, 5.0);
+        // The φ direction at the hit: (−y, x, 0), normalised.
+        let phi = Vec3::new(-local.y, local.x, 0.0).normalize();
+        assert!(f.s.dot(phi) > 0.999, "s {} vs φ {phi}", f.s);
+        assert!(f.n.dot(s.ns) > 0.99999 && f.s.dot(f.n).abs() < 1e-5);
+        assert!((f.s.cross(f.t) - f.n).length() < 1e-5);
+        let without = SurfaceHit { dp_du: None, ..s };
+        let g = Frame::from_normal(without.ng);
+        let f = without.frame();
+        let expect = (g.s - without.ns * without.ns.dot(g.s)).normalize();
+        assert!((f.s - expect).length() < 1e-5);
     }
 
     /// Mitsuba's path length: the wall seen directly is vertex 1, seen in the mirror vertex 2.

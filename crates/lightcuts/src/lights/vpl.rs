@@ -58,7 +58,7 @@ use crate::color::Rgb;
 use crate::integrators::eye_path::surface;
 use crate::math::distribution::Distribution1D;
 use crate::math::sampling::{hash64, square_to_cosine_hemisphere, Rng};
-use crate::math::{offset_origin, Frame, Ray, Vec3};
+use crate::math::{offset_origin, Ray, Vec3};
 use crate::media::FreeFlight;
 use crate::scene::Scene;
 
@@ -274,7 +274,7 @@ fn trace_path(
             flux *= 1.0 / opacity;
         }
         passes = 0;
-        let frame = Frame::from_normal(hit.ns);
+        let frame = hit.frame();
         let wi_world = -ray.d;
         let wi = frame.to_local(wi_world);
         if !bsdf.is_delta_only() {

@@ -155,6 +155,14 @@ impl<'a> HitMesh<'a> {
             ),
         }
     }
+    /// ∂p/∂u in world space ([`TriangleMesh::dp_du`]).
+    pub fn dp_du(&self, tri: usize) -> Option<Vec3> {
+        let d = self.mesh.dp_du(tri)?;
+        match self.to_world {
+            None => Some(d),
+            Some(t) => Some(t.vector(d)),
+        }
+    }
     /// Texture coordinates ([`TriangleMesh::uv`]; no transform changes them).
     pub fn uv(&self, tri: usize, b1: f32, b2: f32) -> Vec2 {
         self.mesh.uv(tri, b1, b2)

@@ -15,6 +15,18 @@ pub struct TriangleMesh {
     pub flip_normals: bool,
 }
 
+/// ∂p/∂u of a triangle with corners `p` and texture coordinates `uv` (Mitsuba's mesh
+/// tangent: (Δv₂ Δp₁ − Δv₁ Δp₂) / det); `None` for degenerate UVs.
+pub(crate) fn dp_du_of(p: [Vec3; 3], uv: [Vec2; 3]) -> Option<Vec3> {
+    let (duv10, duv20) = (uv[1] - uv[0], uv[2] - uv[0]);
+    let det = duv10.x * duv20.y - duv10.y * duv20.x;
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let d = ((p[1] - p[0]) * duv20.y - (p[2] - p[0]) * duv10.y) / det;
+    (d.length_squared() > 0.0 && d.is_finite()).then_some(d)
+}
+
 /// [`TriangleMesh::face_normal`] of a triangle with corners `[a, b, c]`.
 pub(crate) fn face_normal_of([a, b, c]: [Vec3; 3], flip_normals: bool) -> Vec3 {
     let n = (b - a).cross(c - a);
@@ -120,6 +132,19 @@ impl TriangleMesh {
             self.flip_normals,
             b1,
             b2,
+        )
+    }
+
+    /// ∂p/∂u over triangle `tri` from its texture coordinates: the tangent Mitsuba orients
+    /// the shading frame by (its `s` axis, what anisotropic BSDFs' `alpha_u` runs along).
+    /// `None` without UVs or where they are degenerate (Mitsuba then takes the frame of the
+    /// geometric normal).
+    pub fn dp_du(&self, tri: usize) -> Option<Vec3> {
+        let uvs = self.uvs.as_ref()?;
+        let [a, b, c] = self.indices[tri];
+        dp_du_of(
+            self.vertices(tri),
+            [uvs[a as usize], uvs[b as usize], uvs[c as usize]],
         )
     }
 
@@ -248,6 +273,24 @@ mod tests {
             indices: vec![[0, 1, 2], [0, 2, 3]],
             ..Default::default()
         }
+    }
+
+    /// ∂p/∂u follows the UVs (u along x here, then swapped to run along y), and is absent
+    /// without UVs or where they collapse.
+    #[test]
+    fn dp_du_follows_the_uvs() {
+        let mut m = quad();
+        assert!(m.dp_du(0).is_none());
+        let uv = |u: f32, v: f32| Vec2::new(u, v);
+        m.uvs = Some(vec![uv(0.0, 0.0), uv(2.0, 0.0), uv(2.0, 1.0), uv(0.0, 1.0)]);
+        for t in 0..2 {
+            let d = m.dp_du(t).unwrap();
+            assert!((d - Vec3::new(0.5, 0.0, 0.0)).length() < 1e-6, "{d}");
+        }
+        m.uvs = Some(vec![uv(0.0, 0.0), uv(0.0, 1.0), uv(1.0, 1.0), uv(1.0, 0.0)]);
+        assert!((m.dp_du(0).unwrap() - Vec3::Y).length() < 1e-6);
+        m.uvs = Some(vec![uv(0.5, 0.5); 4]);
+        assert!(m.dp_du(0).is_none());
     }
 
     #[test]
