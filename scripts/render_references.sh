@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerate the bundled scenes' Mitsuba 3 references (exact commands used for the committed files).
 #   scripts/render_references.sh            # all
-#   scripts/render_references.sh cornell    # one of: cornell many bitterli veach glossy ortho instances principled anisotropic
+#   scripts/render_references.sh cornell    # one of: cornell many bitterli veach glossy ortho instances principled anisotropic rfilters
 # Renders run one at a time (the machine is shared). Needs scripts/peers/setup-mitsuba.sh first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -57,4 +57,11 @@ if [ "$what" = all ] || [ "$what" = anisotropic ]; then
     # Anisotropic lobes along ∂p/∂u (tests/mitsuba_references.rs).
     $REF scenes/anisotropic/scene.xml -o scenes/references/anisotropic-direct.exr \
         --variant llvm_ad_rgb --max-depth 2 --box-filter --halves --seed 0 --spp 16384
+fi
+if [ "$what" = all ] || [ "$what" = rfilters ]; then
+    # Mitsuba's reconstruction filters with negative lobes (tests/mitsuba_references.rs).
+    for f in mitchell lanczos; do
+        $REF scenes/orthographic/scene.xml -o scenes/references/orthographic-$f.exr \
+            --variant llvm_ad_rgb --max-depth 2 -D rfilter=$f --halves --seed 0 --spp 16384
+    done
 fi

@@ -6,7 +6,8 @@
   wide (to_world's scale of 3: Mitsuba's plane is [-1, 1] × [-1/aspect, 1/aspect]). Lit by a
   point light and a rectangular area light. Units: metres.
 
-  Overridable: mitsuba -D max_depth=.. -D spp=.. scene.xml
+  Overridable: mitsuba -D max_depth=.. -D spp=.. -D rfilter=.. scene.xml (rfilter: box, the
+  default here, or another of Mitsuba's reconstruction filters, e.g. mitchell, lanczos)
   max_depth 2 = direct light only (what a plain lightcut computes).
 -->
 <scene version="3.0.0">
@@ -14,6 +15,7 @@
     <default name="spp" value="64"/>
     <default name="width" value="96"/>
     <default name="height" value="64"/>
+    <default name="rfilter" value="box"/>
 
     <integrator type="path">
         <integer name="max_depth" value="$max_depth"/>
@@ -33,7 +35,7 @@
             <integer name="width" value="$width"/>
             <integer name="height" value="$height"/>
             <string name="pixel_format" value="rgb"/>
-            <rfilter type="box"/>
+            <rfilter type="$rfilter"/>
         </film>
     </sensor>
 

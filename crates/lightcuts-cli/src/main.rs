@@ -87,6 +87,9 @@ enum FilterKind {
     Box,
     Tent,
     Gaussian,
+    Mitchell,
+    Catmullrom,
+    Lanczos,
 }
 
 impl FilterKind {
@@ -95,6 +98,12 @@ impl FilterKind {
             FilterKind::Box => RFilter::Box,
             FilterKind::Tent => RFilter::Tent { radius: 1.0 },
             FilterKind::Gaussian => RFilter::Gaussian { stddev: 0.5 },
+            FilterKind::Mitchell => RFilter::Mitchell {
+                b: 1.0 / 3.0,
+                c: 1.0 / 3.0,
+            },
+            FilterKind::Catmullrom => RFilter::Mitchell { b: 0.0, c: 0.5 },
+            FilterKind::Lanczos => RFilter::Lanczos { lobes: 3 },
         }
     }
 }
@@ -226,7 +235,9 @@ struct RenderArgs {
     /// Render only this window of the film: X,Y,W,H in pixels (e.g. to sample a slow reference).
     #[arg(long, value_name = "X,Y,W,H", value_parser = parse_crop)]
     crop: Option<(usize, usize, usize, usize)>,
-    /// Override the scene's pixel filter (Mitsuba defaults: tent radius 1, gaussian stddev 0.5).
+    /// Override the scene's pixel filter (Mitsuba defaults: tent radius 1, gaussian stddev 0.5,
+    /// mitchell B = C = 1/3, lanczos 3 lobes; the last three have negative lobes, which mdlc
+    /// refuses).
     #[arg(long, value_enum)]
     rfilter: Option<FilterKind>,
     /// PNG exposure in stops.

@@ -406,6 +406,16 @@ pub fn render_pixels(
     progress: &(dyn Fn(usize, usize) + Sync),
     cancel: &AtomicBool,
 ) -> Result<RenderOutput> {
+    if scene.film.filter.has_negative_lobes() {
+        return Err(Error::Other(format!(
+            "{}: --integrator {} needs a reconstruction filter without negative lobes (box, \
+             tent, gaussian), not {:?}: its gather points' strengths must be positive; use \
+             --rfilter or --integrator lightcuts",
+            scene.source.display(),
+            mdlc.name(),
+            scene.film.filter
+        )));
+    }
     let (start, cpu0, pool, tiles) = begin(scene, opts)?;
     let (wx, wy, ww, wh) = scene.film.window();
     let threads = pool.current_num_threads();

@@ -407,3 +407,37 @@ fn sweep_of_the_accuracy_settings() {
         );
     }
 }
+
+/// A filter with negative lobes (`mitchell`, `lanczos`) would give gather points negative
+/// strengths, which the pair bounds do not allow: mdlc refuses it with an error naming the
+/// scene and the way out, instead of dropping the negative samples (a wrong image).
+#[test]
+fn mdlc_refuses_filters_with_negative_lobes() {
+    let path = common::repo_root().join("scenes/orthographic/scene.xml");
+    for filter in ["mitchell", "catmullrom", "lanczos"] {
+        let s = load(
+            &path,
+            &LoadOptions {
+                defines: vec![("rfilter".into(), filter.into())],
+                ..Default::default()
+            },
+            16,
+        );
+        let mdlc = Mdlc::new(&s.1, &s.2, ProductOptions::default(), false);
+        let e = lightcuts::render::render_pixels(
+            &s.0,
+            &mdlc,
+            &lightcuts::render::RenderOptions {
+                spp: 1,
+                seed: 0,
+                threads: 0,
+            },
+            &|_, _| {},
+            &std::sync::atomic::AtomicBool::new(false),
+        )
+        .err()
+        .unwrap_or_else(|| panic!("{filter}: rendered"));
+        let msg = e.to_string();
+        assert!(msg.contains("orthographic/scene.xml") && msg.contains("negative lobes"), "{msg}");
+    }
+}

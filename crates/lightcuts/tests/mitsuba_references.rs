@@ -193,3 +193,44 @@ fn principled_bsdf_matches_mitsuba() {
 fn anisotropic_lobes_follow_dp_du_as_in_mitsuba() {
     matches_at_32_spp("anisotropic");
 }
+
+/// Mitsuba's reconstruction filters with negative lobes, `mitchell` and `lanczos`, on the
+/// checkered floor of `scenes/orthographic` (`-D rfilter=..`), against Mitsuba's 16384-spp
+/// renders with the same filter: relative RMSE at most 3%, and a mean relative error under
+/// half that of our box render against the same reference (the ringing at the checker edges
+/// is what differs: box gives 6.0% against mitchell's, 16.9% against lanczos'; lanczos' own
+/// 32-spp noise keeps its RMSE near half the box's, so the per-pixel error is the test).
+#[test]
+fn negative_lobed_filters_match_mitsuba() {
+    let root = common::repo_root();
+    let path = root.join("scenes/orthographic/scene.xml");
+    let render = |filter: &str| {
+        let scene = common::load(&path, &[("rfilter", filter)], None);
+        common::render_brute(&scene, 32, 128, 0)
+    };
+    let boxed = render("box");
+    for filter in ["mitchell", "lanczos"] {
+        let reference =
+            film::read_image(&root.join(format!("scenes/references/orthographic-{filter}.exr")))
+                .unwrap_or_else(|e| panic!("{e}"));
+        let ours = film::compare_images(&render(filter), &reference).unwrap();
+        let with_box = film::compare_images(&boxed, &reference).unwrap();
+        eprintln!("{filter}: ours {ours:?}\n  box {with_box:?}");
+        assert!(
+            ours.rel_rmse <= 0.03,
+            "{filter}: relative RMSE {}",
+            ours.rel_rmse
+        );
+        assert!(
+            ours.mean_rel_error < 0.5 * with_box.mean_rel_error,
+            "{filter}: {} is not well below the box filter's {}",
+            ours.mean_rel_error,
+            with_box.mean_rel_error
+        );
+        assert!(
+            ours.brightness_bias.abs() <= 0.01,
+            "{filter}: bias {}",
+            ours.brightness_bias
+        );
+    }
+}
