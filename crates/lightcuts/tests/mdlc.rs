@@ -438,6 +438,9 @@ fn mdlc_refuses_filters_with_negative_lobes() {
         .err()
         .unwrap_or_else(|| panic!("{filter}: rendered"));
         let msg = e.to_string();
-        assert!(msg.contains("orthographic/scene.xml") && msg.contains("negative lobes"), "{msg}");
+        assert!(
+            msg.contains("orthographic/scene.xml") && msg.contains("negative lobes"),
+            "{msg}"
+        );
     }
 }
