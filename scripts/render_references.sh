@@ -38,26 +38,15 @@ if [ "$what" = all ] || [ "$what" = glossy ]; then
     $REF scenes/glossy-envmap/scene.xml -o scenes/references/glossy-envmap-direct.exr \
         --variant llvm_ad_rgb --max-depth 2 --box-filter --halves --seed 0 --spp 16384
 fi
-if [ "$what" = all ] || [ "$what" = ortho ]; then
-    # Mitsuba's orthographic sensor (tests/mitsuba_references.rs).
-    $REF scenes/orthographic/scene.xml -o scenes/references/orthographic-direct.exr \
-        --variant llvm_ad_rgb --max-depth 2 --box-filter --halves --seed 0 --spp 16384
-fi
-if [ "$what" = all ] || [ "$what" = instances ]; then
-    # Mitsuba's shapegroup and instance (tests/mitsuba_references.rs).
-    $REF scenes/instances/scene.xml -o scenes/references/instances-direct.exr \
-        --variant llvm_ad_rgb --max-depth 2 --box-filter --halves --seed 0 --spp 16384
-fi
-if [ "$what" = all ] || [ "$what" = principled ]; then
-    # Mitsuba's principled BSDF (tests/mitsuba_references.rs).
-    $REF scenes/principled/scene.xml -o scenes/references/principled-direct.exr \
-        --variant llvm_ad_rgb --max-depth 2 --box-filter --halves --seed 0 --spp 16384
-fi
-if [ "$what" = all ] || [ "$what" = anisotropic ]; then
-    # Anisotropic lobes along ∂p/∂u (tests/mitsuba_references.rs).
-    $REF scenes/anisotropic/scene.xml -o scenes/references/anisotropic-direct.exr \
-        --variant llvm_ad_rgb --max-depth 2 --box-filter --halves --seed 0 --spp 16384
-fi
+# Small direct-light scenes of the plugins they are named after (tests/mitsuba_references.rs):
+# scenes/NAME/scene.xml -> scenes/references/NAME-direct.exr, 96x64 or 128x64 as written.
+for pair in ortho:orthographic instances:instances principled:principled anisotropic:anisotropic; do
+    key="${pair%%:*}" name="${pair#*:}"
+    if [ "$what" = all ] || [ "$what" = "$key" ]; then
+        $REF "scenes/$name/scene.xml" -o "scenes/references/$name-direct.exr" \
+            --variant llvm_ad_rgb --max-depth 2 --box-filter --halves --seed 0 --spp 16384
+    fi
+done
 if [ "$what" = all ] || [ "$what" = rfilters ]; then
     # Mitsuba's reconstruction filters with negative lobes (tests/mitsuba_references.rs).
     for f in mitchell lanczos; do

@@ -311,32 +311,25 @@ fn principled_front_bound(
     if c_max <= 0.0 {
         return Rgb::ZERO;
     }
-    let p = *p;
     let (h_lo, h_hi) = half_cos_range(wi, &up);
     let cos_h_max = half_vector_cos_bound(wi, &up);
     let mut total = Rgb::ZERO;
     // Main specular lobe.
-    let d = Principled::distribution(&p);
+    let d = Principled::distribution(p);
     let dv = d_bound(&d, cos_h_max) * g_bound(&d, wi);
     if dv > 0.0 {
         let f_max = fresnel_dielectric_max(h_lo, h_hi, false, b.eta);
-        let one_m = 1.0 - p.metallic;
-        let front = one_m * (1.0 - p.spec_tint) * f_max;
         // The weight uses the refracted angle when η < 1: any w in [0, 1] then.
         let (w_lo, w_hi) = if b.eta > 1.0 {
             (schlick_weight(h_hi), schlick_weight(h_lo))
         } else {
             (0.0, 1.0)
         };
-        let t = one_m * p.spec_tint;
-        let r0 = ((b.eta - 1.0) / (b.eta + 1.0)).powi(2);
-        let weight = p.metallic + t;
-        let c = tint(p.base);
-        let f = Rgb(std::array::from_fn(|i| {
-            let r0_i = p.metallic * p.base.0[i] + c.0[i] * t * r0;
-            let at = |w: f32| r0_i + w * (weight - r0_i);
-            front + at(w_lo).max(at(w_hi))
-        }));
+        let (a, c) = (
+            b.fresnel_from(p, f_max, w_lo),
+            b.fresnel_from(p, f_max, w_hi),
+        );
+        let f = Rgb(std::array::from_fn(|i| a.0[i].max(c.0[i])));
         total += f * (dv / (4.0 * wi.z));
     }
     // Clearcoat.

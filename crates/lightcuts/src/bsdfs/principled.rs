@@ -236,18 +236,24 @@ impl Principled {
         MicrofacetDistribution::new(MicrofacetType::Ggx, ax.max(0.001), ay.max(0.001))
     }
 
-    /// The main lobe's Fresnel term for to_view · h = `cos` (front side, outside): the
-    /// dielectric part weighted by (1 − metallic)(1 − spec_tint), plus a Schlick term from
-    /// R0 = metallic · base + (1 − metallic) spec_tint · tint · r0(η) to the full weight.
+    /// The main lobe's Fresnel term for to_view · h = `cos` (front side, outside).
     pub(crate) fn fresnel(&self, p: &Params, cos: f32) -> Rgb {
         let f = fresnel_dielectric(cos, self.eta);
-        let one_m = 1.0 - p.metallic;
-        let front = one_m * (1.0 - p.spec_tint) * f.r;
         let w = if f.eta_it > 1.0 {
             schlick_weight(cos.abs())
         } else {
             schlick_weight(f.cos_theta_t.abs())
         };
+        self.fresnel_from(p, f.r, w)
+    }
+
+    /// The main lobe's Fresnel term from its dielectric reflectance `f_dielectric` and the
+    /// Schlick weight `w`: the dielectric part weighted by (1 − metallic)(1 − spec_tint),
+    /// plus a Schlick term from R0 = metallic · base + (1 − metallic) spec_tint · tint · r0(η)
+    /// to the full weight. Nondecreasing in `f_dielectric`, linear in `w` (the bound's use).
+    pub(crate) fn fresnel_from(&self, p: &Params, f_dielectric: f32, w: f32) -> Rgb {
+        let one_m = 1.0 - p.metallic;
+        let front = one_m * (1.0 - p.spec_tint) * f_dielectric;
         let t = one_m * p.spec_tint;
         let r0 = ((self.eta - 1.0) / (self.eta + 1.0)).powi(2);
         let weight = p.metallic + t;
